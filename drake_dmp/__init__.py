@@ -1,0 +1,43 @@
+"""drake-dmp: imitation learning with Dynamic Movement Primitives, as Drake systems.
+
+The public names are imported lazily, so ``import drake_dmp`` stays cheap and does not load
+pydrake until a Drake system is asked for::
+
+    import drake_dmp
+    demo = drake_dmp.Demonstration(t, positions)          # or drake_dmp.load_demonstration(path)
+    model = drake_dmp.fit(demo, n_basis=100)
+    traj = model.rollout(goal=[1.0, 1.0, 1.0], duration=2.0)
+    model.save("model.json"); model = drake_dmp.load("model.json")
+    diagram = drake_dmp.build_dmp_diagram(model)          # a pydrake Diagram
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__version__ = "0.1.0"
+
+_EXPORTS = {
+    "Demonstration": "drake_dmp.demonstrations.types",
+    "load_demonstration": "drake_dmp.demonstrations.io",
+    "save_demonstration": "drake_dmp.demonstrations.io",
+    "fit": "drake_dmp.dmp.learn",
+    "load": "drake_dmp.dmp.model",
+    "DmpModel": "drake_dmp.dmp.model",
+    "Trajectory": "drake_dmp.dmp.model",
+    "build_dmp_diagram": "drake_dmp.systems.builder",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(_EXPORTS[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'drake_dmp' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + __all__)

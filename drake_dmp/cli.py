@@ -1,0 +1,145 @@
+"""The ``drake-dmp`` command: argument parsing and dispatch only.
+
+Each sub-command's work lives in its own layer (``handler`` below names the function, imported
+lazily so that ``drake-dmp fit`` does not pay for pydrake).  Handlers take the parsed arguments
+and return the exit code.  Any :class:`~drake_dmp.errors.DrakeDmpError` becomes one line on
+stderr and exit code 2, without a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .errors import DrakeDmpError
+
+TASKS = ("reach", "push-one", "push-two", "pick-place")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors in one line (exit 2), like data errors."""
+
+    def error(self, message):  # noqa: D102
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _floats(n_min: int, n_max: int | None = None):
+    n_max = n_max or n_min
+
+    def parse(text: str) -> tuple[float, ...]:
+        try:
+            vals = tuple(float(v) for v in text.split(","))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of numbers")
+        if not n_min <= len(vals) <= n_max:
+            want = str(n_min) if n_min == n_max else f"{n_min} to {n_max}"
+            raise argparse.ArgumentTypeError(f"{text!r} has {len(vals)} values, expected {want}")
+        return vals
+
+    return parse
+
+
+def _vector(text: str) -> tuple[float, ...]:
+    return _floats(1, 3)(text)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="drake-dmp", description="Dynamic Movement Primitives as Drake systems, on a simulated Baxter.")
+    p.add_argument("-v", "--verbose", action="store_true", help="log progress (INFO level)")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    # --- DMP core (handlers: drake_dmp.demonstrations.commands) -------------------------------
+    f = sub.add_parser("fit", help="learn a DMP from a demonstration file")
+    f.add_argument("demo", help="demonstration: .csv, .npz or a ROS bag (.bag file or ROS 2 bag folder)")
+    f.add_argument("-o", "--output", required=True, metavar="MODEL.json")
+    f.add_argument("--basis", type=int, default=None, help="basis functions per position dimension")
+    f.add_argument("--rotation-basis", type=int, default=None, help="basis functions of the orientation DMP")
+    f.add_argument("--orientation", choices=("matrix", "axes", "quaternion"), default="matrix")
+    f.add_argument("--preset", choices=("default", "thesis"), default="default")
+    f.add_argument("--scaling", choices=("per_axis", "goal_shift", "rotodilation"), default=None)
+    f.add_argument("--topic", default=None, help="PoseStamped topic when DEMO is a bag")
+    f.add_argument("--smooth", type=float, default=None, metavar="SECONDS",
+                   help="Savitzky-Golay window for the derivatives (default: none)")
+    f.set_defaults(handler="drake_dmp.demonstrations.commands:fit_command")
+
+    r = sub.add_parser("rollout", help="regenerate a motion from a learned model")
+    r.add_argument("model", metavar="MODEL.json")
+    r.add_argument("-o", "--output", required=True, metavar="OUT.csv")
+    r.add_argument("--start", type=_vector, default=None, metavar="X,Y,Z")
+    r.add_argument("--goal", type=_vector, default=None, metavar="X,Y,Z")
+    r.add_argument("--start-quat", type=_floats(4), default=None, metavar="W,X,Y,Z")
+    r.add_argument("--goal-quat", type=_floats(4), default=None, metavar="W,X,Y,Z")
+    r.add_argument("--duration", type=float, default=None, metavar="SECONDS")
+    r.add_argument("--samples", type=int, default=None, metavar="N")
+    r.set_defaults(handler="drake_dmp.demonstrations.commands:rollout_command")
+
+    # --- Baxter tasks (handlers: drake_dmp.tasks.commands) ------------------------------------
+    s = sub.add_parser("simulate", help="run a task on the simulated Baxter; exit 0 on success, 1 on failure")
+    s.add_argument("task", choices=TASKS)
+    s.add_argument("--scenario", default=None, metavar="FILE")
+    src = s.add_mutually_exclusive_group()
+    src.add_argument("--demo", default=None, metavar="FILE")
+    src.add_argument("--model", default=None, metavar="FILE")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--cube-xy", type=_floats(2), action="append", default=None, metavar="X,Y")
+    s.add_argument("--target-xy", type=_floats(2), default=None, metavar="X,Y")
+    s.add_argument("--start-offset", type=_floats(3, 6), default=None, metavar="DX,DY,DZ[,DROLL,DPITCH,DYAW]")
+    s.add_argument("--html", default=None, metavar="FILE", help="write a Meshcat replay")
+    s.add_argument("--json", action="store_true", help="print one JSON object with the outcome")
+    s.set_defaults(handler="drake_dmp.tasks.commands:simulate_command")
+
+    d = sub.add_parser("demo", help="the main job: record, learn and replay push-one on the default scene")
+    d.add_argument("--out", default="drake_dmp_demo", metavar="DIR")
+    d.add_argument("--seed", type=int, default=0)
+    d.set_defaults(handler="drake_dmp.tasks.commands:demo_command")
+
+    v = sub.add_parser("validate", help="sweep tasks x perturbations x seeds in parallel")
+    v.add_argument("--tasks", nargs="+", choices=TASKS, default=list(TASKS))
+    v.add_argument("--workers", type=int, default=None)
+    v.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler (default: local processes)")
+    v.add_argument("--seeds", type=int, default=3)
+    v.add_argument("--sets", nargs="+", default=None, metavar="SET", help="perturbation sets (default: all)")
+    v.add_argument("--out", default="validation", metavar="DIR")
+    v.set_defaults(handler="drake_dmp.tasks.commands:validate_command")
+
+    # --- artefacts -----------------------------------------------------------------------------
+    g = sub.add_parser("diagrams", help="regenerate the block diagrams in diagrams/")
+    g.add_argument("--out", default="diagrams", metavar="DIR")
+    g.add_argument("--check", action="store_true", help="exit 1 if the files in DIR are stale")
+    g.set_defaults(handler="drake_dmp.reports.diagrams:diagrams_command")
+
+    b = sub.add_parser("bench", help="benchmarks against pydmps and movement_primitives (needs the [bench] extra)")
+    b.add_argument("--json", default=None, metavar="FILE")
+    b.add_argument("--quick", action="store_true", help="fewer repeats, for a smoke run")
+    b.add_argument("--only", nargs="+", default=None, help="sections to run")
+    b.set_defaults(handler="drake_dmp.bench:bench_command")
+    return p
+
+
+def _resolve(spec: str):
+    module, _, name = spec.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    import logging
+
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return int(_resolve(args.handler)(args) or 0)
+    except DrakeDmpError as exc:
+        print(f"drake-dmp {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
+        print(f"drake-dmp {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"drake-dmp {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""The DMP method as pure numpy functions (thesis chapter 2, appendix A)."""

@@ -1,0 +1,207 @@
+"""Rotations for the orientation DMPs (thesis appendix A), vectorised over leading axes.
+
+Conventions: rotation vectors ``w = theta * n`` (``theta`` in ``[0, pi]``), quaternions in
+``(w, x, y, z)`` order (Drake's), Euler angles ZYX as the thesis's A.5:
+``R(alpha, beta, gamma) = Rz(alpha) Ry(beta) Rx(gamma)``.
+
+The thesis's printed skew matrix (2.14/2.22/A.12) has two entries swapped; :func:`hat` is the
+standard one, ``hat(w) @ p == cross(w, p)``.  The log map (A.16/A.17) divides by ``sin(phi)``,
+which fails at 0 and pi; :func:`log_so3` uses a series near 0 and the symmetric part of ``R``
+near pi (Ayache 1991, as the thesis suggests), so it is accurate on the whole of SO(3).
+Checked against ``scipy.spatial.transform.Rotation`` in the tests.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ..errors import DemonstrationError, field_error
+
+
+def hat(w) -> np.ndarray:
+    """Skew-symmetric ``[w]x`` with ``hat(w) @ p = w x p``; ``(..., 3) -> (..., 3, 3)``."""
+    w = np.asarray(w, dtype=float)
+    z = np.zeros(w.shape[:-1])
+    x, y, zz = w[..., 0], w[..., 1], w[..., 2]
+    return np.stack([np.stack([z, -zz, y], -1),
+                     np.stack([zz, z, -x], -1),
+                     np.stack([-y, x, z], -1)], -2)
+
+
+def vee(m) -> np.ndarray:
+    """Inverse of :func:`hat` (of the skew part of ``m``); ``(..., 3, 3) -> (..., 3)``."""
+    m = np.asarray(m, dtype=float)
+    return 0.5 * np.stack([m[..., 2, 1] - m[..., 1, 2],
+                           m[..., 0, 2] - m[..., 2, 0],
+                           m[..., 1, 0] - m[..., 0, 1]], -1)
+
+
+def exp_so3(w) -> np.ndarray:
+    """Rodrigues' formula (A.15): rotation vector -> rotation matrix."""
+    w = np.asarray(w, dtype=float)
+    theta = np.linalg.norm(w, axis=-1)
+    small = theta < 1e-4
+    t = np.where(small, 1.0, theta)
+    a = np.where(small, 1.0 - theta**2 / 6.0, np.sin(t) / t)
+    b = np.where(small, 0.5 - theta**2 / 24.0, (1.0 - np.cos(t)) / t**2)
+    k = hat(w)
+    return np.eye(3) + a[..., None, None] * k + b[..., None, None] * (k @ k)
+
+
+def log_so3(r) -> np.ndarray:
+    """Log map (A.16/A.17), stable near 0 and near pi: rotation matrix -> rotation vector."""
+    r = np.asarray(r, dtype=float)
+    s_vec = vee(r)  # sin(theta) n
+    s = np.linalg.norm(s_vec, axis=-1)
+    c = np.clip(0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
+    theta = np.arctan2(s, c)
+    small = theta < 1e-4
+    factor = np.where(small, 1.0 + theta**2 / 6.0, theta / np.where(small, 1.0, np.sin(theta)))
+    general = factor[..., None] * s_vec
+    # near pi: (R + R^T)/2 - cos(theta) I = (1 - cos(theta)) n n^T
+    b = 0.5 * (r + np.swapaxes(r, -1, -2)) - c[..., None, None] * np.eye(3)
+    diag = np.diagonal(b, axis1=-2, axis2=-1)
+    i = np.argmax(diag, axis=-1)
+    idx = np.broadcast_to(i[..., None, None], b.shape[:-1] + (1,))
+    col = np.take_along_axis(b, idx, axis=-1)[..., 0]
+    denom = np.sqrt(np.maximum(np.take_along_axis(diag, i[..., None], -1)[..., 0], 1e-300)
+                    * np.maximum(1.0 - c, 1e-300))
+    n = col / np.maximum(denom, 1e-300)[..., None]
+    sign = np.where(np.sum(n * s_vec, axis=-1) < 0.0, -1.0, 1.0)
+    near_pi = (theta * sign)[..., None] * n
+    return np.where((c < -0.9)[..., None], near_pi, general)
+
+
+def rotation_error(r_goal, r) -> np.ndarray:
+    """``gamma = log(R_g R^T)`` (eq. 2.14): the rotation vector from ``R`` to ``R_g``."""
+    return log_so3(np.asarray(r_goal) @ np.swapaxes(np.asarray(r), -1, -2))
+
+
+def euler_zyx_to_matrix(angles) -> np.ndarray:
+    """A.5: ``(alpha, beta, gamma) -> Rz(alpha) Ry(beta) Rx(gamma)``; ``(..., 3) -> (..., 3, 3)``."""
+    a = np.asarray(angles, dtype=float)
+    ca, sa = np.cos(a[..., 0]), np.sin(a[..., 0])
+    cb, sb = np.cos(a[..., 1]), np.sin(a[..., 1])
+    cg, sg = np.cos(a[..., 2]), np.sin(a[..., 2])
+    return np.stack([
+        np.stack([ca * cb, ca * sb * sg - sa * cg, sa * sg + ca * sb * cg], -1),
+        np.stack([sa * cb, ca * cg + sa * sb * sg, sa * sb * cg - ca * sg], -1),
+        np.stack([-sb, cb * sg, cb * cg], -1)], -2)
+
+
+def matrix_to_euler_zyx(r, lock_tol: float = 1e-9) -> np.ndarray:
+    """A.7-A.9: rotation matrix -> ``(alpha, beta, gamma)``, including gimbal lock.
+
+    Regular case (A.7): ``alpha = atan2(R21, R11)``, ``beta = asin(-R31)``,
+    ``gamma = atan2(R32, R33)``.  At ``beta = +-pi/2`` only ``gamma -+ alpha`` is defined
+    (A.8/A.9); we choose ``alpha = 0`` there.
+    """
+    r = np.asarray(r, dtype=float)
+    beta = np.arcsin(np.clip(-r[..., 2, 0], -1.0, 1.0))
+    cos_beta = np.hypot(r[..., 0, 0], r[..., 1, 0])
+    lock = cos_beta < lock_tol
+    alpha = np.where(lock, 0.0, np.arctan2(r[..., 1, 0], r[..., 0, 0]))
+    gamma_reg = np.arctan2(r[..., 2, 1], r[..., 2, 2])
+    # A.8 (sin beta = 1): gamma - alpha = atan2(-R23, R22); A.9 (sin beta = -1): gamma + alpha.
+    gamma_lock = np.arctan2(-r[..., 1, 2], r[..., 1, 1])
+    gamma = np.where(lock, gamma_lock, gamma_reg)
+    beta = np.where(lock, np.sign(-r[..., 2, 0]) * np.pi / 2, beta)
+    return np.stack([alpha, beta, gamma], -1)
+
+
+def quat_to_matrix(q) -> np.ndarray:
+    """Unit quaternion ``(w, x, y, z)`` -> rotation matrix (normalises first)."""
+    q = np.asarray(q, dtype=float)
+    return Rotation.from_quat(q[..., [1, 2, 3, 0]].reshape(-1, 4)).as_matrix().reshape(
+        q.shape[:-1] + (3, 3))
+
+
+def matrix_to_quat(r) -> np.ndarray:
+    """Rotation matrix -> unit quaternion ``(w, x, y, z)`` with ``w >= 0``."""
+    r = np.asarray(r, dtype=float)
+    q = Rotation.from_matrix(r.reshape(-1, 3, 3)).as_quat()[:, [3, 0, 1, 2]]
+    q = np.where(q[:, :1] < 0, -q, q)
+    return q.reshape(r.shape[:-2] + (4,))
+
+
+def quat_multiply(p, q) -> np.ndarray:
+    """Hamilton product ``p * q`` of ``(w, x, y, z)`` quaternions."""
+    p = np.asarray(p, dtype=float)
+    q = np.asarray(q, dtype=float)
+    pw, pv = p[..., :1], p[..., 1:]
+    qw, qv = q[..., :1], q[..., 1:]
+    w = pw * qw - np.sum(pv * qv, -1, keepdims=True)
+    v = pw * qv + qw * pv + np.cross(pv, qv)
+    return np.concatenate([w, v], -1)
+
+
+def quat_conjugate(q) -> np.ndarray:
+    q = np.asarray(q, dtype=float)
+    return np.concatenate([q[..., :1], -q[..., 1:]], -1)
+
+
+def quat_exp(w) -> np.ndarray:
+    """Rotation vector ``w`` -> unit quaternion ``exp(w / 2)`` (Ude et al. 2014)."""
+    w = np.asarray(w, dtype=float)
+    theta = np.linalg.norm(w, axis=-1, keepdims=True)
+    small = theta < 1e-8
+    k = np.where(small, 0.5 - theta**2 / 48.0, np.sin(0.5 * theta) / np.where(small, 1.0, theta))
+    return np.concatenate([np.cos(0.5 * theta), k * w], -1)
+
+
+def quat_log(q) -> np.ndarray:
+    """Unit quaternion -> rotation vector (``2 log q``, shortest way: ``q ~ -q``)."""
+    q = np.asarray(q, dtype=float)
+    q = np.where(q[..., :1] < 0, -q, q)
+    v = q[..., 1:]
+    nv = np.linalg.norm(v, axis=-1, keepdims=True)
+    theta = 2.0 * np.arctan2(nv, q[..., :1])
+    small = nv < 1e-12
+    return np.where(small, 2.0 * v, theta * v / np.where(small, 1.0, nv))
+
+
+def quat_continuous(q) -> np.ndarray:
+    """Flip signs along a sequence ``(T, 4)`` so that consecutive quaternions have ``q_i . q_{i-1} >= 0``."""
+    q = np.array(q, dtype=float)
+    for i in range(1, len(q)):
+        if q[i] @ q[i - 1] < 0:
+            q[i] = -q[i]
+    return q
+
+
+def orthonormality_error(r) -> float:
+    """``max |R^T R - I|`` over all matrices given."""
+    r = np.asarray(r, dtype=float)
+    return float(np.max(np.abs(np.swapaxes(r, -1, -2) @ r - np.eye(3))))
+
+
+def check_rotations(r, field: str, tol: float = 1e-6) -> np.ndarray:
+    """Validate matrices ``(..., 3, 3)`` as rotations; raise :class:`DemonstrationError` naming ``field``."""
+    r = np.asarray(r, dtype=float)
+    if r.shape[-2:] != (3, 3):
+        raise field_error(DemonstrationError, field, r.shape, "rotation matrices must be 3x3")
+    if not np.all(np.isfinite(r)):
+        raise field_error(DemonstrationError, field, "NaN/inf", "rotation matrices must be finite")
+    err = np.abs(np.swapaxes(r, -1, -2) @ r - np.eye(3)).max(axis=(-1, -2))
+    det = np.linalg.det(r)
+    bad = np.flatnonzero((err.reshape(-1) > tol) | (det.reshape(-1) < 0))
+    if bad.size:
+        raise field_error(DemonstrationError, f"{field}[{bad[0]}]", r.reshape(-1, 3, 3)[bad[0]].round(4).tolist(),
+                          "is not a rotation matrix (R^T R != I or det < 0)")
+    return r
+
+
+def check_quaternions(q, field: str) -> np.ndarray:
+    """Validate ``(..., 4)`` quaternions and return them normalised; zero norm is an error."""
+    q = np.asarray(q, dtype=float)
+    if q.shape[-1] != 4:
+        raise field_error(DemonstrationError, field, q.shape, "quaternions need 4 components (w, x, y, z)")
+    if not np.all(np.isfinite(q)):
+        raise field_error(DemonstrationError, field, "NaN/inf", "quaternions must be finite")
+    n = np.linalg.norm(q, axis=-1)
+    bad = np.flatnonzero(n.reshape(-1) < 1e-9)
+    if bad.size:
+        raise field_error(DemonstrationError, f"{field}[{bad[0]}]", q.reshape(-1, 4)[bad[0]].tolist(),
+                          "quaternion has zero norm")
+    return q / n[..., None]
