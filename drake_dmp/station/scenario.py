@@ -1,0 +1,391 @@
+"""Scenario of the Baxter station: dataclasses loaded from YAML with ``pydrake.common.yaml``.
+
+In the style of Drake's ``MultibodyPlantConfig`` / ``SimulatorConfig``: every field has a default, a
+YAML file overrides what it names, and an unknown key is an error.  All failures (unknown keys,
+wrong types, negative sizes or masses, cubes overlapping each other or hanging off the table, a
+target area off the table) become :class:`~drake_dmp.errors.ScenarioError` naming the field path,
+e.g. ``cubes[1].size=[0.045, -0.028, 0.045]: sizes must be positive``.
+
+Frames: world W is the floor, x forward from Baxter's face, y to its left, z up; Baxter's ``base``
+is welded at (0, 0, ``baxter.base_height``).  Cube poses are given *on the table*: the centre xy in
+world and a yaw about z; the height follows from the table top, so a cube can never start inside
+or above the table.
+"""
+
+import dataclasses as dc
+import logging
+import math
+import types
+import typing
+from pathlib import Path
+
+from ..errors import ScenarioError, field_error
+from ..paths import scenario_path
+
+log = logging.getLogger(__name__)
+
+#: The thesis's cube (section 3.2): "height of 4.5 cm, length of 4.5 cm and width of 2.8 cm".
+#: Stored as (x length, y width, z height); the 2.8 cm width fits the gripper's 57 mm opening.
+THESIS_CUBE_SIZE = (0.045, 0.028, 0.045)
+
+CONTACT_MODELS = ("hydroelastic", "point")
+APPROXIMATIONS = ("sap", "lagged", "similar")
+NAMED_POSES = ("zero", "neutral", "untucked", "tucked")
+SIDES = ("left", "right")
+
+
+@dc.dataclass
+class PlantConfig:
+    """The multibody plant and its contact; converted to Drake's ``MultibodyPlantConfig``.
+
+    ``contact_model`` chooses how cubes touch the table and the fingers:
+    ``"hydroelastic"`` makes cubes, table and finger pads compliant hydroelastic boxes;
+    ``"point"`` gives each cube point contact through spheres at its eight corners against the
+    table (box-on-box point contact rocks between corners) and keeps the box for the fingers.
+    """
+
+    time_step: float = 0.002
+    discrete_contact_approximation: str = "lagged"
+    contact_model: str = "hydroelastic"
+    #: Hydroelastic modulus of cubes and finger pads [Pa] (hard plastic / rubber-like pads).
+    hydroelastic_modulus: float = 5.0e6
+    #: Hunt-Crossley dissipation [s/m] of all station contact.
+    hunt_crossley_dissipation: float = 5.0
+    #: Point-contact stiffness [N/m] of the corner spheres.
+    point_stiffness: float = 2.0e4
+    #: Radius of the corner spheres of the point-contact cube [m].
+    corner_sphere_radius: float = 0.002
+
+
+@dc.dataclass
+class CubeConfig:
+    """A free cube resting on the table."""
+
+    name: str = "cube"
+    size: list[float] = dc.field(default_factory=lambda: list(THESIS_CUBE_SIZE))
+    mass: float = 0.05
+    #: Coulomb friction (static = dynamic, as SAP uses one coefficient).
+    friction: float = 0.8
+    #: Centre of the cube in world xy [m]; its z follows from the table top.
+    xy: list[float] = dc.field(default_factory=lambda: [0.65, 0.0])
+    yaw_deg: float = 0.0
+    color: list[float] = dc.field(default_factory=lambda: [0.15, 0.35, 0.85, 1.0])
+
+
+@dc.dataclass
+class TableConfig:
+    """The table: a slab whose top is at ``height`` above the floor, centred at ``xy``."""
+
+    size: list[float] = dc.field(default_factory=lambda: [0.6, 1.2])
+    thickness: float = 0.04
+    height: float = 0.78
+    xy: list[float] = dc.field(default_factory=lambda: [0.75, 0.0])
+    friction: float = 0.6
+
+
+@dc.dataclass
+class TargetAreaConfig:
+    """A visual-only square marked on the table (no collision)."""
+
+    xy: list[float] = dc.field(default_factory=lambda: [0.65, -0.3])
+    size: list[float] = dc.field(default_factory=lambda: [0.15, 0.15])
+
+
+@dc.dataclass
+class BaxterConfig:
+    """Where Baxter stands and how it starts."""
+
+    base_height: float = 0.93
+    #: Named pose of the sheet (zero/neutral/untucked/tucked) used for both arms ...
+    initial_pose: str = "neutral"
+    #: ... unless explicit angles (s0 ... w2) are given per arm.
+    left_q: list[float] | None = None
+    right_q: list[float] | None = None
+    #: Arms driven by differential IK; the others (and the head) are held still.
+    active_arms: list[str] = dc.field(default_factory=lambda: ["left", "right"])
+    #: Initial gripper opening (inner jaw gap) [m]; ``None`` = fully open.
+    initial_gripper_width: float | None = None
+
+
+@dc.dataclass
+class ControlConfig:
+    """Differential IK and joint-level control."""
+
+    diff_ik_period: float = 0.01
+    #: Scale on the sheet's joint velocity limits used by diff IK (0, 1].
+    velocity_limit_scale: float = 0.5
+    #: Endpoint speed limits of diff IK [m/s] and [rad/s].
+    max_endpoint_speed: float = 0.6
+    max_endpoint_angular_speed: float = 1.5
+    joint_centering_gain: float = 0.0
+    #: PD gains of the arm joint actuators (SAP implicit PD), per joint: kp [Nm/rad], kd [Nms/rad].
+    arm_kp: float = 1500.0
+    arm_kd: float = 80.0
+    gripper_kp: float = 2000.0
+    gripper_kd: float = 40.0
+    #: Maximum squeezing force of each finger [N] (the sheet's 20 N effort).
+    gripper_force_limit: float = 20.0
+    #: An endpoint error larger than these for ``unreachable_after`` seconds flags the target unreachable.
+    unreachable_position_tol: float = 0.005
+    unreachable_angle_tol_deg: float = 2.0
+    unreachable_after: float = 0.3
+
+
+@dc.dataclass
+class SimulatorSettings:
+    """Mirrors the fields of ``pydrake.systems.analysis.SimulatorConfig`` that matter here."""
+
+    target_realtime_rate: float = 0.0
+    publish_every_time_step: bool = False
+
+
+@dc.dataclass
+class VisualizationConfig:
+    enabled: bool = False
+    #: Publish period of Meshcat (and of the recording) [s].
+    publish_period: float = 0.04
+
+
+@dc.dataclass
+class LoggingConfig:
+    rate_hz: float = 50.0
+
+
+@dc.dataclass
+class Scenario:
+    """Everything needed to build a station."""
+
+    plant: PlantConfig = dc.field(default_factory=PlantConfig)
+    table: TableConfig = dc.field(default_factory=TableConfig)
+    cubes: list[CubeConfig] = dc.field(default_factory=list)
+    target_area: TargetAreaConfig | None = dc.field(default_factory=TargetAreaConfig)
+    baxter: BaxterConfig = dc.field(default_factory=BaxterConfig)
+    control: ControlConfig = dc.field(default_factory=ControlConfig)
+    simulator: SimulatorSettings = dc.field(default_factory=SimulatorSettings)
+    visualization: VisualizationConfig = dc.field(default_factory=VisualizationConfig)
+    logging: LoggingConfig = dc.field(default_factory=LoggingConfig)
+
+    def cube(self, name: str) -> CubeConfig:
+        for c in self.cubes:
+            if c.name == name:
+                return c
+        raise field_error(ScenarioError, "cubes[].name", name, f"no such cube; have {[c.name for c in self.cubes]}")
+
+    def cube_center_z(self, cube: CubeConfig) -> float:
+        """World z of a cube's centre when it rests on the table."""
+        return self.table.height + 0.5 * cube.size[2]
+
+
+# --------------------------------------------------------------------------------------------
+# loading
+
+def load_scenario(path_or_name: str | Path | Scenario | None = None) -> Scenario:
+    """Load and validate a scenario: a path to a YAML file, a shipped name ("default"), or ``None``.
+
+    A :class:`Scenario` passed in is validated and returned as is.
+    """
+    if isinstance(path_or_name, Scenario):
+        return validate_scenario(path_or_name)
+    if path_or_name is None:
+        path_or_name = "default"
+    path = Path(path_or_name)
+    if path.suffix not in (".yaml", ".yml") and not path.exists():
+        path = scenario_path(str(path_or_name))
+    if not path.is_file():
+        raise field_error(ScenarioError, "scenario", str(path_or_name), "no such file or shipped scenario")
+    return scenario_from_yaml(path.read_text(), source=str(path))
+
+
+def scenario_from_yaml(text: str, source: str = "<string>") -> Scenario:
+    """Parse YAML text into a validated :class:`Scenario` (unknown keys are errors)."""
+    from pydrake.common.yaml import yaml_load, yaml_load_typed
+
+    try:
+        raw = yaml_load(data=text) if text.strip() else {}
+    except Exception as exc:  # noqa: BLE001 - any YAML syntax error
+        raise ScenarioError(f"{source}: not valid YAML: {exc}") from None
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, dict):
+        raise field_error(ScenarioError, "scenario", raw, f"{source}: top level must be a mapping")
+    _check_keys(raw, Scenario, "")
+    try:
+        scenario = yaml_load_typed(schema=Scenario, data=text) if raw else Scenario()
+    except Exception as exc:  # noqa: BLE001 - Drake raises RuntimeError/TypeError/ValueError
+        raise ScenarioError(f"{source}: {exc}") from None
+    return validate_scenario(scenario)
+
+
+def _check_keys(raw, schema, path: str) -> None:
+    """Report unknown keys with their full path (Drake only names the last key)."""
+    if not dc.is_dataclass(schema) or not isinstance(raw, dict):
+        return
+    fields = {f.name: f for f in dc.fields(schema)}
+    for key, value in raw.items():
+        where = f"{path}.{key}" if path else str(key)
+        if key not in fields:
+            raise field_error(ScenarioError, where, value, f"unknown key; allowed: {sorted(fields)}")
+        sub = _dataclass_of(fields[key].type)
+        if sub is None:
+            _check_leaf(value, fields[key].type, where)
+            continue
+        if isinstance(value, list):
+            for i, item in enumerate(value):
+                _check_keys(item, sub, f"{where}[{i}]")
+        else:
+            _check_keys(value, sub, where)
+
+
+def _check_leaf(value, annotation, where: str) -> None:
+    """Name the field of a wrongly typed number or list of numbers (Drake names neither)."""
+    kind = annotation
+    if typing.get_origin(annotation) in (typing.Union, types.UnionType):
+        if value is None:
+            return
+        kind = next(a for a in typing.get_args(annotation) if a is not type(None))
+    if typing.get_origin(kind) is list and typing.get_args(kind) == (float,):
+        ok = isinstance(value, list) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        if not ok:
+            raise field_error(ScenarioError, where, value, "must be a list of numbers")
+    elif kind is float and (isinstance(value, bool) or not isinstance(value, (int, float))):
+        raise field_error(ScenarioError, where, value, "must be a number")
+    elif kind is str and not isinstance(value, str):
+        raise field_error(ScenarioError, where, value, "must be a string")
+
+
+def _dataclass_of(annotation):
+    """The dataclass inside an annotation such as ``list[CubeConfig]`` or ``Optional[X]``."""
+    if dc.is_dataclass(annotation):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _dataclass_of(arg)
+        if found is not None:
+            return found
+    return None
+
+
+# --------------------------------------------------------------------------------------------
+# validation
+
+def _positive(field: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise field_error(ScenarioError, field, value, "must be a positive finite number")
+
+
+def _vector(field: str, value, n: int, positive: bool = False) -> None:
+    if value is None or len(value) != n or not all(math.isfinite(float(v)) for v in value):
+        raise field_error(ScenarioError, field, value, f"must be {n} finite numbers")
+    if positive and not all(v > 0 for v in value):
+        raise field_error(ScenarioError, field, value, "sizes must be positive")
+
+
+def _footprint(cube: CubeConfig) -> list[tuple[float, float]]:
+    """Corners of a cube's footprint on the table, in world xy."""
+    c, s = math.cos(math.radians(cube.yaw_deg)), math.sin(math.radians(cube.yaw_deg))
+    hx, hy = 0.5 * cube.size[0], 0.5 * cube.size[1]
+    return [(cube.xy[0] + c * x - s * y, cube.xy[1] + s * x + c * y)
+            for x, y in ((hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy))]
+
+
+def _separated(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> bool:
+    """Separating-axis test of two convex polygons (footprints)."""
+    for poly in (a, b):
+        for i in range(len(poly)):
+            (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
+            nx, ny = y1 - y0, x0 - x1
+            pa = [nx * x + ny * y for x, y in a]
+            pb = [nx * x + ny * y for x, y in b]
+            if max(pa) <= min(pb) or max(pb) <= min(pa):
+                return True
+    return False
+
+
+def _on_table(points, table: TableConfig) -> bool:
+    hx, hy = 0.5 * table.size[0], 0.5 * table.size[1]
+    return all(abs(x - table.xy[0]) <= hx + 1e-12 and abs(y - table.xy[1]) <= hy + 1e-12 for x, y in points)
+
+
+def validate_scenario(s: Scenario) -> Scenario:
+    """Check a scenario's values; raise :class:`ScenarioError` naming the first bad field."""
+    p = s.plant
+    _positive("plant.time_step", p.time_step)
+    if p.discrete_contact_approximation not in APPROXIMATIONS:
+        raise field_error(ScenarioError, "plant.discrete_contact_approximation", p.discrete_contact_approximation,
+                          f"must be one of {APPROXIMATIONS} (SAP family; TAMSI is deprecated)")
+    if p.contact_model not in CONTACT_MODELS:
+        raise field_error(ScenarioError, "plant.contact_model", p.contact_model, f"must be one of {CONTACT_MODELS}")
+    for name in ("hydroelastic_modulus", "point_stiffness", "corner_sphere_radius"):
+        _positive(f"plant.{name}", getattr(p, name))
+    if not (math.isfinite(p.hunt_crossley_dissipation) and p.hunt_crossley_dissipation >= 0):
+        raise field_error(ScenarioError, "plant.hunt_crossley_dissipation", p.hunt_crossley_dissipation, "must be >= 0")
+
+    t = s.table
+    _vector("table.size", t.size, 2, positive=True)
+    _vector("table.xy", t.xy, 2)
+    _positive("table.thickness", t.thickness)
+    _positive("table.friction", t.friction)
+    if not 0 < t.height - t.thickness:
+        raise field_error(ScenarioError, "table.height", t.height, "must exceed table.thickness (the floor is z=0)")
+    if t.xy[0] - 0.5 * t.size[0] < 0.25:
+        raise field_error(ScenarioError, "table.xy", t.xy, "the table's near edge must stay >= 0.25 m in front "
+                          "of Baxter's base (it would cut the pedestal)")
+
+    names = set()
+    for i, c in enumerate(s.cubes):
+        where = f"cubes[{i}]"
+        if not c.name or not c.name.replace("_", "").isalnum():
+            raise field_error(ScenarioError, f"{where}.name", c.name, "must be a non-empty identifier")
+        if c.name in names:
+            raise field_error(ScenarioError, f"{where}.name", c.name, "duplicate cube name")
+        names.add(c.name)
+        _vector(f"{where}.size", c.size, 3, positive=True)
+        _positive(f"{where}.mass", c.mass)
+        _positive(f"{where}.friction", c.friction)
+        _vector(f"{where}.xy", c.xy, 2)
+        _vector(f"{where}.color", c.color, 4)
+        if not _on_table(_footprint(c), t):
+            raise field_error(ScenarioError, f"{where}.xy", c.xy, "the cube's footprint is not on the table")
+        for j, other in enumerate(s.cubes[:i]):
+            if not _separated(_footprint(c), _footprint(other)):
+                raise field_error(ScenarioError, f"{where}.xy", c.xy, f"overlaps cubes[{j}] ({other.name!r})")
+
+    if s.target_area is not None:
+        a = s.target_area
+        _vector("target_area.size", a.size, 2, positive=True)
+        _vector("target_area.xy", a.xy, 2)
+        hx, hy = 0.5 * a.size[0], 0.5 * a.size[1]
+        corners = [(a.xy[0] + sx * hx, a.xy[1] + sy * hy) for sx in (-1, 1) for sy in (-1, 1)]
+        if not _on_table(corners, t):
+            raise field_error(ScenarioError, "target_area.xy", a.xy, "the target area is not on the table")
+
+    b = s.baxter
+    _positive("baxter.base_height", b.base_height)
+    if b.initial_pose not in NAMED_POSES:
+        raise field_error(ScenarioError, "baxter.initial_pose", b.initial_pose, f"must be one of {NAMED_POSES}")
+    for side in SIDES:
+        q = getattr(b, f"{side}_q")
+        if q is not None:
+            _vector(f"baxter.{side}_q", q, 7)
+    if not b.active_arms or any(a not in SIDES for a in b.active_arms) or len(set(b.active_arms)) != len(b.active_arms):
+        raise field_error(ScenarioError, "baxter.active_arms", b.active_arms, "must be a non-empty subset of left/right")
+    if b.initial_gripper_width is not None and not 0 <= b.initial_gripper_width <= 0.2:
+        raise field_error(ScenarioError, "baxter.initial_gripper_width", b.initial_gripper_width, "must be in [0, 0.2] m")
+
+    k = s.control
+    for name in ("diff_ik_period", "max_endpoint_speed", "max_endpoint_angular_speed", "arm_kp", "arm_kd",
+                 "gripper_kp", "gripper_kd", "gripper_force_limit", "unreachable_position_tol",
+                 "unreachable_angle_tol_deg", "unreachable_after"):
+        _positive(f"control.{name}", getattr(k, name))
+    if not 0 < k.velocity_limit_scale <= 1:
+        raise field_error(ScenarioError, "control.velocity_limit_scale", k.velocity_limit_scale, "must be in (0, 1]")
+    if k.joint_centering_gain < 0:
+        raise field_error(ScenarioError, "control.joint_centering_gain", k.joint_centering_gain, "must be >= 0")
+    if k.diff_ik_period < p.time_step:
+        raise field_error(ScenarioError, "control.diff_ik_period", k.diff_ik_period,
+                          f"must be >= plant.time_step={p.time_step}")
+
+    if s.simulator.target_realtime_rate < 0:
+        raise field_error(ScenarioError, "simulator.target_realtime_rate", s.simulator.target_realtime_rate, "must be >= 0")
+    _positive("visualization.publish_period", s.visualization.publish_period)
+    _positive("logging.rate_hz", s.logging.rate_hz)
+    return s
