@@ -1,0 +1,65 @@
+"""The canonical system (thesis eq. 2.3, 2.5) as a Drake LeafSystem, with phase stopping.
+
+``tau * dx/dt = -alpha_x * x / (1 + alpha_e * |e|^2)``, ``x(0) = 1``.
+
+The right-hand side without coupling is :func:`drake_dmp.dmp.phase.phase_rate`; the division by
+``1 + alpha_e |e|^2`` is the phase stopping of Ijspeert et al. (2013, eq. 17): while the robot
+cannot follow (tracking error ``e`` large) the phase, and with it the whole movement, slows down.
+With ``alpha_e = 0`` or nothing connected to ``coupling`` this is 2.3 verbatim.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ..dmp.phase import phase_rate
+from .common import check_positive, check_time_step, optional_tau, optional_vector
+
+
+class CanonicalSystem(LeafSystem):
+    """Phase ``x``: state 1, input ``temporal_scale`` (optional) and ``coupling`` (optional).
+
+    Args:
+        alpha_x: decay gain of 2.3.
+        tau: temporal scale used while the ``temporal_scale`` input is not connected.
+        alpha_e: phase-stopping gain (0 disables the coupling even when connected).
+        coupling_size: size of the tracking-error input ``coupling``.
+        time_step: ``None`` for continuous state; ``dt`` for the thesis's explicit Euler step
+            ``x <- x + dt * dx/dt`` as a periodic discrete update.
+    """
+
+    def __init__(self, alpha_x: float = 1.0, tau: float = 1.0, alpha_e: float = 0.0,
+                 coupling_size: int = 3, time_step: float | None = None):
+        super().__init__()
+        self.alpha_x = check_positive("alpha_x", alpha_x)
+        self.tau = check_positive("tau", tau)
+        self.alpha_e = float(alpha_e)
+        self.time_step = check_time_step(time_step)
+        self.temporal_scale_port = self.DeclareVectorInputPort("temporal_scale", 1)
+        self.coupling_port = self.DeclareVectorInputPort("coupling", int(coupling_size))
+        self._no_coupling = np.zeros(int(coupling_size))
+        if self.time_step is None:
+            self._state = self.DeclareContinuousState(BasicVector(np.ones(1)))
+        else:
+            self._state = self.DeclareDiscreteState(np.ones(1))
+            self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
+        self.phase_port = self.DeclareStateOutputPort("phase", self._state)
+
+    def rate(self, context, x: float) -> float:
+        """``dx/dt`` at phase ``x`` with the context's temporal scale and coupling."""
+        tau = optional_tau(self.temporal_scale_port, context, self.tau)
+        rate = float(phase_rate(x, tau, self.alpha_x))
+        if self.alpha_e != 0.0:
+            e = optional_vector(self.coupling_port, context, self._no_coupling)
+            rate /= 1.0 + self.alpha_e * float(e @ e)
+        return rate
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        x = context.get_continuous_state_vector().GetAtIndex(0)
+        derivatives.get_mutable_vector().SetAtIndex(0, self.rate(context, x))
+
+    def _discrete_update(self, context, discrete_state):
+        x = context.get_discrete_state(0).GetAtIndex(0)
+        discrete_state.get_mutable_vector(0).SetAtIndex(0, x + self.time_step * self.rate(context, x))
+

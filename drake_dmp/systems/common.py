@@ -1,0 +1,58 @@
+"""Small helpers shared by the DMP LeafSystems: optional inputs, validation, the two time modes.
+
+Every DMP system runs in one of two modes, fixed at construction:
+
+* ``time_step=None`` (default): continuous state, integrated by whatever integrator the
+  :class:`~pydrake.systems.analysis.Simulator` is configured with (error-controlled RK3 by default
+  in :func:`drake_dmp.systems.builder.simulate_dmp`);
+* ``time_step=dt``: discrete state with a periodic update every ``dt`` that *is* the thesis's
+  fixed-step scheme (semi-implicit Euler 2.13 / 2.21, exponential-map step 2.23).  Drake applies
+  all periodic updates of a Diagram simultaneously from the state before the step, so each update
+  sees the phase, forcing and goal of step ``k`` when it computes step ``k + 1``, exactly as the
+  thesis's loop does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ParameterError, field_error
+
+
+def optional_vector(port, context, default: np.ndarray) -> np.ndarray:
+    """The value of an optional vector input port, or ``default`` when it is not connected."""
+    if port.HasValue(context):
+        return np.asarray(port.Eval(context), dtype=float)
+    return default
+
+
+def optional_tau(port, context, default: float) -> float:
+    """Temporal scale ``tau`` from an optional 1-element input port; must stay positive."""
+    if port.HasValue(context):
+        tau = float(port.Eval(context)[0])
+        if not (np.isfinite(tau) and tau > 0.0):
+            raise field_error(ParameterError, "temporal_scale", tau, "must be positive and finite")
+        return tau
+    return default
+
+
+def check_positive(name: str, value) -> float:
+    value = float(value)
+    if not (np.isfinite(value) and value > 0.0):
+        raise field_error(ParameterError, name, value, "must be positive and finite")
+    return value
+
+
+def check_time_step(time_step) -> float | None:
+    return None if time_step is None else check_positive("time_step", time_step)
+
+
+def check_array(name: str, value, shape: tuple) -> np.ndarray:
+    """``value`` as a finite float array of ``shape`` (``-1`` entries match any size)."""
+    arr = np.asarray(value, dtype=float)
+    ok = arr.ndim == len(shape) and all(s in (-1, a) for s, a in zip(shape, arr.shape))
+    if not ok:
+        raise field_error(ParameterError, name, arr.shape, f"must have shape {shape}")
+    if not np.all(np.isfinite(arr)):
+        raise field_error(ParameterError, name, "NaN/inf", "must be finite")
+    return arr

@@ -1,0 +1,168 @@
+"""Orientation DMPs on SO(3) as LeafSystems (thesis 2.1.4, eq. 2.14-2.23; Ude et al. 2014).
+
+:class:`RotationalTransformationSystem` integrates
+
+``tau^2 d(omega)/dt = alpha_y_dot (alpha_y gamma - tau omega) + F``,  ``dR/dt = [omega]x R``,
+
+with ``gamma = log(R_g R^T)`` (2.14, :func:`drake_dmp.dmp.so3.rotation_error`) or, for the
+quaternion DMP of Ude et al. (2014), ``gamma = 2 log(q_g * conj(q))`` - the same rotation vector
+taken the short way.  The acceleration is :func:`drake_dmp.dmp.dynamics.transformation_acceleration`,
+the function the learner inverts (2.16).
+
+State: continuous mode keeps a quaternion (4) and ``omega`` (3); ``dq/dt = 1/2 [0, omega] * q``
+keeps ``|q|`` constant along the exact flow, and the outputs use the normalised ``q``, so the
+rotation matrix is orthonormal to rounding whatever the integrator's error.  Discrete mode (the
+thesis's update) keeps ``R`` (9, row-major) and ``omega``: ``omega <- omega + a dt`` (2.21) then
+``R <- exp(dt [omega]x) R`` (2.23), an exact rotation at every step.
+
+:class:`EulerAxesCombiner` turns the per-axis DMP of the thesis (three 1-D transformation systems
+on Euler ZYX angles, A.5) into the same orientation outputs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ..dmp import so3
+from ..dmp.dynamics import transformation_acceleration
+from ..errors import ParameterError, field_error
+from .common import check_array, check_positive, check_time_step, optional_tau
+
+ERRORS = ("matrix", "quaternion")
+ORIENTATION_OUTPUTS = ("orientation", "rotation_matrix", "angular_velocity", "euler_zyx")
+
+
+def _declare_orientation_outputs(system, rotation_of, omega_of, prerequisites):
+    """The four orientation outputs shared by both systems below, from two context functions."""
+    def quaternion(c, o):
+        o.SetFromVector(so3.matrix_to_quat(rotation_of(c)))
+
+    system.orientation_port = system.DeclareVectorOutputPort("orientation", 4, quaternion, prerequisites)
+    system.rotation_matrix_port = system.DeclareVectorOutputPort(
+        "rotation_matrix", 9, lambda c, o: o.SetFromVector(rotation_of(c).reshape(9)), prerequisites)
+    system.angular_velocity_port = system.DeclareVectorOutputPort(
+        "angular_velocity", 3, lambda c, o: o.SetFromVector(omega_of(c)), prerequisites)
+    system.euler_zyx_port = system.DeclareVectorOutputPort(
+        "euler_zyx", 3, lambda c, o: o.SetFromVector(so3.matrix_to_euler_zyx(rotation_of(c))),
+        prerequisites)
+
+
+class RotationalTransformationSystem(LeafSystem):
+    """Inputs ``goal`` (quaternion w, x, y, z), ``forcing`` (3), ``temporal_scale`` (optional).
+
+    Outputs ``orientation`` (unit quaternion, ``w >= 0``), ``rotation_matrix`` (9, row-major),
+    ``angular_velocity`` (world frame, ``dR/dt = [omega]x R``), ``euler_zyx`` (A.7-A.9) and
+    ``angular_acceleration``.
+    """
+
+    def __init__(self, start, alpha_y_dot: float = 25.0, alpha_y: float = 4.0, tau: float = 1.0,
+                 start_angular_velocity=None, error: str = "matrix", time_step: float | None = None):
+        super().__init__()
+        r0 = so3.check_rotations(check_array("start_orientation", start, (3, 3)), "start_orientation")
+        omega0 = np.zeros(3) if start_angular_velocity is None else check_array(
+            "start_angular_velocity", start_angular_velocity, (3,))
+        if error not in ERRORS:
+            raise field_error(ParameterError, "error", error, f"must be one of {ERRORS}")
+        self.error = error
+        self.alpha_y_dot = check_positive("alpha_y_dot", alpha_y_dot)
+        self.alpha_y = check_positive("alpha_y", alpha_y)
+        self.tau = check_positive("tau", tau)
+        self.time_step = check_time_step(time_step)
+        self.goal_port = self.DeclareVectorInputPort("goal", 4)
+        self.forcing_port = self.DeclareVectorInputPort("forcing", 3)
+        self.temporal_scale_port = self.DeclareVectorInputPort("temporal_scale", 1)
+        if self.time_step is None:
+            self.DeclareContinuousState(BasicVector(np.concatenate([so3.matrix_to_quat(r0), omega0])))
+        else:
+            self.DeclareDiscreteState(np.concatenate([r0.reshape(9), omega0]))
+            self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
+        _declare_orientation_outputs(self, self.rotation, self.angular_velocity, {self.all_state_ticket()})
+        self.angular_acceleration_port = self.DeclareVectorOutputPort(
+            "angular_acceleration", 3, lambda c, o: o.SetFromVector(self.angular_acceleration(c)))
+
+    # --- state access -------------------------------------------------------------------------
+    def _state(self, context) -> np.ndarray:
+        if self.time_step is None:
+            return context.get_continuous_state_vector().CopyToVector()
+        return context.get_discrete_state(0).CopyToVector()
+
+    def quaternion(self, context) -> np.ndarray:
+        """The unit quaternion of the state (normalised; continuous mode stores it unnormalised)."""
+        if self.time_step is None:
+            q = self._state(context)[:4]
+            return q / np.linalg.norm(q)
+        return so3.matrix_to_quat(self.rotation(context))
+
+    def rotation(self, context) -> np.ndarray:
+        if self.time_step is None:
+            return so3.quat_to_matrix(self.quaternion(context))
+        return self._state(context)[:9].reshape(3, 3)
+
+    def angular_velocity(self, context) -> np.ndarray:
+        return self._state(context)[-3:]
+
+    # --- dynamics -----------------------------------------------------------------------------
+    def goal_quaternion(self, context) -> np.ndarray:
+        return so3.check_quaternions(self.goal_port.Eval(context), "goal_orientation")
+
+    def rotation_error(self, context) -> np.ndarray:
+        """``gamma`` of 2.14 (or Ude's quaternion error) at the context's state and goal."""
+        q_goal = self.goal_quaternion(context)
+        if self.error == "quaternion":
+            return so3.quat_log(so3.quat_multiply(q_goal, so3.quat_conjugate(self.quaternion(context))))
+        return so3.rotation_error(so3.quat_to_matrix(q_goal), self.rotation(context))
+
+    def angular_acceleration(self, context) -> np.ndarray:
+        """``d(omega)/dt`` of 2.14 / 2.20."""
+        tau = optional_tau(self.temporal_scale_port, context, self.tau)
+        return transformation_acceleration(self.rotation_error(context), self.angular_velocity(context),
+                                           self.forcing_port.Eval(context), tau,
+                                           self.alpha_y_dot, self.alpha_y)
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        state = self._state(context)
+        q, omega = state[:4], state[4:]
+        q_dot = 0.5 * so3.quat_multiply(np.concatenate([[0.0], omega]), q)
+        derivatives.get_mutable_vector().SetFromVector(
+            np.concatenate([q_dot, self.angular_acceleration(context)]))
+
+    def _discrete_update(self, context, discrete_state):
+        state = self._state(context)
+        omega = state[9:] + self.time_step * self.angular_acceleration(context)          # 2.21
+        rotation = so3.exp_so3(self.time_step * omega) @ state[:9].reshape(3, 3)        # 2.23
+        discrete_state.get_mutable_vector(0).SetFromVector(np.concatenate([rotation.reshape(9), omega]))
+
+
+def euler_zyx_rates_to_angular_velocity(angles, rates) -> np.ndarray:
+    """World-frame ``omega`` of ``R = Rz(alpha) Ry(beta) Rx(gamma)`` (A.5) from the angle rates.
+
+    ``omega = alpha' e_z + beta' Rz(alpha) e_y + gamma' Rz(alpha) Ry(beta) e_x``.
+    """
+    a, b = float(angles[0]), float(angles[1])
+    da, db, dg = (float(r) for r in rates)
+    ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
+    return np.array([-sa * db + ca * cb * dg, ca * db + sa * cb * dg, da - sb * dg])
+
+
+class EulerAxesCombiner(LeafSystem):
+    """Per-axis orientation DMP: Euler ZYX angles and rates in, the orientation outputs out.
+
+    Inputs ``euler_zyx`` (alpha, beta, gamma of A.5, as the three 1-D DMPs produce them,
+    unwrapped) and ``euler_zyx_rates``.  Outputs as :class:`RotationalTransformationSystem`
+    (``euler_zyx`` here passes the DMPs' unwrapped angles through).
+    """
+
+    def __init__(self):
+        super().__init__()
+        self.angles_port = self.DeclareVectorInputPort("euler_zyx", 3)
+        self.rates_port = self.DeclareVectorInputPort("euler_zyx_rates", 3)
+        prerequisites = {self.all_input_ports_ticket()}
+        _declare_orientation_outputs(self, self.rotation, self.angular_velocity, prerequisites)
+
+    def rotation(self, context) -> np.ndarray:
+        return so3.euler_zyx_to_matrix(self.angles_port.Eval(context))
+
+    def angular_velocity(self, context) -> np.ndarray:
+        return euler_zyx_rates_to_angular_velocity(self.angles_port.Eval(context),
+                                                   self.rates_port.Eval(context))

@@ -1,0 +1,90 @@
+"""The translational transformation system (thesis eq. 2.3 / 2.12, update 2.13) as a LeafSystem.
+
+``tau^2 dv/dt = alpha_y_dot (alpha_y (g - y) - tau v) + F``, ``dy/dt = v``: the acceleration is
+:func:`drake_dmp.dmp.dynamics.transformation_acceleration`, the function the learner inverts
+(:func:`~drake_dmp.dmp.dynamics.forcing_target`, 2.8) to build its regression targets.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ..dmp.dynamics import transformation_acceleration
+from .common import check_array, check_positive, check_time_step, optional_tau
+
+
+class TransformationSystem(LeafSystem):
+    """State ``(y, v)`` (2D); inputs ``goal``, ``forcing`` (D), ``temporal_scale`` (1, optional).
+
+    Outputs ``position``, ``velocity`` and ``acceleration`` (D each).
+
+    Args:
+        start: initial position ``y0`` (D,); the movement starts at rest unless
+            ``start_velocity`` is given (the thesis's assumption).
+        alpha_y_dot, alpha_y: gains of 2.3.
+        tau: temporal scale used while ``temporal_scale`` is not connected.
+        time_step: ``None`` for continuous state; ``dt`` for the thesis's semi-implicit Euler update
+            2.13 (``v <- v + a dt``, then ``y <- y + v dt`` with the *new* ``v``).
+    """
+
+    def __init__(self, start, alpha_y_dot: float = 25.0, alpha_y: float = 4.0, tau: float = 1.0,
+                 start_velocity=None, time_step: float | None = None):
+        super().__init__()
+        start = check_array("start", start, (-1,))
+        dim = start.size
+        velocity = np.zeros(dim) if start_velocity is None else check_array(
+            "start_velocity", start_velocity, (dim,))
+        self.dim = dim
+        self.alpha_y_dot = check_positive("alpha_y_dot", alpha_y_dot)
+        self.alpha_y = check_positive("alpha_y", alpha_y)
+        self.tau = check_positive("tau", tau)
+        self.time_step = check_time_step(time_step)
+        self.goal_port = self.DeclareVectorInputPort("goal", dim)
+        self.forcing_port = self.DeclareVectorInputPort("forcing", dim)
+        self.temporal_scale_port = self.DeclareVectorInputPort("temporal_scale", 1)
+        initial = BasicVector(np.concatenate([start, velocity]))
+        if self.time_step is None:
+            self.DeclareContinuousState(initial)
+            self._state_of = lambda context: context.get_continuous_state_vector().CopyToVector()
+        else:
+            self.DeclareDiscreteState(initial)
+            self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
+            self._state_of = lambda context: context.get_discrete_state(0).CopyToVector()
+        state_ticket = {self.all_state_ticket()}
+        self.position_port = self.DeclareVectorOutputPort(
+            "position", dim, lambda c, o: o.SetFromVector(self._state_of(c)[:dim]), state_ticket)
+        self.velocity_port = self.DeclareVectorOutputPort(
+            "velocity", dim, lambda c, o: o.SetFromVector(self._state_of(c)[dim:]), state_ticket)
+        self.acceleration_port = self.DeclareVectorOutputPort(
+            "acceleration", dim, lambda c, o: o.SetFromVector(self.acceleration(c)))
+
+    def acceleration(self, context) -> np.ndarray:
+        """``dv/dt`` (2.3 / 2.12) at the context's state, goal, forcing and temporal scale."""
+        state = self._state_of(context)
+        y, v = state[:self.dim], state[self.dim:]
+        goal = self.goal_port.Eval(context)
+        force = self.forcing_port.Eval(context)
+        tau = optional_tau(self.temporal_scale_port, context, self.tau)
+        return transformation_acceleration(goal - y, v, force, tau, self.alpha_y_dot, self.alpha_y)
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        v = context.get_continuous_state_vector().CopyToVector()[self.dim:]
+        derivatives.get_mutable_vector().SetFromVector(np.concatenate([v, self.acceleration(context)]))
+
+    def _discrete_update(self, context, discrete_state):
+        state = context.get_discrete_state(0).CopyToVector()
+        v = state[self.dim:] + self.time_step * self.acceleration(context)  # 2.13, velocity first
+        y = state[:self.dim] + self.time_step * v                            # 2.13, new velocity
+        discrete_state.get_mutable_vector(0).SetFromVector(np.concatenate([y, v]))
+
+    def set_start(self, context, start, start_velocity=None) -> None:
+        """Overwrite the initial state in ``context`` (a new start without rebuilding)."""
+        start = check_array("start", start, (self.dim,))
+        v = np.zeros(self.dim) if start_velocity is None else check_array(
+            "start_velocity", start_velocity, (self.dim,))
+        value = np.concatenate([start, v])
+        if self.time_step is None:
+            context.SetContinuousState(value)
+        else:
+            context.SetDiscreteState(0, value)
