@@ -1,0 +1,167 @@
+"""The thesis's Baxter tasks (3.2) as waypoint scripts for the scripted operator.
+
+Each task turns the scene geometry and the arm's start pose into the waypoints an operator would
+steer through, split into named *segments* (approach, push, retreat ...).  The whole list is one
+demonstration, learned as one DMP as the thesis does ("we regard a complex trajectory as an
+independent trajectory", 3.2.2); the segment boundaries are kept so that the sequenced execution
+(Nemec & Ude 2012) can re-target each segment relative to the cube and the target.
+
+Hyperparameters are the thesis's (3.2.1, 3.2.2): ``N_bfs`` basis functions per position
+dimension and ``N_dbfs`` for the orientation DMP.  pick-place is the thesis's future work; it uses
+the push-one numbers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..dmp.so3 import euler_zyx_to_matrix
+from ..errors import ParameterError, field_error
+from .geometry import SceneGeometry
+from .operator import Waypoint
+
+TASK_NAMES = ("reach", "push-one", "push-two", "pick-place")
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    name: str
+    n_cubes: int
+    n_basis: int            # N_bfs
+    rotation_basis: int     # N_dbfs
+    uses_gripper: bool = False
+
+
+SPECS = {
+    "reach": TaskSpec("reach", 1, 50, 50),
+    "push-one": TaskSpec("push-one", 1, 50, 200),
+    "push-two": TaskSpec("push-two", 2, 500, 200),
+    "pick-place": TaskSpec("pick-place", 1, 50, 200, uses_gripper=True),
+}
+
+
+def spec(name: str) -> TaskSpec:
+    if name not in SPECS:
+        raise field_error(ParameterError, "task", name, f"must be one of {TASK_NAMES}")
+    return SPECS[name]
+
+
+@dataclass(frozen=True)
+class Tool:
+    """Where the gripper's working parts are relative to the endpoint frame E (metres).
+
+    ``tip_depth``: how far the finger tips reach beyond E along the tool z axis;
+    ``pusher_half``: half the thickness of the closed fingers along the push direction;
+    ``grasp_depth``: how far above the cube centre E sits when the fingers straddle the cube.
+    """
+
+    tip_depth: float = 0.0
+    pusher_half: float = 0.012
+    grasp_depth: float = 0.0
+    open_width: float = 0.08
+    closed_width: float = 0.0
+
+
+def tool_down(yaw: float) -> np.ndarray:
+    """``R_WE`` of a tool pointing straight down (E's z = -W's z), its x axis at heading ``yaw``."""
+    return euler_zyx_to_matrix(np.array([yaw, 0.0, np.pi]))
+
+
+def _wp(p, R, **kw) -> Waypoint:
+    return Waypoint(tuple(float(v) for v in p), tuple(tuple(float(v) for v in row) for row in R), **kw)
+
+
+def reach_waypoints(geometry: SceneGeometry, tool: Tool, cube: int = 0) -> list[Waypoint]:
+    """Go above the cube, then down to the grasp-ready pose (thesis 3.2.1)."""
+    p_C = geometry.cube_p(cube)
+    R = tool_down(geometry.cubes_yaw[cube])
+    ready = p_C + np.array([0, 0, tool.grasp_depth])
+    return [_wp(ready + [0, 0, 0.10], R, label="above"),
+            _wp(ready, R, careful=True, label="ready")]
+
+
+def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
+                   clearance: float = 0.03, lift: float = 0.10) -> list[Waypoint]:
+    """Push cube ``cube`` in a straight line until its centre is at ``goal_xy``.
+
+    The tool comes down behind the cube (on the side away from the goal), its flat side facing
+    the push direction, pushes with the finger tips at a third of the cube's height, backs off and
+    lifts.
+    """
+    p_C = geometry.cube_p(cube)
+    goal = np.array([goal_xy[0], goal_xy[1], p_C[2]])
+    d = goal - p_C
+    dist = float(np.linalg.norm(d[:2]))
+    if dist < 1e-6:
+        raise field_error(ParameterError, "goal_xy", tuple(goal_xy), "coincides with the cube")
+    d = d / dist
+    half = support_half(geometry, cube, d)
+    z_push = geometry.table_top_z + geometry.cube_size[2] / 3.0 + tool.tip_depth
+    R = tool_down(float(np.arctan2(d[1], d[0])))
+    behind = p_C - d * (half + tool.pusher_half + clearance)
+    end = goal - d * (half + tool.pusher_half)
+    back = end - d * clearance
+    up = np.array([0, 0, 1.0])
+    return [
+        _wp(behind + up * (z_push - p_C[2] + lift), R, label="above"),
+        _wp([behind[0], behind[1], z_push], R, label="behind"),
+        _wp([end[0], end[1], z_push], R, careful=True, label="push"),
+        _wp([back[0], back[1], z_push], R, careful=True, label="back"),
+        _wp([back[0], back[1], z_push + lift], R, label="lift"),
+    ]
+
+
+def support_half(geometry: SceneGeometry, cube: int, d) -> float:
+    """Half the extent of cube ``cube``'s footprint along the table direction ``d`` (unit, 2-D)."""
+    yaw = geometry.cubes_yaw[cube]
+    c, s = np.cos(yaw), np.sin(yaw)
+    hx, hy = 0.5 * geometry.cube_size[0], 0.5 * geometry.cube_size[1]
+    return float(hx * abs(c * d[0] + s * d[1]) + hy * abs(-s * d[0] + c * d[1]))
+
+
+def target_slots(geometry: SceneGeometry, n: int) -> list[np.ndarray]:
+    """Where each of ``n`` cubes should end in the target area: side by side along its long axis."""
+    c = np.asarray(geometry.target.center_xy, dtype=float)
+    if n == 1:
+        return [c]
+    hx, hy = geometry.target.half_xy
+    axis = np.array([1.0, 0.0]) if hx >= hy else np.array([0.0, 1.0])
+    span = (max(hx, hy)) - 0.5 * geometry.cube_size[0]
+    return [c + axis * s for s in np.linspace(-0.5 * span, 0.5 * span, n)]
+
+
+def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool) -> list[Waypoint]:
+    """The operator's script for task ``name`` on ``geometry``."""
+    s = spec(name)
+    if len(geometry.cubes_xy) < s.n_cubes:
+        raise field_error(ParameterError, "cubes", len(geometry.cubes_xy),
+                          f"task {name} needs {s.n_cubes} cube(s)")
+    if name == "reach":
+        return reach_waypoints(geometry, tool)
+    slots = target_slots(geometry, s.n_cubes)
+    if name in ("push-one", "push-two"):
+        out: list[Waypoint] = []
+        for i in range(s.n_cubes):
+            out += push_waypoints(geometry, tool, i, slots[i])
+        return out
+    return pick_place_waypoints(geometry, tool, 0, slots[0])
+
+
+def pick_place_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
+                         lift: float = 0.10) -> list[Waypoint]:
+    """Open, come down over the cube, close, lift, carry over the goal, lower, open, lift."""
+    p_C = geometry.cube_p(cube)
+    R = tool_down(geometry.cubes_yaw[cube])
+    grasp = p_C + np.array([0, 0, tool.grasp_depth])
+    place = np.array([goal_xy[0], goal_xy[1], grasp[2] + 0.002])
+    up = np.array([0, 0, lift])
+    return [
+        _wp(grasp + up, R, gripper=tool.open_width, label="above"),
+        _wp(grasp, R, careful=True, gripper=tool.closed_width, label="grasp"),
+        _wp(grasp + up, R, careful=True, label="lift"),
+        _wp(place + up, R, careful=True, label="carry"),
+        _wp(place, R, careful=True, gripper=tool.open_width, label="place"),
+        _wp(place + up, R, label="retreat"),
+    ]

@@ -1,0 +1,99 @@
+"""Pure checks of the task layer: success measures, operator signal, perturbation sets."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from drake_dmp.dmp.so3 import euler_zyx_to_matrix
+from drake_dmp.errors import ParameterError
+from drake_dmp.tasks import perturbations, success
+from drake_dmp.tasks.geometry import Rect, SceneGeometry
+from drake_dmp.tasks.operator import OperatorConfig, Waypoint, drive
+from drake_dmp.tasks.specs import Tool, task_waypoints, tool_down
+
+GEOM = SceneGeometry(table_top_z=0.78, table=Rect((0.75, 0.0), (0.3, 0.6)), cube_size=(0.045, 0.028, 0.045),
+                     cubes_xy=((0.65, 0.1), (0.65, -0.1)), target=Rect((0.8, -0.35), (0.075, 0.075)))
+
+
+def _rz(yaw):
+    return euler_zyx_to_matrix(np.array([yaw, 0.0, 0.0]))
+
+
+@given(st.floats(-0.05, 0.05), st.floats(-0.05, 0.05), st.floats(-np.pi, np.pi))
+def test_cube_inside_target_iff_footprint_inside(dx, dy, yaw):
+    p = np.array([0.8 + dx, -0.35 + dy, GEOM.cube_center_z])
+    c = success.check_cube("c", p, _rz(yaw), GEOM)
+    corners = success.footprint_xy(p, _rz(yaw), GEOM.cube_size)
+    assert c.footprint_in == bool(np.all(np.abs(corners - [0.8, -0.35]) <= 0.075))
+    assert c.ok == c.footprint_in  # upright, resting: only the footprint decides
+    assert c.error_xy == pytest.approx(np.hypot(dx, dy))
+
+
+def test_tilted_lifted_or_fallen_cube_fails():
+    p = np.array([0.8, -0.35, GEOM.cube_center_z])
+    tilted = euler_zyx_to_matrix(np.array([0.0, np.radians(12), 0.0]))
+    assert success.check_cube("c", p, tilted, GEOM).tilt_deg == pytest.approx(12)
+    assert not success.check_cube("c", p, tilted, GEOM).ok
+    assert not success.check_cube("c", p + [0, 0, 0.05], np.eye(3), GEOM).on_table
+    off = np.array([0.8, -0.35, 0.02])  # on the floor below the target
+    assert not success.check_cube("c", off, np.eye(3), GEOM).ok
+
+
+def test_joint_limits_and_contacts():
+    q = np.array([[0.0, 0.5], [0.2, 1.2]])
+    bad = success.check_joint_limits(q, [-1, -1], [1, 1], names=["a", "b"])
+    assert not bad.ok and bad.worst_joint == "b" and bad.worst_violation == pytest.approx(0.2)
+    assert success.check_joint_limits(q, [-1, -1], [1, 2]).ok
+    pairs = [("table", "left_finger"), ("left_wrist", "table"), ("red", "table")]
+    assert success.forbidden_contacts(pairs, ["left_finger", "left_wrist"], ["left_finger"], ["table"]) == [
+        ("left_wrist", "table")]
+
+
+def test_reach_check_measures_pose():
+    p_C = GEOM.cube_p(0)
+    X = np.eye(4)
+    X[:3, :3] = tool_down(np.pi / 2)  # a quarter turn is as good as none for a box
+    X[:3, 3] = p_C + [0.0, 0.0, 0.01]
+    ok = success.check_reach(X, p_C, 0.0, p_C, GEOM, height=0.01)
+    assert ok.ok and ok.position_error < 1e-9 and ok.yaw_error_deg < 1e-6
+    X[:3, :3] = tool_down(np.radians(30))
+    assert not success.check_reach(X, p_C, 0.0, p_C, GEOM, height=0.01).ok
+    X[:3, :3] = tool_down(0.0)
+    assert not success.check_reach(X, p_C, 0.0, p_C + [0.02, 0, 0], GEOM, height=0.01).ok
+
+
+def test_operator_reaches_waypoints_and_differs_per_seed():
+    R = tool_down(0.0)
+    wps = task_waypoints("push-one", GEOM, Tool())
+    a = drive([0.6, 0.3, 1.0], R, wps, seed=1)
+    b = drive([0.6, 0.3, 1.0], R, wps, seed=2)
+    again = drive([0.6, 0.3, 1.0], R, wps, seed=1)
+    assert np.allclose(a.p, again.p)
+    assert a.p.shape != b.p.shape or not np.allclose(a.p, b.p)
+    assert np.allclose(np.diff(a.t), OperatorConfig().dt)
+    assert np.linalg.norm(a.p[-1] - wps[-1].p) < OperatorConfig().reach_tol
+    steps = np.linalg.norm(np.diff(a.p, axis=0), axis=1)
+    assert steps.max() > 1.5 * np.median(steps)  # visible jitter and spikes, not a clean line
+    assert np.allclose(np.einsum("tij,tkj->tik", a.R, a.R), np.eye(3), atol=1e-9)
+
+
+def test_operator_times_out_with_typed_error():
+    wp = Waypoint((5.0, 0.0, 0.0), tuple(map(tuple, np.eye(3))))
+    with pytest.raises(ParameterError, match="max_time"):
+        drive([0, 0, 0], np.eye(3), [wp], seed=0, config=OperatorConfig(max_time=1.0))
+
+
+@pytest.mark.parametrize("task", ["reach", "push-one", "push-two", "pick-place"])
+def test_perturbation_sets_are_seeded_and_bounded(task):
+    for name in perturbations.TASK_SETS[task]:
+        for seed in range(4):
+            a = perturbations.draw(name, task, seed, GEOM, euler_range_deg=(0.5, 0.5, 40))
+            assert a == perturbations.draw(name, task, seed, GEOM, euler_range_deg=(0.5, 0.5, 40))
+            off = np.array(a.start_offset)
+            assert np.all(np.abs(off[:3]) <= 0.5 * np.array(GEOM.cube_size) + 1e-12)
+            assert np.all(np.abs(np.degrees(off[3:])) <= [30, 30, 5])
+            for xy in a.cubes_xy + ((a.target_xy,) if a.target_xy else ()):
+                assert GEOM.table.contains(xy)
+    with pytest.raises(ParameterError, match="set"):
+        perturbations.draw("corners", "push-one", 0, GEOM)
