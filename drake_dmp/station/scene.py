@@ -1,0 +1,182 @@
+"""The scene around Baxter: a table, free cubes on it and a visual-only target area.
+
+Contact (``PlantConfig.contact_model``):
+
+* ``"hydroelastic"`` - cubes and the table top are *compliant* hydroelastic boxes (modulus
+  ``hydroelastic_modulus``), pairs without hydroelastic properties (Baxter's links) fall back to
+  point contact (``hydroelastic_with_fallback``).  A face-on-face contact then has a pressure
+  field over the whole face, which is what keeps a resting box still; Drake's hydroelastic
+  documentation recommends compliant-compliant or compliant-rigid pairs for exactly this.
+* ``"point"`` - point contact.  Box-on-box point contact only ever finds one deepest point, so a
+  resting box rocks between corners; instead each cube carries eight small spheres at its corners
+  that touch the table, and keeps its box (filtered against the table) for the fingers and the
+  other cubes.
+
+Static geometry (table, target area) is registered on the world body, so it costs no DOFs.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+
+import numpy as np
+from pydrake.geometry import (
+    AddCompliantHydroelasticProperties,
+    AddContactMaterial,
+    Box,
+    CollisionFilterDeclaration,
+    GeometrySet,
+    ProximityProperties,
+    Sphere,
+)
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
+from pydrake.multibody.tree import RigidBody, SpatialInertia
+
+from .scenario import CubeConfig, PlantConfig, Scenario
+
+#: Illustration colours (RGBA).
+WOOD = np.array([0.60, 0.42, 0.24, 1.0])
+TARGET_GREEN = np.array([0.20, 0.75, 0.25, 1.0])
+
+#: Thickness of the target area's marking [m] and its lift above the table (avoids z-fighting).
+TARGET_THICKNESS = 0.001
+
+
+def proximity(plant_cfg: PlantConfig, friction: float, compliant: bool, size: float) -> ProximityProperties:
+    """Contact properties of one station geometry.
+
+    ``size`` is the geometry's smallest dimension; it sets the hydroelastic resolution hint (used by
+    meshed shapes; boxes have a fixed mesh) so the pressure field has a few elements across it.
+    """
+    props = ProximityProperties()
+    AddContactMaterial(dissipation=plant_cfg.hunt_crossley_dissipation,
+                       point_stiffness=plant_cfg.point_stiffness,
+                       friction=CoulombFriction(friction, friction), properties=props)
+    if compliant and plant_cfg.contact_model == "hydroelastic":
+        AddCompliantHydroelasticProperties(resolution_hint=0.25 * size,
+                                           hydroelastic_modulus=plant_cfg.hydroelastic_modulus,
+                                           properties=props)
+    return props
+
+
+@dc.dataclass
+class SceneHandles:
+    """What the scene added to the plant."""
+
+    cube_bodies: dict[str, RigidBody]
+    table_geometry: object
+    #: Geometries of each cube that touch the table (the box, or the corner spheres).
+    cube_geometries: dict[str, list]
+    #: The box geometry of each cube (touches fingers and other cubes).
+    cube_boxes: dict[str, list]
+
+
+def table_top_pose(scenario: Scenario) -> RigidTransform:
+    """Pose X_WT of the table-top frame: centre of the top surface."""
+    t = scenario.table
+    return RigidTransform([t.xy[0], t.xy[1], t.height])
+
+
+def cube_initial_pose(scenario: Scenario, cube: CubeConfig) -> RigidTransform:
+    """X_WC of a cube resting on the table at its scenario xy and yaw."""
+    return RigidTransform(RollPitchYaw(0, 0, math.radians(cube.yaw_deg)),
+                          [cube.xy[0], cube.xy[1], scenario.cube_center_z(cube)])
+
+
+def add_table(plant: MultibodyPlant, scenario: Scenario):
+    """The table top (collision + visual) and four visual legs, fixed to the world."""
+    t, world = scenario.table, plant.world_body()
+    top = Box(t.size[0], t.size[1], t.thickness)
+    X_WTop = RigidTransform([t.xy[0], t.xy[1], t.height - 0.5 * t.thickness])
+    gid = plant.RegisterCollisionGeometry(world, X_WTop, top, "table_top",
+                                          proximity(scenario.plant, t.friction, True, t.thickness))
+    plant.RegisterVisualGeometry(world, X_WTop, top, "table_top_visual", WOOD)
+    leg_h, leg_w = t.height - t.thickness, 0.05
+    for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
+        x = t.xy[0] + sx * (0.5 * t.size[0] - leg_w)
+        y = t.xy[1] + sy * (0.5 * t.size[1] - leg_w)
+        plant.RegisterVisualGeometry(world, RigidTransform([x, y, 0.5 * leg_h]), Box(leg_w, leg_w, leg_h),
+                                     f"table_leg_{i}", 0.8 * WOOD + np.array([0, 0, 0, 0.2]))
+    return gid
+
+
+def add_target_area(plant: MultibodyPlant, scenario: Scenario) -> None:
+    """A thin green square on the table: visual only, it never collides."""
+    a = scenario.target_area
+    if a is None:
+        return
+    X_WA = RigidTransform([a.xy[0], a.xy[1], scenario.table.height + 0.5 * TARGET_THICKNESS + 1e-4])
+    plant.RegisterVisualGeometry(plant.world_body(), X_WA, Box(a.size[0], a.size[1], TARGET_THICKNESS),
+                                 "target_area", TARGET_GREEN)
+
+
+def add_cube(plant: MultibodyPlant, scenario: Scenario, cube: CubeConfig) -> tuple[RigidBody, list, list]:
+    """A free cube in its own model instance ``cube_<name>``; returns (body, table-touching ids, box ids)."""
+    instance = plant.AddModelInstance(f"cube_{cube.name}")
+    sx, sy, sz = cube.size
+    body = plant.AddRigidBody("cube", instance, SpatialInertia.SolidBoxWithMass(cube.mass, sx, sy, sz))
+    shape = Box(sx, sy, sz)
+    pc = scenario.plant
+    box_id = plant.RegisterCollisionGeometry(body, RigidTransform(), shape, "cube_box",
+                                             proximity(pc, cube.friction, True, min(cube.size)))
+    plant.RegisterVisualGeometry(body, RigidTransform(), shape, "cube_visual", np.asarray(cube.color))
+    if pc.contact_model == "hydroelastic":
+        return body, [box_id], [box_id]
+    r = pc.corner_sphere_radius
+    spheres = []
+    for i, (ix, iy, iz) in enumerate(np.ndindex(2, 2, 2)):
+        p = [(2 * ix - 1) * (0.5 * sx - r), (2 * iy - 1) * (0.5 * sy - r), (2 * iz - 1) * (0.5 * sz - r)]
+        spheres.append(plant.RegisterCollisionGeometry(body, RigidTransform(p), Sphere(r), f"corner_{i}",
+                                                       proximity(pc, cube.friction, False, r)))
+    return body, spheres, [box_id]
+
+
+def add_scene(plant: MultibodyPlant, scenario: Scenario) -> SceneHandles:
+    """Add table, target area and cubes to an unfinalized plant."""
+    table_id = add_table(plant, scenario)
+    add_target_area(plant, scenario)
+    bodies, touching, boxes = {}, {}, {}
+    for cube in scenario.cubes:
+        bodies[cube.name], touching[cube.name], boxes[cube.name] = add_cube(plant, scenario, cube)
+    return SceneHandles(bodies, table_id, touching, boxes)
+
+
+def filter_scene_collisions(scene_graph, handles: SceneHandles, contact_model: str) -> None:
+    """With point contact the cube boxes must not touch the table (their corner spheres do)."""
+    if contact_model != "point":
+        return
+    manager = scene_graph.collision_filter_manager()
+    for ids in handles.cube_boxes.values():
+        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(ids),
+                                                                  GeometrySet(handles.table_geometry)))
+
+
+def set_cube_poses(plant: MultibodyPlant, plant_context, scenario: Scenario, handles: SceneHandles,
+                   poses: dict[str, RigidTransform] | None = None) -> None:
+    """Put each cube at its pose (default: resting on the table at its scenario pose), at rest."""
+    poses = poses or {}
+    for cube in scenario.cubes:
+        body = handles.cube_bodies[cube.name]
+        plant.SetFreeBodyPose(plant_context, body, poses.get(cube.name, cube_initial_pose(scenario, cube)))
+        plant.SetFreeBodySpatialVelocity(body, _zero_velocity(), plant_context)
+
+
+def _zero_velocity():
+    from pydrake.multibody.math import SpatialVelocity
+
+    return SpatialVelocity(np.zeros(3), np.zeros(3))
+
+
+def plant_config(scenario: Scenario):
+    """Drake's ``MultibodyPlantConfig`` for a scenario."""
+    from pydrake.multibody.plant import MultibodyPlantConfig
+
+    pc = scenario.plant
+    return MultibodyPlantConfig(
+        time_step=pc.time_step,
+        discrete_contact_approximation=pc.discrete_contact_approximation,
+        contact_model="hydroelastic_with_fallback" if pc.contact_model == "hydroelastic" else "point",
+        contact_surface_representation="polygon",
+    )
