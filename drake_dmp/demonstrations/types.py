@@ -231,7 +231,7 @@ class Demonstration:
 
         if self._orientations is None:
             raise field_error(DemonstrationError, "orientations", None, "this demonstration has none")
-        return derivatives.angular_velocity(self._t, self._orientations, smooth=smooth)
+        return derivatives.angular_velocity(self._t, self._orientations, smooth=smooth)[0]
 
     def _position_derivative(self, order: int, smooth: float | None) -> np.ndarray:
         from ..dmp import derivatives

@@ -1,0 +1,118 @@
+"""Handlers of ``drake-dmp fit`` and ``drake-dmp rollout`` (the CLI contract of issue 2, item 9).
+
+Both validate their options here, at the boundary, with typed errors that name the option and
+its value; :func:`drake_dmp.cli.main` turns those into one line on stderr and exit code 2.
+Outputs are written only after all the work has succeeded, and atomically, so a failure never
+leaves a (partial) output file behind.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from ..dmp import so3
+from ..errors import ParameterError, field_error
+from .io import load_demonstration, write_rollout_csv
+
+log = logging.getLogger(__name__)
+
+
+def _positive_int(value, option: str) -> int | None:
+    if value is not None and value <= 0:
+        raise field_error(ParameterError, option, value, "must be a positive integer")
+    return value
+
+
+def _positive_float(value, option: str) -> float | None:
+    if value is not None and not (np.isfinite(value) and value > 0):
+        raise field_error(ParameterError, option, value, "must be a positive number of seconds")
+    return value
+
+
+def fit_command(args) -> int:
+    """``drake-dmp fit DEMO -o MODEL.json``: learn a DMP and save it."""
+    import drake_dmp
+
+    n_basis = _positive_int(args.basis, "--basis")
+    rotation_basis = _positive_int(args.rotation_basis, "--rotation-basis")
+    smooth = _positive_float(args.smooth, "--smooth")
+    demo = load_demonstration(args.demo, topic=args.topic)
+    log.info("loaded %r from %s", demo, args.demo)
+    tic = time.perf_counter()
+    model = drake_dmp.fit(demo, n_basis=n_basis, rotation_basis=rotation_basis,
+                          orientation=args.orientation, preset=args.preset,
+                          scaling=args.scaling, smooth=smooth)
+    log.info("fitted in %.3f s", time.perf_counter() - tic)
+    path = model.save(args.output)
+    parts = []
+    if demo.positions is not None:
+        parts.append("positions " + ",".join(demo.position_columns))
+    if demo.orientations is not None:
+        parts.append(f"{args.orientation} orientation")
+    print(f"wrote {path} ({' + '.join(parts)}; {demo.n_samples} samples over {demo.duration:g} s)")
+    return 0
+
+
+def _quaternion_matrix(q, option: str):
+    if q is None:
+        return None
+    q = np.asarray(q, dtype=float)
+    if not np.all(np.isfinite(q)):
+        raise field_error(ParameterError, option, ",".join(map(str, q)), "must be finite")
+    if np.linalg.norm(q) < 1e-9:
+        raise field_error(ParameterError, option, ",".join(map(str, q)), "quaternion has zero norm")
+    return so3.quat_to_matrix(q / np.linalg.norm(q))
+
+
+def _point(value, option: str, columns: tuple[str, ...] | None):
+    if value is None:
+        return None
+    if columns is None:
+        raise field_error(ParameterError, option, ",".join(map(str, value)),
+                          "the model has no positions (it was learned from orientations only)")
+    if len(value) != len(columns):
+        raise field_error(ParameterError, option, ",".join(map(str, value)),
+                          f"needs {len(columns)} values, one per model column ({','.join(columns)})")
+    if not np.all(np.isfinite(value)):
+        raise field_error(ParameterError, option, ",".join(map(str, value)), "must be finite")
+    return np.asarray(value, dtype=float)
+
+
+def rollout_command(args) -> int:
+    """``drake-dmp rollout MODEL.json -o OUT.csv``: regenerate a motion and write it as CSV.
+
+    Defaults are the demonstration's own start, goal, duration and sample count (stored in the
+    model).
+    """
+    import drake_dmp
+
+    duration = _positive_float(args.duration, "--duration")
+    samples = args.samples
+    if samples is not None and samples < 2:
+        raise field_error(ParameterError, "--samples", samples, "must be an integer >= 2")
+    model = drake_dmp.load(args.model)
+    columns = None if model.translation is None else tuple(model.translation.columns)
+    start = _point(args.start, "--start", columns)
+    goal = _point(args.goal, "--goal", columns)
+    start_r = _quaternion_matrix(args.start_quat, "--start-quat")
+    goal_r = _quaternion_matrix(args.goal_quat, "--goal-quat")
+    if model.orientation is None:
+        for option, value in (("--start-quat", args.start_quat), ("--goal-quat", args.goal_quat)):
+            if value is not None:
+                raise field_error(ParameterError, option, ",".join(map(str, value)),
+                                  "the model has no orientation (it was learned from positions only)")
+    tic = time.perf_counter()
+    traj = model.rollout(start=start, goal=goal, start_orientation=start_r, goal_orientation=goal_r,
+                         duration=duration, samples=samples)
+    log.info("rolled out in %.3f s", time.perf_counter() - tic)
+    for name in ("positions", "velocities", "orientations", "angular_velocities"):
+        value = getattr(traj, name)
+        if value is not None and not np.all(np.isfinite(value)):
+            raise field_error(ParameterError, name, "NaN/inf", "the rollout diverged; nothing written")
+    path = write_rollout_csv(args.output, traj)
+    t = np.asarray(traj.t)
+    print(f"wrote {path} ({t.size} samples over {t[-1] - t[0]:g} s)")
+    return 0
