@@ -1,0 +1,110 @@
+"""Sections ``translation`` and ``pose``: fit and 500-sample rollout, ours against the peers.
+
+Each row: library, variant (integrator/path), ``n`` basis functions, median fit time, median
+rollout time, RMS and end error (see :mod:`bench_common` for how errors are measured).  A row
+whose library is missing or raises is kept, with the error text, so a table never silently
+drops a contender.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import bench_common as bc
+import bench_ours as ours
+import bench_peers as peers
+
+log = logging.getLogger("drake_dmp.bench")
+
+
+def _row(section, library, variant, n, **kw):
+    return {"section": section, "library": library, "variant": variant, "n": n, **kw}
+
+
+def _measure(section, library, variant, n, fit_fn, roll_fn, err_fn, repeats, time_fit=True,
+             fit_key="fit_s"):
+    """Time ``fit_fn()`` (if ``time_fit``) and ``roll_fn(model)``; ``err_fn(result)`` gives the errors."""
+    row = _row(section, library, variant, n)
+    try:
+        if time_fit:
+            fit_t, model = bc.time_calls(fit_fn, repeats)
+            row[fit_key] = fit_t.median
+            row[fit_key.replace("_s", "_iqr")] = fit_t.spread
+        else:
+            model = fit_fn()
+        roll_t, out = bc.time_calls(lambda: roll_fn(model), repeats)
+        row["rollout_s"] = roll_t.median
+        row["rollout_iqr"] = roll_t.spread
+        row.update(err_fn(out))
+    except Exception as exc:  # noqa: BLE001 - a failing contender is reported, not hidden
+        log.warning("%s %s %s n=%d failed: %s", section, library, variant, n, exc)
+        row["error"] = f"{type(exc).__name__}: {exc}"
+    log.info("%s", {k: v for k, v in row.items() if not k.endswith("iqr")})
+    return row
+
+
+def translation(repeats: int, basis_counts=(100, 800)) -> list[dict]:
+    demo = bc.translation_demo()
+    t, y = demo.t, demo.positions
+    T = float(t[-1])
+    rows = []
+    err_traj = lambda tr: bc.translation_errors(*ours.traj_positions(tr))
+    err_pair = lambda ty: bc.translation_errors(*ty)
+    diag_why = ours.diagram_available()
+    for n in basis_counts:
+        rows.append(_measure("translation", "drake-dmp", "api", n,
+                             lambda n=n: ours.fit(t, y, n), lambda m: ours.rollout(m), err_traj, repeats))
+        if diag_why is None:
+            model = ours.fit(t, y, n)
+            for integ in (None, "thesis"):
+                label = "diagram " + (integ or "default")
+                rows.append(_measure(
+                    "translation", "drake-dmp", label, n,
+                    lambda m=model: ours.build_diagram(m),
+                    lambda d, i=integ: ours.simulate(d, integrator=i), err_traj, repeats,
+                    fit_key="build_s"))
+        else:
+            rows.append(_row("translation", "drake-dmp", "diagram", n, error=diag_why))
+        rows.append(_measure("translation", "pydmps", "0.2 euler", n,
+                             lambda n=n: peers.pydmps_fit(t, y, n),
+                             lambda m: peers.pydmps_rollout(m, T), err_pair, repeats))
+        for step in peers.MP_STEPS:
+            first = step == peers.MP_STEPS[0]  # fit timed once; it does not depend on the integrator
+            rows.append(_measure("translation", "movement_primitives", step, n,
+                                 lambda n=n: peers.mp_fit(t, y, n),
+                                 lambda m, s=step: peers.mp_rollout(m, s), err_pair, repeats,
+                                 time_fit=first))
+    return rows
+
+
+def pose(repeats: int, basis_counts=(100, 800)) -> list[dict]:
+    demo = bc.pose_demo()
+    t, y, r, q = demo.t, demo.positions, demo.rotations, demo.quaternions
+
+    def err_ours(tr):
+        tt, p = ours.traj_positions(tr)
+        return {**bc.translation_errors(tt, p), **bc.rotation_errors(tt, ours.traj_rotations(tr))}
+
+    def err_mp(out):
+        tt, p, qq = out
+        return {**bc.translation_errors(tt, p), **bc.rotation_errors(tt, bc.quats_to_matrices(qq))}
+
+    rows = []
+    diag_why = ours.diagram_available()
+    for n in basis_counts:
+        for kind in ("quaternion", "matrix"):
+            rows.append(_measure("pose", "drake-dmp", f"api {kind}", n,
+                                 lambda k=kind, n=n: ours.fit(t, y, n, r, orientation=k),
+                                 lambda m: ours.rollout(m), err_ours, repeats))
+        if diag_why is None:
+            model = ours.fit(t, y, n, r, orientation="quaternion")
+            rows.append(_measure("pose", "drake-dmp", "diagram default", n,
+                                 lambda m=model: ours.build_diagram(m),
+                                 lambda d: ours.simulate(d), err_ours, repeats,
+                                 fit_key="build_s"))
+        else:
+            rows.append(_row("pose", "drake-dmp", "diagram", n, error=diag_why))
+        rows.append(_measure("pose", "movement_primitives", "CartesianDMP rk4-cython+cython", n,
+                             lambda n=n: peers.mp_cartesian_fit(t, y, q, n),
+                             peers.mp_cartesian_rollout, err_mp, repeats))
+    return rows

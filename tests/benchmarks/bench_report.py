@@ -1,0 +1,145 @@
+"""The printed tables and the goal checks (issue 5 item 4), from the measured results.
+
+Ratios are *ours / peer* measured side by side in the same run: below 1 means drake-dmp is
+faster, ``0.10`` means ten times faster.  The reference "ours" of a peer row is the Python-API
+row of the same section and basis count (``api`` for translation, ``api quaternion`` for pose,
+the same representation as CartesianDMP).
+"""
+
+from __future__ import annotations
+
+import math
+
+TRANSLATION_PEERS = ("pydmps", "movement_primitives")
+
+
+def _ms(v):
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v * 1e3:9.2f}"
+
+
+def _sci(v):
+    return "-" if v is None else f"{v:8.1e}"
+
+
+def _ratio(a, b):
+    if a is None or b is None or not b or math.isnan(a) or math.isnan(b):
+        return None
+    return a / b
+
+
+def _ours(rows, section, n):
+    want = "api" if section == "translation" else "api quaternion"
+    for r in rows:
+        if r["section"] == section and r["n"] == n and r["library"] == "drake-dmp" and r["variant"] == want:
+            return r
+    return None
+
+
+def dmp_table(rows) -> str:
+    head = (f"{'section':11} {'library':19} {'variant':31} {'n':>4} {'fit ms':>9} {'roll ms':>9} "
+            f"{'RMS':>8} {'end':>8} {'rotRMS':>8} {'rotEnd':>8} {'fit o/p':>7} {'roll o/p':>8}")
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        if "error" in r:
+            lines.append(f"{r['section']:11} {r['library']:19} {r['variant']:31} {r['n']:>4}  "
+                         f"not measured: {r['error'][:70]}")
+            continue
+        fit = r.get("fit_s", r.get("build_s"))
+        fit_txt = _ms(fit) if "fit_s" in r else (_ms(fit) + "b" if fit is not None else "-")
+        fr = rr = ""
+        if r["library"] != "drake-dmp":
+            o = _ours(rows, r["section"], r["n"])
+            if o is not None and "error" not in o:
+                f = _ratio(o.get("fit_s"), r.get("fit_s"))
+                g = _ratio(o.get("rollout_s"), r.get("rollout_s"))
+                fr = f"{f:7.3f}" if f is not None else ""
+                rr = f"{g:8.3f}" if g is not None else ""
+        lines.append(f"{r['section']:11} {r['library']:19} {r['variant']:31} {r['n']:>4} {fit_txt:>9} "
+                     f"{_ms(r.get('rollout_s')):>9} {_sci(r.get('rms')):>8} {_sci(r.get('end')):>8} "
+                     f"{_sci(r.get('rot_rms')):>8} {_sci(r.get('rot_end')):>8} {fr:>7} {rr:>8}")
+    lines.append("fit ms of diagram rows (suffix b) is the Diagram build time; errors in m and rad.")
+    return "\n".join(lines)
+
+
+def _peer_rows(rows, section, n, libraries):
+    return [r for r in rows if r["section"] == section and r["n"] == n and r["library"] in libraries
+            and "error" not in r]
+
+
+def goals(results) -> list[dict]:
+    """Each goal: name, target, measured value, met (True/False/None when not measured), note."""
+    out = []
+    rows = results.get("translation", [])
+    o = _ours(rows, "translation", 800)
+    for lib, target in (("movement_primitives", 0.1), ("pydmps", 1 / 3)):
+        peer = next((r for r in _peer_rows(rows, "translation", 800, (lib,)) if "fit_s" in r), None)
+        val = _ratio(o and o.get("fit_s"), peer and peer.get("fit_s")) if o and "error" not in o else None
+        out.append({"goal": f"fit n=800 vs {lib}", "target": f"ours/peer <= {target:.3f}",
+                    "value": val, "met": None if val is None else val <= target})
+    for n in sorted({r["n"] for r in rows}):
+        o = _ours(rows, "translation", n)
+        peers = _peer_rows(rows, "translation", n, TRANSLATION_PEERS)
+        if not o or "error" in o or not peers:
+            out.append({"goal": f"translational rollout n={n}", "target": "<= 0.5 fastest, RMS <= best",
+                        "value": None, "met": None})
+            continue
+        fastest = min(peers, key=lambda r: r["rollout_s"])
+        best = min(peers, key=lambda r: r["rms"])
+        val = o["rollout_s"] / fastest["rollout_s"]
+        rms_ok = o["rms"] <= best["rms"]
+        out.append({"goal": f"translational rollout n={n}", "target": "time/fastest <= 0.5 and RMS <= best",
+                    "value": val, "met": val <= 0.5 and rms_ok,
+                    "note": (f"fastest {fastest['library']} {fastest['variant']}; RMS ours {o['rms']:.1e} "
+                             f"vs best {best['rms']:.1e} ({best['library']} {best['variant']})")})
+    prow = results.get("pose", [])
+    for n in sorted({r["n"] for r in prow}):
+        o = _ours(prow, "pose", n)
+        peer = next(iter(_peer_rows(prow, "pose", n, ("movement_primitives",))), None)
+        val = _ratio(o and o.get("rollout_s"), peer and peer.get("rollout_s")) if o and "error" not in o else None
+        note = ""
+        if val is not None:
+            note = f"rot RMS ours {o['rot_rms']:.1e} vs CartesianDMP {peer['rot_rms']:.1e} rad"
+        out.append({"goal": f"pose rollout n={n} vs CartesianDMP", "target": "ours/peer <= 0.100",
+                    "value": val, "met": None if val is None else val <= 0.1, "note": note})
+    for task in results.get("station", {}).get("tasks", []):
+        rtf = task.get("rtf")
+        out.append({"goal": f"station {task['task']} real-time factor", "target": ">= 3.0",
+                    "value": rtf, "met": None if rtf is None else rtf >= 3.0, "note": task.get("note", "")})
+    sweep = results.get("sweep")
+    if sweep is not None:
+        sp = sweep.get("speedup")
+        out.append({"goal": "sweep 2 workers vs 1", "target": "speedup >= 1.8", "value": sp,
+                    "met": None if sp is None else sp >= 1.8, "note": sweep.get("note", "")})
+    return out
+
+
+def goals_table(goal_rows) -> str:
+    lines = [f"{'goal':40} {'target':38} {'value':>8}  status", "-" * 100]
+    for g in goal_rows:
+        v = "-" if g["value"] is None else f"{g['value']:8.3f}"
+        status = {True: "MET", False: "NOT MET", None: "not measured"}[g["met"]]
+        lines.append(f"{g['goal']:40} {g['target']:38} {v:>8}  {status}")
+        if g.get("note"):
+            lines.append(f"{'':42}{g['note']}")
+    return "\n".join(lines)
+
+
+def scaling_table(sc) -> str:
+    lines = ["basis count (500 samples):",
+             f"  {'n':>5} {'fit ms':>9} {'roll ms':>9} {'pydmps fit':>11} {'mp fit':>9}"]
+    for r in sc["by_basis"]:
+        lines.append(f"  {r['n']:>5} {_ms(r['fit_s'])} {_ms(r['rollout_s'])} {_ms(r['pydmps_fit_s']):>11} "
+                     f"{_ms(r['mp_fit_s'])}")
+    lines += ["sample count (n = 100; fit on T samples, T-sample rollout):",
+              f"  {'T':>7} {'fit ms':>9} {'roll ms':>9}"]
+    for r in sc["by_samples"]:
+        lines.append(f"  {r['samples']:>7} {_ms(r['fit_s'])} {_ms(r['rollout_s'])}")
+    ex = sc["exponents"]
+    lines.append("growth exponents k (time ~ size^k): " + ", ".join(f"{k} {v:.2f}" for k, v in ex.items()))
+    return "\n".join(lines)
+
+
+def memory_line(m) -> str:
+    return (f"peak memory of fit n={m['n']} on {m['samples']} samples: {m['peak_bytes'] / 2**20:.1f} MiB "
+            f"({m['peak_over_input']:.1f}x the demo's arrays; a dense T x n activation matrix would be "
+            f"{m['dense_activation_bytes'] / 2**20:.0f} MiB)")

@@ -1,0 +1,147 @@
+"""drake-dmp benchmark harness: ``python tests/benchmarks/run.py`` or ``drake-dmp bench``.
+
+Sections (``--only`` picks some; default all): ``translation``, ``pose`` (ours vs pydmps and
+movement_primitives, issue 5 item 1), ``scaling``, ``memory`` (item 2), ``station`` (H5's
+contact options), ``tasks`` (real-time factor per task), ``sweep`` (1 vs 2 workers) (item 3),
+``profile`` (item 5).  Prints the tables and the goals of item 4 marked met / not met, and
+writes everything to ``--json FILE`` if asked.  See ``tests/benchmarks/README.md``.
+
+Exit code 0 when the run completed (goals not met are reported, not failures); 2 when a needed
+library is missing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:
+    sys.path.insert(0, str(HERE))
+try:  # the installed package if there is one, else the checkout this harness belongs to
+    import drake_dmp  # noqa: F401
+except ImportError:
+    sys.path.insert(1, str(HERE.parent.parent))
+
+SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile")
+log = logging.getLogger("drake_dmp.bench")
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="drake-dmp bench", description=__doc__.splitlines()[0])
+    p.add_argument("--json", default=None, metavar="FILE")
+    p.add_argument("--quick", action="store_true", help="3 repeats instead of 20 and shorter station runs")
+    p.add_argument("--only", nargs="+", default=None, choices=SECTIONS, metavar="SECTION",
+                   help=f"sections to run, of {', '.join(SECTIONS)}")
+    p.add_argument("--repeats", type=int, default=None, help="repeats per measurement (default 20, quick 3)")
+    p.add_argument("-v", "--verbose", action="store_true")
+    return p
+
+
+def _run(name, fn, results):
+    t0 = time.perf_counter()
+    log.info("section %s ...", name)
+    try:
+        results[name] = fn()
+    except Exception as exc:  # noqa: BLE001 - a section that cannot run is reported, the rest runs
+        log.warning("section %s not measured: %s", name, exc)
+        results.setdefault("not_measured", {})[name] = f"{type(exc).__name__}: {exc}"
+    results.setdefault("section_seconds", {})[name] = round(time.perf_counter() - t0, 2)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    if not logging.getLogger().handlers:
+        logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                            format="%(levelname)s %(name)s: %(message)s")
+    elif args.verbose:
+        logging.getLogger().setLevel(logging.INFO)
+    import bench_common as bc
+    import bench_peers as peers
+
+    shim = peers.numpy_compat()
+    missing = {k: v for k, v in peers.available().items() if v}
+    sections = args.only or list(SECTIONS)
+    needs_peers = {"translation", "pose", "scaling"} & set(sections)
+    if missing and needs_peers:
+        print("drake-dmp bench: error: peer libraries missing: "
+              + "; ".join(f"{k} ({v})" for k, v in missing.items())
+              + " -- install them with: pip install 'drake-dmp[bench]'", file=sys.stderr)
+        return 2
+    repeats = args.repeats or (3 if args.quick else 20)
+    import drake_dmp
+
+    results: dict = {"machine": bc.machine_info(), "repeats": repeats, "numpy_shim": shim,
+                     "drake_dmp_path": str(Path(drake_dmp.__file__).parent),
+                     "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+
+    import bench_dmp
+    import bench_report as rep
+
+    if "translation" in sections:
+        _run("translation", lambda: bench_dmp.translation(repeats), results)
+    if "pose" in sections:
+        _run("pose", lambda: bench_dmp.pose(repeats), results)
+    if "scaling" in sections or "memory" in sections:
+        import bench_scaling
+
+        if "scaling" in sections:
+            _run("scaling", lambda: bench_scaling.scaling(max(3, repeats // 2)), results)
+        if "memory" in sections:
+            _run("memory", bench_scaling.memory, results)
+    if {"station", "tasks", "sweep"} & set(sections):
+        import bench_tasks
+
+        if "station" in sections:
+            _run("station_contact", lambda: bench_tasks.station_contact(args.quick), results)
+        if "tasks" in sections:
+            _run("station", lambda: bench_tasks.tasks(args.quick), results)
+        if "sweep" in sections:
+            _run("sweep", lambda: bench_tasks.sweep(args.quick), results)
+    if "profile" in sections:
+        import bench_profile
+
+        _run("profile", lambda: bench_profile.profile(calls=5 if args.quick else 20), results)
+
+    results["goals"] = rep.goals(results)
+    _print(results, rep)
+    if args.json:
+        path = Path(args.json)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(results, indent=1, default=str))
+        print(f"\nwrote {path}")
+    return 0
+
+
+def _print(results, rep):
+    m = results["machine"]
+    print(f"drake-dmp benchmarks  ({results['started']}, {m['cpus']} cpus, load {m.get('load_avg_1min', '?')}, "
+          f"medians of {results['repeats']} repeats; pydmps {m['pydmps']}, movement_primitives "
+          f"{m['movement-primitives']}, drake {m['drake']}, numpy {m['numpy']})")
+    rows = results.get("translation", []) + results.get("pose", [])
+    if rows:
+        print("\nDMP fit and 500-sample rollout (thesis nonlinear demo, 500 samples, t in [0, 1] s):")
+        print(rep.dmp_table(rows))
+    if "scaling" in results:
+        print("\nScaling (ours):")
+        print(rep.scaling_table(results["scaling"]))
+    if "memory" in results:
+        print("\n" + rep.memory_line(results["memory"]))
+    for key in ("station_contact", "station", "sweep"):
+        if key in results and results[key].get("table"):
+            print(f"\n{results[key]['table']}")
+    if "profile" in results:
+        for name, text in results["profile"].items():
+            print(f"\nprofile, {name} (top by own time):\n{text.rstrip()}")
+    for name, why in results.get("not_measured", {}).items():
+        print(f"\nsection {name}: not measured ({why})")
+    print("\nGoals (issue 5 item 4; ratios ours/peer measured side by side in this run):")
+    print(rep.goals_table(results["goals"]))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
