@@ -1,0 +1,246 @@
+"""`drake-dmp fit` and `drake-dmp rollout`: end to end, and every bad input of issue 2 item 10."""
+
+import csv
+import json
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from drake_dmp.cli import main
+from drake_dmp.demonstrations import Demonstration, thesis_demo
+from drake_dmp.demonstrations.io import load_demonstration, save_demonstration
+
+ROLLOUT_HEADER = ["t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz"]
+
+
+def _demo() -> Demonstration:
+    """Thesis 3.1.1 'nonlinear' positions with 'euler_nonlinear' orientations, 500 samples on 1 s."""
+    p = thesis_demo("nonlinear")
+    r = thesis_demo("euler_nonlinear", n_samples=p.n_samples)
+    return Demonstration(p.t, p.positions, r.orientations, name="nonlinear")
+
+
+def _read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+@pytest.fixture(scope="module")
+def fitted(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("cli")
+    demo = _demo()
+    demo_csv = save_demonstration(demo, folder / "demo.csv")
+    model = folder / "model.json"
+    assert main(["fit", str(demo_csv), "-o", str(model), "--basis", "100"]) == 0
+    return demo, demo_csv, model
+
+
+def test_fit_then_rollout_reproduces_the_demonstration(fitted, tmp_path, capsys):
+    demo, _, model = fitted
+    out = tmp_path / "out.csv"
+    capsys.readouterr()
+    assert main(["rollout", str(model), "-o", str(out)]) == 0
+    assert capsys.readouterr().out.strip().splitlines() == [f"wrote {out} (500 samples over 1 s)"]
+    header, data = _read(out)
+    assert header == ROLLOUT_HEADER
+    assert data.shape == (demo.n_samples, 14)
+    np.testing.assert_allclose(data[:, 0], demo.t, atol=1e-12)
+    np.testing.assert_allclose(data[0, 1:4], demo.positions[0], atol=1e-12)
+    span = np.ptp(demo.positions, axis=0)
+    err = np.abs(data[:, 1:4] - demo.positions).max(axis=0) / span
+    assert np.all(err < 0.05), err  # the thesis's acceptance: < 5 % of the range
+    back = Demonstration.from_quaternions(data[:, 0], quaternions=data[:, 7:11])
+    angle = np.linalg.norm(Demonstration(demo.t, orientations=back.orientations @ np.swapaxes(
+        demo.orientations, 1, 2)).euler_zyx, axis=1)
+    assert np.degrees(angle).max() < 5.0
+
+
+def test_rollout_to_new_start_goal_duration_and_samples(fitted, tmp_path):
+    _, _, model = fitted
+    out = tmp_path / "moved.csv"
+    assert main(["rollout", str(model), "-o", str(out), "--start", "0,0,0", "--goal", "1,1,1",
+                 "--start-quat", "1,0,0,0", "--goal-quat", "0,0,0,1", "--duration", "2.5",
+                 "--samples", "300"]) == 0
+    _, data = _read(out)
+    assert data.shape == (300, 14)
+    assert data[0, 0] == 0.0 and data[-1, 0] == pytest.approx(2.5)
+    np.testing.assert_allclose(data[0, 1:4], 0.0, atol=1e-12)
+    np.testing.assert_allclose(data[-1, 1:4], 1.0, atol=2e-2)
+    np.testing.assert_allclose(np.abs(data[-1, 7:11]), [0, 0, 0, 1], atol=2e-2)
+    np.testing.assert_allclose(np.linalg.norm(data[:, 7:11], axis=1), 1.0, atol=1e-9)
+
+
+def test_position_subset_and_orientation_kinds(tmp_path):
+    t = np.linspace(0.0, 3.0, 200)
+    demo = Demonstration(t, np.column_stack([np.sin(t), t**2 / 9]), position_columns=("x", "z"))
+    path = save_demonstration(demo, tmp_path / "xz.csv")
+    model, out = tmp_path / "xz.json", tmp_path / "xz_out.csv"
+    assert main(["fit", str(path), "-o", str(model), "--scaling", "goal_shift"]) == 0
+    assert main(["rollout", str(model), "-o", str(out), "--goal", "1,2"]) == 0
+    header, data = _read(out)
+    assert header == ["t", "x", "z", "vx", "vz"]
+    np.testing.assert_allclose(data[-1, 1:3], [1, 2], atol=1e-2)
+    assert main(["fit", str(path), "-o", str(model), "--preset", "thesis", "--basis", "20"]) == 0
+    saved = json.loads(model.read_text())
+    assert saved["preset"] == "thesis" and len(saved["translation"]["basis"]["centers"]) == 20
+    for kind in ("quaternion", "axes"):
+        rot = save_demonstration(thesis_demo("euler_sine"), tmp_path / "rot.npz")
+        assert main(["fit", str(rot), "-o", str(model), "--orientation", kind, "--rotation-basis", "30"]) == 0
+        assert main(["rollout", str(model), "-o", str(out), "--samples", "50"]) == 0
+        header, data = _read(out)
+        assert header == ["t", "qw", "qx", "qy", "qz", "wx", "wy", "wz"] and data.shape == (50, 8)
+
+
+def test_installed_console_script(fitted, tmp_path):
+    """One real process: the installed `drake-dmp` entry point (or the module, in a source tree)."""
+    _, _, model = fitted
+    exe = shutil.which("drake-dmp")
+    cmd = [exe] if exe else [sys.executable, "-m", "drake_dmp.cli"]
+    out = tmp_path / "proc.csv"
+    done = subprocess.run(cmd + ["rollout", str(model), "-o", str(out), "--samples", "20"],
+                          capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == f"wrote {out} (20 samples over 1 s)"
+    assert _read(out)[1].shape == (20, 14)
+    bad = subprocess.run(cmd + ["rollout", str(model), "-o", str(out), "--duration", "-1"],
+                         capture_output=True, text=True, timeout=120, check=False)
+    assert bad.returncode == 2 and len(bad.stderr.splitlines()) == 1 and "--duration=-1.0" in bad.stderr
+
+
+# --- bad input -------------------------------------------------------------------------------
+GOOD_ROWS = "0,0,0,0\n0.5,0.5,0.2,0.1\n1,1,0.3,0.4\n1.5,1.2,0.5,0.9\n"
+BAD_DEMOS = {
+    "nan": ("t,x,y,z\n0,0,0,0\n0.5,nan,0.2,0.1\n1,1,0.3,0.4\n", "x[1]=nan"),
+    "inf": ("t,x,y,z\n0,0,0,0\n0.5,0.5,inf,0.1\n1,1,0.3,0.4\n", "y[1]=inf"),
+    "non-monotonic": ("t,x,y,z\n0,0,0,0\n0.5,0.5,0.2,0.1\n0.4,1,0.3,0.4\n1,1,1,1\n", "t[2]=0.4"),
+    "duplicate": ("t,x,y,z\n0,0,0,0\n0.5,0.5,0.2,0.1\n0.5,1,0.3,0.4\n1,1,1,1\n", "t[2]=0.5"),
+    "two samples": ("t,x,y,z\n0,0,0,0\n1,1,0.3,0.4\n", "t=2"),
+    "missing t": ("x,y,z\n0,0,0\n0.5,0.2,0.1\n1,0.3,0.4\n", "column='t'"),
+    "missing qz": ("t,x,qw,qx,qy\n0,0,1,0,0\n1,1,1,0,0\n2,2,1,0,0\n", "column='qz'"),
+    "unknown column": ("t,x,y,speed\n" + GOOD_ROWS, "column='speed'"),
+    "short row": ("t,x,y,z\n0,0,0,0\n0.5,0.5,0.2\n1,1,0.3,0.4\n", "line 3"),
+    "zero quaternion": ("t,x,qw,qx,qy,qz\n0,0,1,0,0,0\n1,1,0,0,0,0\n2,2,1,0,0,0\n", "quaternions[1]"),
+}
+
+
+def _assert_clean_failure(rc, capsys, fragment, folder, before):
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert len(err.strip().splitlines()) == 1, err
+    assert "Traceback" not in err and fragment in err, err
+    assert sorted(p.name for p in folder.iterdir()) == before  # no output, no temporary left
+
+
+@pytest.mark.parametrize("case", list(BAD_DEMOS))
+def test_bad_demonstration_csv(tmp_path, capsys, case):
+    text, fragment = BAD_DEMOS[case]
+    (tmp_path / "bad.csv").write_text(text)
+    rc = main(["fit", str(tmp_path / "bad.csv"), "-o", str(tmp_path / "model.json")])
+    _assert_clean_failure(rc, capsys, fragment, tmp_path, ["bad.csv"])
+
+
+@pytest.mark.parametrize("case", ["mismatched lengths", "not rotations", "corrupt npz", "missing file"])
+def test_bad_demonstration_npz(tmp_path, capsys, case):
+    t = np.linspace(0, 1, 10)
+    path = tmp_path / "bad.npz"
+    if case == "mismatched lengths":
+        np.savez(path, t=t, positions=np.zeros((9, 3)))
+        fragment = "positions='9 rows'"
+    elif case == "not rotations":
+        np.savez(path, t=t, orientations=np.tile(2.0 * np.eye(3), (10, 1, 1)))
+        fragment = "orientations[0]"
+    elif case == "corrupt npz":
+        path.write_bytes(b"PK\x03\x04 truncated")
+        fragment = "NPZ"
+    else:
+        fragment = "absent.npz"
+    target = path if case != "missing file" else tmp_path / "absent.npz"
+    before = sorted(p.name for p in tmp_path.iterdir())
+    rc = main(["fit", str(target), "-o", str(tmp_path / "model.json")])
+    _assert_clean_failure(rc, capsys, fragment, tmp_path, before)
+
+
+@pytest.mark.parametrize("options, fragment", [
+    (["--basis", "0"], "--basis=0"),
+    (["--basis", "-3"], "--basis=-3"),
+    (["--rotation-basis", "0"], "--rotation-basis=0"),
+    (["--smooth", "-0.1"], "--smooth=-0.1"),
+])
+def test_bad_fit_options(fitted, tmp_path, capsys, options, fragment):
+    _, demo_csv, _ = fitted
+    rc = main(["fit", str(demo_csv), "-o", str(tmp_path / "m.json"), *options])
+    _assert_clean_failure(rc, capsys, fragment, tmp_path, [])
+
+
+@pytest.mark.parametrize("options, fragment", [
+    (["--duration", "0"], "--duration=0.0"),
+    (["--duration", "-2"], "--duration=-2.0"),
+    (["--samples", "0"], "--samples=0"),
+    (["--samples", "-5"], "--samples=-5"),
+    (["--goal", "1,2"], "--goal='1.0,2.0'"),
+    (["--start-quat", "0,0,0,0"], "--start-quat='0.0,0.0,0.0,0.0'"),
+    (["--goal-quat", "0,0,0,0"], "--goal-quat"),
+])
+def test_bad_rollout_options(fitted, tmp_path, capsys, options, fragment):
+    _, _, model = fitted
+    rc = main(["rollout", str(model), "-o", str(tmp_path / "out.csv"), *options])
+    _assert_clean_failure(rc, capsys, fragment, tmp_path, [])
+
+
+def test_unparsable_option_is_one_line_exit_2(fitted, tmp_path, capsys):
+    _, _, model = fitted
+    with pytest.raises(SystemExit) as info:
+        main(["rollout", str(model), "-o", str(tmp_path / "out.csv"), "--duration", "soon"])
+    assert info.value.code == 2
+    _assert_clean_failure(2, capsys, "--duration", tmp_path, [])
+
+
+@pytest.mark.parametrize("case", ["garbage", "truncated", "other version", "other format", "binary"])
+def test_bad_model_file(fitted, tmp_path, capsys, case):
+    _, _, good = fitted
+    text = good.read_text()
+    path = tmp_path / "model.json"
+    if case == "garbage":
+        path.write_text("this is not a model\n")
+        fragment = "not valid JSON"
+    elif case == "truncated":
+        path.write_text(text[: len(text) // 2])
+        fragment = "not valid JSON"
+    elif case == "binary":
+        path.write_bytes(b"\xff\xfe\x00\x81" * 10)
+        fragment = "model="
+    else:
+        data = json.loads(text)
+        key, value = ("format_version", 99) if case == "other version" else ("format", "pydmps")
+        data[key] = value
+        path.write_text(json.dumps(data))
+        fragment = f"{key}="
+    rc = main(["rollout", str(path), "-o", str(tmp_path / "out.csv")])
+    _assert_clean_failure(rc, capsys, fragment, tmp_path, ["model.json"])
+
+
+def test_failed_rollout_keeps_an_existing_output(fitted, tmp_path, capsys):
+    _, _, model = fitted
+    out = tmp_path / "out.csv"
+    out.write_text("previous\n")
+    rc = main(["rollout", str(model), "-o", str(out), "--duration", "0"])
+    _assert_clean_failure(rc, capsys, "--duration", tmp_path, ["out.csv"])
+    assert out.read_text() == "previous\n"
+
+
+def test_rollout_csv_reads_back_as_a_demonstration(fitted, tmp_path):
+    """The rollout CSV is a demonstration CSV plus extra columns: strip them and it loads."""
+    _, _, model = fitted
+    out = tmp_path / "out.csv"
+    assert main(["rollout", str(model), "-o", str(out), "--samples", "40"]) == 0
+    header, data = _read(out)
+    keep = [header.index(c) for c in ("t", "x", "y", "z", "qw", "qx", "qy", "qz")]
+    with open(tmp_path / "again.csv", "w") as f:
+        f.write(",".join(header[i] for i in keep) + "\n")
+        f.writelines(",".join(repr(v) for v in row) + "\n" for row in data[:, keep].tolist())
+    demo = load_demonstration(tmp_path / "again.csv")
+    assert demo.n_samples == 40 and demo.position_columns == ("x", "y", "z")
