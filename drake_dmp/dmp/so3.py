@@ -150,10 +150,15 @@ def quat_exp(w) -> np.ndarray:
     return np.concatenate([np.cos(0.5 * theta), k * w], -1)
 
 
-def quat_log(q) -> np.ndarray:
-    """Unit quaternion -> rotation vector (``2 log q``, shortest way: ``q ~ -q``)."""
+def quat_log(q, shortest: bool = True) -> np.ndarray:
+    """Unit quaternion -> rotation vector ``2 log q``.
+
+    ``shortest=True`` identifies ``q ~ -q`` (angle in ``[0, pi]``); ``shortest=False`` keeps the
+    sign, as Ude et al. 2014's quaternion error ``2 log(q_g * conj(q))`` does (angle in ``[0, 2 pi]``).
+    """
     q = np.asarray(q, dtype=float)
-    q = np.where(q[..., :1] < 0, -q, q)
+    if shortest:
+        q = np.where(q[..., :1] < 0, -q, q)
     v = q[..., 1:]
     nv = np.linalg.norm(v, axis=-1, keepdims=True)
     theta = 2.0 * np.arctan2(nv, q[..., :1])

@@ -1,0 +1,232 @@
+"""Learning a DMP from one or several demonstrations (thesis 2.8-2.10, 2.16-2.18, algorithm 1).
+
+A demonstration is any object with ``t (T,)``, ``positions (T, D) | None``,
+``position_columns`` and ``orientations (T, 3, 3) | None`` (duck typing: this layer does not
+import :mod:`drake_dmp.demonstrations`).  The first demonstration is the *reference*: its
+start, goal, duration and sample count become the model's defaults; every demonstration is
+learned on its own time base ``tau_i = T_i / H`` with its own start and goal.
+
+Forcing targets come from :func:`.dynamics.forcing_target` (2.8/2.16, the exact inverse of the
+acceleration the rollout and the Drake systems use) and the weights from :func:`.lwr.lwr_weights`.
+
+Rotation: the thesis regresses against ``x gamma(t)`` in 2.18 but rolls out with
+``x D``, ``D = diag(log(R_g R_0^T))`` in 2.15/2.19, so the learned weights would not reproduce
+the demonstration.  We use ``D`` in both, as Ude et al. 2014 do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..errors import DemonstrationError, ParameterError, field_error
+from . import dynamics, so3
+from .derivatives import angular_velocity, time_derivatives
+from .lwr import RIDGE, lwr_weights
+from .model import ORIENTATION_KINDS, Basis, DmpModel, Gains, OrientationDmp, TranslationDmp
+from .phase import phase, tau_for
+
+EULER_COLUMNS = ("alpha", "beta", "gamma")
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A named parameterisation.  ``phase_horizon=None`` means ``H = T`` (tau = 1 for the demo)."""
+
+    gains: Gains = field(default_factory=Gains)
+    placement: str = "even"
+    phase_horizon: float | None = 5.0
+    scaling: str = "per_axis"
+    n_basis: int = 100
+    rotation_basis: int = 100
+    overlap: float = 0.7  # "even" placement: basis sigma in time / centre spacing
+    unit_tol: float = 1e-3  # |g - y0| below unit_tol * demo size -> unit axis
+    ridge: float = RIDGE
+    doc: str = ""
+
+
+PRESETS: dict[str, Preset] = {
+    "thesis": Preset(
+        placement="thesis", phase_horizon=None,
+        doc="The thesis verbatim: gains 25/4/1, centres 2.6 and widths 2.7 (DeWolf's pydmps), "
+            "x = exp(-t) with t in seconds (H = T), per-axis scaling (g - y0, 2.4/2.15)."),
+    "default": Preset(
+        placement="even", phase_horizon=5.0,
+        doc="Same gains; H = 5 whatever T is, so the forcing has decayed to 0.7 % at the end of "
+            "any demonstration (a 2 s stroke or a 60 s task) and the DMP converges on time; "
+            "basis centres even in time with a constant width in time, so the end is resolved "
+            "as finely as the middle; per-axis scaling with the unit-axis guard."),
+}
+OVERRIDES = ("alpha_y_dot", "alpha_y", "alpha_x", "phase_horizon", "placement", "overlap", "unit_tol", "ridge")
+
+
+def _preset(name: str, scaling: str | None, overrides: dict) -> Preset:
+    if name not in PRESETS:
+        raise field_error(ParameterError, "preset", name, f"must be one of {tuple(PRESETS)}")
+    p = PRESETS[name]
+    unknown = sorted(set(overrides) - set(OVERRIDES))
+    if unknown:
+        raise field_error(ParameterError, unknown[0], overrides[unknown[0]], f"unknown option; known: {OVERRIDES}")
+    gains = {k: overrides.pop(k) for k in ("alpha_y_dot", "alpha_y", "alpha_x") if k in overrides}
+    for k, v in list(gains.items()) + [(k, overrides[k]) for k in ("overlap", "unit_tol", "ridge")
+                                       if k in overrides]:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0 or (
+                v == 0 and k not in ("unit_tol", "ridge")):
+            raise field_error(ParameterError, k, v, "must be a positive number")
+    if "phase_horizon" in overrides and overrides["phase_horizon"] is not None:
+        h = overrides["phase_horizon"]
+        if isinstance(h, bool) or not isinstance(h, (int, float)) or not np.isfinite(h) or h <= 0:
+            raise field_error(ParameterError, "phase_horizon", h, "must be positive (or None for H = T)")
+    if scaling is not None:
+        if scaling not in dynamics.SCALINGS:
+            raise field_error(ParameterError, "scaling", scaling, f"must be one of {dynamics.SCALINGS}")
+        overrides["scaling"] = scaling
+    return replace(p, gains=replace(p.gains, **gains), **overrides)
+
+
+def _count(value, name: str, default: int) -> int:
+    value = default if value is None else value
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise field_error(ParameterError, name, value, "must be a positive integer")
+    return int(value)
+
+
+def _times(demo, i: int) -> np.ndarray:
+    t = np.asarray(getattr(demo, "t", None), dtype=float)
+    if t.ndim != 1 or t.size < 3:
+        raise field_error(DemonstrationError, f"demos[{i}].t", t.shape, "needs at least 3 samples")
+    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise field_error(DemonstrationError, f"demos[{i}].t", "t", "times must be finite and increase strictly")
+    return t
+
+
+def _array(demo, name: str, i: int, t: np.ndarray, tail: tuple) -> np.ndarray | None:
+    value = getattr(demo, name, None)
+    if value is None:
+        return None
+    arr = np.asarray(value, dtype=float)
+    if arr.shape[:1] != t.shape or (tail and arr.shape[1:] != tail) or arr.ndim != 1 + max(len(tail), 1):
+        raise field_error(DemonstrationError, f"demos[{i}].{name}", arr.shape, f"expected ({t.size}, ...)")
+    if not np.all(np.isfinite(arr)):
+        raise field_error(DemonstrationError, f"demos[{i}].{name}", "NaN/inf", "must be finite")
+    return arr
+
+
+# ---- one regression ------------------------------------------------------------------------
+def _regress(rows, basis: Basis, ridge: float) -> np.ndarray:
+    x = np.concatenate([r[0] for r in rows])
+    f = np.concatenate([r[1] for r in rows])
+    s = np.concatenate([np.broadcast_to(r[2], r[1].shape) for r in rows])
+    b = np.concatenate([np.broadcast_to(r[3], r[1].shape) for r in rows])
+    return lwr_weights(x, f, s, b, basis.centers, basis.widths, ridge)
+
+
+def _fit_linear(series, columns, n_basis, cfg: Preset, horizon, size, smooth) -> TranslationDmp:
+    """A :class:`TranslationDmp` from ``series = [(t, y (T, D)), ...]``; ``size`` sets the unit-axis guard."""
+    g_ = cfg.gains
+    basis = Basis.make(n_basis, g_.alpha_x, horizon, cfg.placement, cfg.overlap)
+    y0_ref, g_ref = series[0][1][0], series[0][1][-1]
+    unit = np.abs(g_ref - y0_ref) <= cfg.unit_tol * size
+    rows = []
+    for t, y in series:
+        tau = tau_for(t[-1] - t[0], horizon)
+        v, a = time_derivatives(t, y, smooth)
+        f = dynamics.forcing_target(y[-1] - y, v, a, tau, g_.alpha_y_dot, g_.alpha_y)
+        s, b = dynamics.scaling_terms(cfg.scaling, y[0], y[-1], y[0], y[-1], unit, g_.stiffness, learning=True)
+        rows.append((phase(t - t[0], tau, g_.alpha_x), f, np.diag(s), b))
+    return TranslationDmp(tuple(columns), g_, basis, _regress(rows, basis, cfg.ridge), y0_ref.copy(),
+                          g_ref.copy(), cfg.scaling, unit)
+
+
+def _quat_error_series(r: np.ndarray) -> np.ndarray:
+    """Ude et al. 2014: ``2 log(q_g * conj(q(t)))`` on continuous quaternions, ``q_g . q_0 >= 0``."""
+    q = so3.quat_continuous(so3.matrix_to_quat(r))
+    qg = q[-1] if q[-1] @ q[0] >= 0 else -q[-1]
+    return so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q)), shortest=False)
+
+
+def _fit_rotation(series, kind, n_basis, cfg: Preset, horizon, smooth) -> OrientationDmp:
+    g_ = cfg.gains
+    basis = Basis.make(n_basis, g_.alpha_x, horizon, cfg.placement, cfg.overlap)
+    errors = [(_quat_error_series(r) if kind == "quaternion" else so3.rotation_error(r[-1], r)) for _, r in series]
+    size = float(np.linalg.norm(errors[0], axis=-1).max())
+    unit = np.abs(errors[0][0]) <= cfg.unit_tol * size
+    rows = []
+    for (t, r), e in zip(series, errors):
+        tau = tau_for(t[-1] - t[0], horizon)
+        w, dw = angular_velocity(t, r, smooth)
+        f = dynamics.forcing_target(e, w, dw, tau, g_.alpha_y_dot, g_.alpha_y)
+        zero = np.zeros(3)
+        s, b = dynamics.scaling_terms(cfg.scaling, zero, e[0], zero, e[0], unit, g_.stiffness, learning=True)
+        rows.append((phase(t - t[0], tau, g_.alpha_x), f, np.diag(s), b))
+    r_ref = series[0][1]
+    return OrientationDmp(kind, g_, basis, _regress(rows, basis, cfg.ridge), r_ref[0].copy(), r_ref[-1].copy(),
+                          cfg.scaling, unit)
+
+
+def _fit_axes(series, rotation_basis, cfg: Preset, horizon, smooth) -> OrientationDmp:
+    counts = rotation_basis if isinstance(rotation_basis, (tuple, list)) else (rotation_basis,) * 3
+    if len(counts) != 3:
+        raise field_error(ParameterError, "rotation_basis", rotation_basis, "needs one count or three")
+    counts = [_count(c, "rotation_basis", cfg.rotation_basis) for c in counts]
+    angles = [(t, np.unwrap(so3.matrix_to_euler_zyx(r), axis=0)) for t, r in series]
+    size = float(np.ptp(angles[0][1], axis=0).max())
+    axes = tuple(_fit_linear([(t, a[:, [j]]) for t, a in angles], (EULER_COLUMNS[j],), counts[j], cfg,
+                             horizon, size, smooth) for j in range(3))
+    r_ref = series[0][1]
+    unit = np.array([bool(a.unit_axes[0]) for a in axes])
+    return OrientationDmp("axes", cfg.gains, axes[0].basis, np.zeros((axes[0].basis.size, 3)), r_ref[0].copy(),
+                          r_ref[-1].copy(), cfg.scaling, unit, axes)
+
+
+# ---- public -------------------------------------------------------------------------------
+def fit(demo_or_demos, n_basis=None, rotation_basis=None, orientation: str = "matrix", preset: str = "default",
+        scaling: str | None = None, smooth: float | None = None, **overrides) -> DmpModel:
+    """Learn a :class:`DmpModel` from a demonstration or a list of them.
+
+    ``n_basis``: basis functions per position dimension; ``rotation_basis``: of the orientation
+    DMP (for ``orientation="axes"`` one count or three, one per Euler axis).  ``preset`` is a
+    key of :data:`PRESETS`; ``scaling`` overrides its spatial scaling (``"per_axis"``,
+    ``"goal_shift"``, ``"rotodilation"``); ``smooth`` is a Savitzky-Golay window in seconds for
+    the derivatives; ``overrides`` are any of :data:`OVERRIDES`.
+    """
+    cfg = _preset(preset, scaling, dict(overrides))
+    if orientation not in ORIENTATION_KINDS:
+        raise field_error(ParameterError, "orientation", orientation, f"must be one of {ORIENTATION_KINDS}")
+    demos = list(demo_or_demos) if isinstance(demo_or_demos, (list, tuple)) else [demo_or_demos]
+    if not demos:
+        raise field_error(DemonstrationError, "demos", [], "need at least one demonstration")
+    n_basis = _count(n_basis, "n_basis", cfg.n_basis)
+    times = [_times(d, i) for i, d in enumerate(demos)]
+    pos = [_array(d, "positions", i, t, ()) for i, (d, t) in enumerate(zip(demos, times))]
+    rot = [_array(d, "orientations", i, t, (3, 3)) for i, (d, t) in enumerate(zip(demos, times))]
+    if pos[0] is None and rot[0] is None:
+        raise field_error(DemonstrationError, "demos[0].positions", None, "a demonstration needs positions or orientations")
+    for i in range(1, len(demos)):
+        if (pos[i] is None) != (pos[0] is None) or (rot[i] is None) != (rot[0] is None) or (
+                pos[i] is not None and pos[i].shape[1] != pos[0].shape[1]):
+            raise field_error(DemonstrationError, f"demos[{i}]", "parts", "must have the same parts and columns as demos[0]")
+    duration = float(times[0][-1] - times[0][0])
+    horizon = duration if cfg.phase_horizon is None else float(cfg.phase_horizon)
+    model = DmpModel(duration=duration, phase_horizon=horizon, n_samples=int(times[0].size), preset=preset,
+                     settings={"placement": cfg.placement, "overlap": cfg.overlap, "unit_tol": cfg.unit_tol,
+                               "ridge": cfg.ridge, "smooth": smooth, "n_demos": len(demos),
+                               "phase_horizon_rule": "H = T" if cfg.phase_horizon is None else "fixed"})
+    if pos[0] is not None:
+        cols = tuple(getattr(demos[0], "position_columns", None) or ("x", "y", "z")[:pos[0].shape[1]])
+        if len(cols) != pos[0].shape[1]:
+            raise field_error(DemonstrationError, "position_columns", cols, f"needs {pos[0].shape[1]} names")
+        size = float(np.ptp(pos[0], axis=0).max())
+        model.translation = _fit_linear(list(zip(times, pos)), cols, n_basis, cfg, horizon, size, smooth)
+    if rot[0] is not None:
+        for i, r in enumerate(rot):
+            so3.check_rotations(r, f"demos[{i}].orientations")
+        series = list(zip(times, rot))
+        if orientation == "axes":
+            model.orientation = _fit_axes(series, rotation_basis if rotation_basis is not None else cfg.rotation_basis,
+                                          cfg, horizon, smooth)
+        else:
+            model.orientation = _fit_rotation(series, orientation, _count(rotation_basis, "rotation_basis",
+                                                                           cfg.rotation_basis), cfg, horizon, smooth)
+    return model
