@@ -93,6 +93,36 @@ def test_position_subset_and_orientation_kinds(tmp_path):
         assert main(["rollout", str(model), "-o", str(out), "--samples", "50"]) == 0
         header, data = _read(out)
         assert header == ["t", "qw", "qx", "qy", "qz", "wx", "wy", "wz"] and data.shape == (50, 8)
+    assert main(["rollout", str(model), "-o", str(tmp_path / "none.csv"), "--start", "0,0,0"]) == 2
+    assert not (tmp_path / "none.csv").exists()
+
+
+def test_fit_from_a_ros2_bag_with_topic_and_smoothing(tmp_path, capsys):
+    from rosbags.rosbag2 import Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    store, pose = get_typestore(Stores.ROS2_HUMBLE), "geometry_msgs/msg/PoseStamped"
+    ty = store.types
+    demo = _demo().resampled(100)
+    with Writer(tmp_path / "bag", version=9) as w:
+        conns = [w.add_connection(name, pose, typestore=store) for name in ("/left", "/right")]
+        for i, (t, p, q) in enumerate(zip(demo.t, demo.positions, demo.quaternions)):
+            msg = ty[pose](header=ty["std_msgs/msg/Header"](
+                stamp=ty["builtin_interfaces/msg/Time"](sec=int(t), nanosec=round((t % 1) * 1e9)), frame_id="w"),
+                pose=ty["geometry_msgs/msg/Pose"](position=ty["geometry_msgs/msg/Point"](x=p[0], y=p[1], z=p[2]),
+                                                  orientation=ty["geometry_msgs/msg/Quaternion"](
+                                                      w=q[0], x=q[1], y=q[2], z=q[3])))
+            for conn in conns:
+                w.write(conn, i, store.serialize_cdr(msg, pose))
+    model = tmp_path / "m.json"
+    assert main(["fit", str(tmp_path / "bag"), "-o", str(model)]) == 2
+    assert "/left, /right" in capsys.readouterr().err and not model.exists()
+    assert main(["fit", str(tmp_path / "bag"), "-o", str(model), "--topic", "/right", "--smooth", "0.05"]) == 0
+    assert main(["rollout", str(model), "-o", str(tmp_path / "o.csv")]) == 0
+    _, data = _read(tmp_path / "o.csv")
+    assert data.shape == (100, 14)
+    err = np.abs(data[:, 1:4] - demo.positions).max(axis=0) / np.ptp(demo.positions, axis=0)
+    assert np.all(err < 0.05), err
 
 
 def test_installed_console_script(fitted, tmp_path):

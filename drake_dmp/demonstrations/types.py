@@ -33,11 +33,15 @@ def _check_finite(a: np.ndarray, field: str) -> None:
                           "values must be finite (no NaN/inf)")
 
 
-def _check_times(t) -> np.ndarray:
+def _as_float(a, field: str) -> np.ndarray:
     try:
-        t = np.asarray(t, dtype=float)
+        return np.asarray(a, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise field_error(DemonstrationError, "t", t, f"times must be numbers ({exc})") from None
+        raise field_error(DemonstrationError, field, a, f"must be an array of numbers ({exc})") from None
+
+
+def _check_times(t) -> np.ndarray:
+    t = _as_float(t, "t")
     if t.ndim != 1:
         raise field_error(DemonstrationError, "t", t.shape, "times must be a 1-D array")
     if t.size < MIN_SAMPLES:
@@ -98,7 +102,7 @@ class Demonstration:
                               "a demonstration needs positions, orientations or both")
         columns: tuple[str, ...] = ()
         if positions is not None:
-            p = np.asarray(positions, dtype=float)
+            p = _as_float(positions, "positions")
             if p.ndim == 1:
                 p = p[:, None]
             if p.ndim != 2:
@@ -113,7 +117,7 @@ class Demonstration:
             raise field_error(DemonstrationError, "position_columns", position_columns,
                               "given without positions")
         if orientations is not None:
-            r = np.asarray(orientations, dtype=float)
+            r = _as_float(orientations, "orientations")
             if r.ndim != 3 or r.shape[1:] != (3, 3):
                 raise field_error(DemonstrationError, "orientations", r.shape, "must be (T, 3, 3)")
             if r.shape[0] != n:
@@ -132,7 +136,7 @@ class Demonstration:
         """Orientations given as unit quaternions ``(w, x, y, z)`` (normalised; zero norm is an error)."""
         r = None
         if quaternions is not None:
-            q = np.asarray(quaternions, dtype=float)
+            q = _as_float(quaternions, "quaternions")
             if q.ndim != 2:
                 raise field_error(DemonstrationError, "quaternions", q.shape, "must be (T, 4)")
             r = so3.quat_to_matrix(so3.check_quaternions(q, "quaternions"))
@@ -143,7 +147,7 @@ class Demonstration:
         """Orientations given as Euler ZYX angles ``(alpha, beta, gamma)``, ``R = Rz Ry Rx`` (A.5)."""
         r = None
         if angles is not None:
-            a = np.asarray(angles, dtype=float)
+            a = _as_float(angles, "angles")
             if a.ndim != 2 or a.shape[1] != 3:
                 raise field_error(DemonstrationError, "angles", a.shape, "must be (T, 3)")
             _check_finite(a, "angles")

@@ -48,6 +48,8 @@ def test_arrays_are_copied_and_read_only():
     ({"t": T, "positions": P[:, :2], "position_columns": ("y", "x")}, "position_columns='y,x'"),
     ({"t": T, "positions": P[:, :2], "position_columns": ("x", "y", "z")}, "position_columns='x,y,z'"),
     ({"t": T, "positions": np.zeros((11, 4))}, "positions="),
+    ({"t": T, "positions": [["a"]] * 11}, "positions="),
+    ({"t": ["0", "b", "1"], "positions": np.zeros((3, 1))}, "t="),
     ({"t": T}, "positions=None"),
     ({"t": T, "orientations": np.tile(np.eye(3), (10, 1, 1))}, "orientations='10 matrices'"),
     ({"t": T, "orientations": np.tile(np.diag([1.0, 1.0, -1.0]), (11, 1, 1))}, "orientations[0]="),
