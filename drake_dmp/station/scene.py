@@ -160,7 +160,7 @@ def set_cube_poses(plant: MultibodyPlant, plant_context, scenario: Scenario, han
     for cube in scenario.cubes:
         body = handles.cube_bodies[cube.name]
         plant.SetFreeBodyPose(plant_context, body, poses.get(cube.name, cube_initial_pose(scenario, cube)))
-        plant.SetFreeBodySpatialVelocity(body, _zero_velocity(), plant_context)
+        plant.SetFreeBodySpatialVelocity(plant_context, body, _zero_velocity())
 
 
 def _zero_velocity():

@@ -1,0 +1,208 @@
+"""The Baxter station: plant + scene + controllers in a caller's builder, or as one Diagram.
+
+Ports (dotted names; inputs exist for every *active* arm, ``gripper_width`` for both hands):
+
+=============================== ====== ==============================================================
+``baxter.<side>.X_WE_desired``  in     RigidTransform (abstract): desired endpoint pose in world;
+                                       unconnected = hold the initial endpoint pose
+``baxter.<side>.gripper_width`` in     [m] inner jaw gap (1-vector); unconnected = initial width
+``baxter.state``                out    Baxter's [q; v] (19 + 19: head, arms, fingers; plant order)
+``baxter.<side>.X_WE``          out    measured endpoint (``<side>_gripper`` frame) pose
+``baxter.<side>.q_command``     out    full q commanded by that arm's diff IK (active arms)
+``baxter.<side>.ik_status``     out    [unreachable 0/1, position error m, angle error rad]
+``cube.<name>.X_WC``            out    pose of each cube
+``body_poses``                  out    every body's pose (plant output)
+``contact_results``             out    the plant's ContactResults
+``query_object``                out    SceneGraph's QueryObject
+=============================== ====== ==============================================================
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import logging
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import MatrixGain, StateInterpolatorWithDiscreteDerivative
+
+from . import controllers as ctl
+from . import scene
+from .baxter import SIDES, BaxterInstance, add_baxter
+from .scenario import Scenario, load_scenario
+
+log = logging.getLogger(__name__)
+
+
+class BodyPoseSelector(LeafSystem):
+    """Picks one body's pose out of the plant's ``body_poses`` output."""
+
+    def __init__(self, body_index: int):
+        super().__init__()
+        self._index = int(body_index)
+        self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
+        self.DeclareAbstractOutputPort("X_WB", lambda: AbstractValue.Make(RigidTransform()), self._calc)
+
+    def _calc(self, context, output):
+        output.set_value(self.get_input_port(0).Eval(context)[self._index])
+
+
+@dc.dataclass
+class Station:
+    """Handle of a station added to a builder: its systems, named ports and initial conditions."""
+
+    scenario: Scenario
+    plant: MultibodyPlant
+    scene_graph: object
+    baxter: BaxterInstance
+    controller_plant: MultibodyPlant
+    controller_baxter: BaxterInstance
+    scene: scene.SceneHandles
+    q0: np.ndarray
+    inputs: dict[str, object] = dc.field(default_factory=dict)
+    outputs: dict[str, object] = dc.field(default_factory=dict)
+    systems: dict[str, object] = dc.field(default_factory=dict)
+    meshcat: object = None
+    diagram: Diagram | None = None
+
+    @property
+    def active_arms(self) -> tuple[str, ...]:
+        return tuple(self.scenario.baxter.active_arms)
+
+    def input_port(self, name: str):
+        return self.inputs[name]
+
+    def output_port(self, name: str):
+        return self.outputs[name]
+
+    # --- initial conditions -----------------------------------------------------------------------
+    def initial_endpoint_pose(self, side: str, q: np.ndarray | None = None) -> RigidTransform:
+        """FK of the endpoint for Baxter positions ``q`` (default: the initial ones)."""
+        context = self.controller_plant.CreateDefaultContext()
+        self.controller_plant.SetPositions(context, self.q0 if q is None else q)
+        return self.controller_baxter.gripper_frame(side).CalcPoseInWorld(context)
+
+    def set_initial_conditions(self, root_context, arm_q: dict[str, np.ndarray] | None = None,
+                               gripper_widths: dict[str, float] | None = None,
+                               cube_poses: dict[str, RigidTransform] | None = None) -> np.ndarray:
+        """Set Baxter's joints, the cubes and the controllers' states consistently in ``root_context``.
+
+        Missing entries keep the scenario's values.  Returns Baxter's full initial q.
+        """
+        arms = ctl.initial_arm_positions(self.scenario, self.controller_baxter)
+        arms.update({k: np.asarray(v, dtype=float) for k, v in (arm_q or {}).items()})
+        widths = {s: ctl.initial_gripper_width(self.scenario, self.controller_baxter, s) for s in SIDES}
+        widths.update(gripper_widths or {})
+        q0 = ctl.full_positions(self.controller_baxter, arms, widths)
+        plant_context = self.plant.GetMyMutableContextFromRoot(root_context)
+        self.plant.SetPositions(plant_context, self.baxter.model_instance, q0)
+        self.plant.SetVelocities(plant_context, self.baxter.model_instance, np.zeros(len(q0)))
+        scene.set_cube_poses(self.plant, plant_context, self.scenario, self.scene, cube_poses)
+        command = self.systems["baxter.command"]
+        command.set_defaults(command.GetMyMutableContextFromRoot(root_context), q0, widths)
+        interp = self.systems["baxter.desired_state"]
+        interp.set_initial_position(interp.GetMyMutableContextFromRoot(root_context), q0)
+        for side in self.active_arms:
+            ik = self.systems[f"baxter.{side}.diff_ik"]
+            ik.SetPositions(ik.GetMyMutableContextFromRoot(root_context), q0)
+            hold = self.systems[f"baxter.{side}.pose_hold"]
+            hold.set_default_pose(hold.GetMyMutableContextFromRoot(root_context), self.initial_endpoint_pose(side, q0))
+        return q0
+
+
+def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None, meshcat=None) -> Station:
+    """Add the plant (Baxter, table, cubes), SceneGraph and Baxter's controllers to ``builder``."""
+    scenario = load_scenario(scenario)
+    plant, scene_graph = AddMultibodyPlant(scene.plant_config(scenario), builder)
+    plant.set_name("plant")
+    scene_graph.set_name("scene_graph")
+    baxter = add_baxter(plant, X_WB=RigidTransform([0, 0, scenario.baxter.base_height]))
+    handles = scene.add_scene(plant, scenario)
+    ctl.configure_actuators(plant, baxter, scenario.control)
+    plant.Finalize()
+    scene.filter_scene_collisions(scene_graph, handles, scenario.plant.contact_model)
+    for cube in scenario.cubes:
+        plant.SetDefaultFloatingBaseBodyPose(handles.cube_bodies[cube.name], scene.cube_initial_pose(scenario, cube))
+
+    ctrl_plant, ctrl_baxter = ctl.make_controller_plant(scenario)
+    arms = ctl.initial_arm_positions(scenario, ctrl_baxter)
+    widths = {s: ctl.initial_gripper_width(scenario, ctrl_baxter, s) for s in SIDES}
+    q0 = ctl.full_positions(ctrl_baxter, arms, widths)
+    _set_default_positions(plant, baxter, q0)
+    _set_default_positions(ctrl_plant, ctrl_baxter, q0)
+
+    st = Station(scenario, plant, scene_graph, baxter, ctrl_plant, ctrl_baxter, handles, q0, meshcat=meshcat)
+    add = builder.AddNamedSystem
+
+    command = add("baxter.command", ctl.BaxterCommand(ctrl_baxter, scenario.baxter.active_arms, q0, widths))
+    interp = add("baxter.desired_state",
+                 StateInterpolatorWithDiscreteDerivative(len(q0), scenario.control.diff_ik_period, True))
+    selector = add("baxter.actuated_state", MatrixGain(ctl.desired_state_selector(plant, baxter)))
+    builder.Connect(command.get_output_port(), interp.get_input_port())
+    builder.Connect(interp.get_output_port(), selector.get_input_port())
+    builder.Connect(selector.get_output_port(), plant.get_desired_state_input_port(baxter.model_instance))
+    st.systems.update({"baxter.command": command, "baxter.desired_state": interp})
+
+    endpoints = add("baxter.endpoints", ctl.EndpointPoses(ctrl_plant, ctrl_baxter))
+    builder.Connect(plant.get_state_output_port(baxter.model_instance), endpoints.get_input_port())
+    st.outputs["baxter.state"] = plant.get_state_output_port(baxter.model_instance)
+    for side in SIDES:
+        st.outputs[f"baxter.{side}.X_WE"] = endpoints.GetOutputPort(f"{side}.X_WE")
+        st.inputs[f"baxter.{side}.gripper_width"] = command.width_input(side)
+
+    for side in scenario.baxter.active_arms:
+        hold = add(f"baxter.{side}.pose_hold", ctl.PoseHold(st.initial_endpoint_pose(side)))
+        ik = add(f"baxter.{side}.diff_ik", ctl.make_diff_ik(ctrl_plant, ctrl_baxter, side, scenario, q0))
+        monitor = add(f"baxter.{side}.reachability",
+                      ctl.ReachabilityMonitor(ctrl_plant, ctrl_baxter, side, scenario.control))
+        builder.Connect(hold.get_output_port(), ik.GetInputPort("X_AE_desired"))
+        builder.Connect(hold.get_output_port(), monitor.GetInputPort("X_WE_desired"))
+        builder.Connect(ik.get_output_port(), monitor.GetInputPort("q_command"))
+        builder.Connect(ik.get_output_port(), command.q_input(side))
+        st.inputs[f"baxter.{side}.X_WE_desired"] = hold.get_input_port()
+        st.outputs[f"baxter.{side}.q_command"] = ik.get_output_port()
+        st.outputs[f"baxter.{side}.ik_status"] = monitor.GetOutputPort("ik_status")
+        st.systems.update({f"baxter.{side}.diff_ik": ik, f"baxter.{side}.pose_hold": hold,
+                           f"baxter.{side}.reachability": monitor})
+
+    for cube in scenario.cubes:
+        pick = add(f"cube.{cube.name}.pose", BodyPoseSelector(handles.cube_bodies[cube.name].index()))
+        builder.Connect(plant.get_body_poses_output_port(), pick.get_input_port())
+        st.outputs[f"cube.{cube.name}.X_WC"] = pick.get_output_port()
+    st.outputs["body_poses"] = plant.get_body_poses_output_port()
+    st.outputs["contact_results"] = plant.get_contact_results_output_port()
+    st.outputs["query_object"] = scene_graph.get_query_output_port()
+
+    if meshcat is not None:
+        from .visualization import add_meshcat
+
+        add_meshcat(builder, st, meshcat)
+    log.info("station: %d cubes, active arms %s, contact %s, dt %.4f s", len(scenario.cubes),
+             scenario.baxter.active_arms, scenario.plant.contact_model, scenario.plant.time_step)
+    return st
+
+
+def _set_default_positions(plant: MultibodyPlant, baxter: BaxterInstance, q: np.ndarray) -> None:
+    plant.SetDefaultPositions(baxter.model_instance, q)
+
+
+def build_station_with_handle(scenario: Scenario | str | None = None, meshcat=None) -> tuple[Diagram, Station]:
+    """:func:`build_station` that also returns the :class:`Station` handle."""
+    builder = DiagramBuilder()
+    st = add_station(builder, scenario, meshcat)
+    for name, port in st.inputs.items():
+        builder.ExportInput(port, name)
+    for name, port in st.outputs.items():
+        builder.ExportOutput(port, name)
+    diagram = builder.Build()
+    diagram.set_name("station")
+    st.diagram = diagram
+    return diagram, st
+
+
+def build_station(scenario: Scenario | str | None = None, meshcat=None) -> Diagram:
+    """The whole station as one Diagram with the exported, named ports listed in this module."""
+    return build_station_with_handle(scenario, meshcat)[0]

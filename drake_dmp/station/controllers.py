@@ -1,0 +1,293 @@
+"""Baxter's control: differential IK per active arm, joint PD actuators, gripper, reachability flag.
+
+Data path of one arm (``side``)::
+
+    X_WE_desired ─▶ PoseHold ─▶ DifferentialInverseKinematicsIntegrator ─▶ q_cmd ─┐
+                          └──────────────▶ ReachabilityMonitor ◀──────────────────┤
+    gripper_width ─────────────────────────────▶ BaxterCommand (all 19 q) ◀───────┘
+                       ─▶ StateInterpolatorWithDiscreteDerivative ─▶ [q_d, v_d] ─▶ plant desired state
+
+* Diff IK runs on a *controller plant* of Baxter alone.  Its parameters set the joint position
+  limits and the velocity limits explicitly (``DifferentialInverseKinematicsParameters`` does not read
+  them from the plant): the active arm's joints get the sheet's limits (velocities scaled by
+  ``control.velocity_limit_scale``), every other joint (head, the other arm, fingers) gets zero
+  velocity, so it is held still.  The integrator integrates its own command (open loop), as Drake
+  recommends against feeding back measured positions (drake#9773).
+* Joint-level control uses the plant's PD-controlled actuators (``JointActuator.set_controller_gains``;
+  SAP treats the PD term implicitly, so stiff gains are stable at a 2 ms step) fed with the desired
+  state.  Gravity compensation is exact and free: ``plant.set_gravity_enabled(baxter, False)`` turns
+  gravity off for Baxter's bodies only (cubes keep it); Baxter's real arms are gravity-compensated
+  by their controller too.  The actuator effort limits of the model still clamp the PD output.
+* The gripper command is the inner jaw gap in metres, clipped to the hand's range; the finger
+  actuator's effort limit is the squeezing force limit ``control.gripper_force_limit``.
+* An unreachable target: diff IK respects the position limits, so the joints stop at the limits;
+  :class:`ReachabilityMonitor` compares the commanded endpoint (FK of the IK command) with the
+  target and raises ``unreachable`` (and logs a warning) when the error stays above tolerance.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.inverse_kinematics import (
+    DifferentialInverseKinematicsIntegrator,
+    DifferentialInverseKinematicsParameters,
+)
+from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
+from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from .baxter import HEAD_JOINT, SIDES, BaxterInstance, add_baxter
+from .scenario import ControlConfig, Scenario
+
+log = logging.getLogger(__name__)
+
+#: Layout of the ``ik_status`` output: [unreachable (0/1), position error (m), angle error (rad)].
+IK_STATUS_FIELDS = ("unreachable", "position_error", "angle_error")
+
+
+def make_controller_plant(scenario: Scenario) -> tuple[MultibodyPlant, BaxterInstance]:
+    """Baxter alone, welded like the station's, for kinematics (diff IK, FK of commands)."""
+    plant = MultibodyPlant(time_step=scenario.plant.time_step)
+    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)  # finger coupler
+    baxter = add_baxter(plant, X_WB=RigidTransform([0, 0, scenario.baxter.base_height]))
+    plant.Finalize()
+    plant.set_name("baxter.controller_plant")
+    return plant, baxter
+
+
+def initial_arm_positions(scenario: Scenario, baxter: BaxterInstance) -> dict[str, np.ndarray]:
+    """Initial 7 angles per arm: the explicit ``baxter.<side>_q`` or the named pose."""
+    b = scenario.baxter
+    q = baxter.named_poses[b.initial_pose]
+    return {side: np.asarray(getattr(b, f"{side}_q") if getattr(b, f"{side}_q") is not None else q[side],
+                             dtype=float) for side in SIDES}
+
+
+def initial_gripper_width(scenario: Scenario, baxter: BaxterInstance, side: str) -> float:
+    closed, opened = baxter.jaw_gap_range(side)
+    w = scenario.baxter.initial_gripper_width
+    return opened if w is None else float(np.clip(w, closed, opened))
+
+
+def full_positions(ctrl_baxter: BaxterInstance, arms: dict[str, np.ndarray], widths: dict[str, float]) -> np.ndarray:
+    """Baxter's full position vector (controller-plant order) from arm angles and jaw gaps."""
+    plant = ctrl_baxter.plant
+    context = plant.CreateDefaultContext()
+    for side in SIDES:
+        ctrl_baxter.set_arm_positions(context, side, arms[side])
+        q_f = ctrl_baxter.finger_position_for_gap(side, widths[side])
+        lf, rf = ctrl_baxter.finger_joint_names[side]
+        ctrl_baxter.joint(lf).set_translation(context, q_f)
+        ctrl_baxter.joint(rf).set_translation(context, -q_f)
+    ctrl_baxter.joint(HEAD_JOINT).set_angle(context, 0.0)
+    return plant.GetPositions(context).copy()
+
+
+def diff_ik_parameters(ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side: str,
+                       control: ControlConfig, q0: np.ndarray) -> DifferentialInverseKinematicsParameters:
+    """Diff IK parameters for one arm, with explicit position and velocity limits."""
+    nq, nv = ctrl_plant.num_positions(), ctrl_plant.num_velocities()
+    params = DifferentialInverseKinematicsParameters(nq, nv)
+    params.set_nominal_joint_position(q0)
+    lower, upper = ctrl_plant.GetPositionLowerLimits(), ctrl_plant.GetPositionUpperLimits()
+    # Joints other than this arm's are held: zero velocity, limits widened to include q0.
+    v_max = np.zeros(nv)
+    arm_v = baxter.arm_velocity_indices(side)
+    v_max[arm_v] = control.velocity_limit_scale * ctrl_plant.GetVelocityUpperLimits()[arm_v]
+    held = np.ones(nq, dtype=bool)
+    held[baxter.arm_position_indices(side)] = False
+    lower = np.where(held, np.minimum(lower, q0), lower)
+    upper = np.where(held, np.maximum(upper, q0), upper)
+    params.set_joint_position_limits((lower, upper))
+    params.set_joint_velocity_limits((-v_max, v_max))
+    v = control.max_endpoint_speed
+    params.set_end_effector_translational_velocity_limits([-v, -v, -v], [v, v, v])
+    params.set_end_effector_angular_speed_limit(control.max_endpoint_angular_speed)
+    if control.joint_centering_gain > 0:
+        params.set_joint_centering_gain(control.joint_centering_gain * np.eye(nv))
+    return params
+
+
+def make_diff_ik(ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side: str, scenario: Scenario,
+                 q0: np.ndarray) -> DifferentialInverseKinematicsIntegrator:
+    params = diff_ik_parameters(ctrl_plant, baxter, side, scenario.control, q0)
+    ik = DifferentialInverseKinematicsIntegrator(ctrl_plant, baxter.gripper_frame(side),
+                                                 scenario.control.diff_ik_period, params)
+    ik.set_name(f"baxter.{side}.diff_ik")
+    return ik
+
+
+class PoseHold(LeafSystem):
+    """Passes a desired pose through; when its input is unconnected it holds a default pose.
+
+    The default (a context parameter) is set by the station to the initial endpoint pose, so an arm
+    whose target nobody drives stays where it started.
+    """
+
+    def __init__(self, X_default: RigidTransform):
+        super().__init__()
+        self._X = self.DeclareAbstractParameter(AbstractValue.Make(RigidTransform(X_default)))
+        self.DeclareAbstractInputPort("X_WE_desired", AbstractValue.Make(RigidTransform()))
+        self.DeclareAbstractOutputPort("X_WE", lambda: AbstractValue.Make(RigidTransform()), self._calc)
+
+    def set_default_pose(self, context, X: RigidTransform) -> None:
+        context.get_mutable_abstract_parameter(self._X).set_value(RigidTransform(X))
+
+    def _calc(self, context, output):
+        port = self.get_input_port(0)
+        X = port.Eval(context) if port.HasValue(context) else context.get_abstract_parameter(self._X).get_value()
+        output.set_value(X)
+
+
+class BaxterCommand(LeafSystem):
+    """Assembles Baxter's full desired position vector from the arm IK commands and jaw gaps.
+
+    Inputs ``<side>.q`` (full controller-plant q from that arm's diff IK; only its arm entries are
+    used) for active arms, ``<side>.gripper_width`` (m, optional: unconnected = initial width).
+    Output ``q_desired``: everything not commanded holds the initial value ``q0`` (a parameter).
+    """
+
+    def __init__(self, baxter: BaxterInstance, active_arms, q0: np.ndarray, widths: dict[str, float]):
+        super().__init__()
+        self._baxter = baxter
+        self._active = tuple(active_arms)
+        nq = len(q0)
+        self._q0 = self.DeclareNumericParameter(BasicVector(np.asarray(q0, dtype=float)))
+        self._widths = self.DeclareNumericParameter(BasicVector([float(widths[s]) for s in SIDES]))
+        self._arm_idx = {s: baxter.arm_position_indices(s) for s in SIDES}
+        self._finger_idx = {s: [baxter.joint(n).position_start() for n in baxter.finger_joint_names[s]]
+                            for s in SIDES}
+        self._q_ports = {s: self.DeclareVectorInputPort(f"{s}.q", nq) for s in self._active}
+        self._w_ports = {s: self.DeclareVectorInputPort(f"{s}.gripper_width", 1) for s in SIDES}
+        self.DeclareVectorOutputPort("q_desired", nq, self._calc)
+
+    def set_defaults(self, context, q0: np.ndarray, widths: dict[str, float]) -> None:
+        """Held positions and the widths used while a gripper input is unconnected."""
+        context.get_mutable_numeric_parameter(self._q0).SetFromVector(q0)
+        context.get_mutable_numeric_parameter(self._widths).SetFromVector([widths[s] for s in SIDES])
+
+    def q_input(self, side: str):
+        return self._q_ports[side]
+
+    def width_input(self, side: str):
+        return self._w_ports[side]
+
+    def _calc(self, context, output):
+        q = np.array(context.get_numeric_parameter(self._q0).get_value())
+        for side in self._active:
+            q[self._arm_idx[side]] = self._q_ports[side].Eval(context)[self._arm_idx[side]]
+        for side in SIDES:
+            port = self._w_ports[side]
+            default = context.get_numeric_parameter(self._widths).GetAtIndex(SIDES.index(side))
+            width = float(port.Eval(context)[0]) if port.HasValue(context) else default
+            closed, opened = self._baxter.jaw_gap_range(side)
+            q_f = 0.5 * (float(np.clip(width, closed, opened)) - closed)
+            lf, rf = self._finger_idx[side]
+            q[lf], q[rf] = q_f, -q_f
+        output.SetFromVector(q)
+
+
+class EndpointPoses(LeafSystem):
+    """Measured endpoint poses X_WE per side, by FK of the measured Baxter positions."""
+
+    def __init__(self, ctrl_plant: MultibodyPlant, baxter: BaxterInstance):
+        super().__init__()
+        self._plant, self._baxter = ctrl_plant, baxter
+        self._context = ctrl_plant.CreateDefaultContext()
+        nx = ctrl_plant.num_positions() + ctrl_plant.num_velocities()
+        self._state = self.DeclareVectorInputPort("baxter.state", nx)
+        for side in SIDES:
+            self.DeclareAbstractOutputPort(f"{side}.X_WE", lambda: AbstractValue.Make(RigidTransform()),
+                                           lambda context, out, side=side: self._calc(context, out, side))
+
+    def _calc(self, context, output, side):
+        nq = self._plant.num_positions()
+        self._plant.SetPositions(self._context, self._state.Eval(context)[:nq])
+        output.set_value(self._baxter.gripper_frame(side).CalcPoseInWorld(self._context))
+
+
+class ReachabilityMonitor(LeafSystem):
+    """Flags a target the IK command cannot reach: ``ik_status`` = [unreachable, |dp|, angle].
+
+    The errors compare the target with FK of the diff-IK *command* (so they are independent of the
+    PD tracking).  ``unreachable`` becomes 1 once the error has exceeded the tolerances for
+    ``control.unreachable_after`` seconds *without progress* (the error shrinking by less than
+    1 mm/s and 0.5 deg/s), so a long feasible move is not flagged, while a target beyond the
+    limits (or one running away faster than the velocity limits) is; a warning is logged.
+    """
+
+    def __init__(self, ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side: str, control: ControlConfig):
+        super().__init__()
+        self._plant, self._frame, self._side = ctrl_plant, baxter.gripper_frame(side), side
+        self._context = ctrl_plant.CreateDefaultContext()
+        self._tol_p, self._tol_a = control.unreachable_position_tol, np.radians(control.unreachable_angle_tol_deg)
+        self._after, self._period = control.unreachable_after, control.diff_ik_period
+        self._desired = self.DeclareAbstractInputPort("X_WE_desired", AbstractValue.Make(RigidTransform()))
+        self._q = self.DeclareVectorInputPort("q_command", ctrl_plant.num_positions())
+        # state: [time spent above tolerance, unreachable flag, position error, angle error]
+        self._state = self.DeclareDiscreteState(4)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        self.DeclareVectorOutputPort("ik_status", 3, self._output, {self.xd_ticket()})
+
+    def errors(self, context) -> tuple[float, float]:
+        self._plant.SetPositions(self._context, self._q.Eval(context))
+        X_cmd = self._frame.CalcPoseInWorld(self._context)
+        X_des = self._desired.Eval(context)
+        dp = float(np.linalg.norm(X_des.translation() - X_cmd.translation()))
+        da = float(X_cmd.rotation().InvertAndCompose(X_des.rotation()).ToAngleAxis().angle())
+        return dp, da
+
+    def _update(self, context, discrete_state):
+        timer, flag, dp_prev, da_prev = context.get_discrete_state(0).get_value()
+        dp, da = self.errors(context)
+        far = dp > self._tol_p or da > self._tol_a
+        # Progress = the error shrinks by more than 1 mm/s or 0.5 deg/s: a long but feasible move.
+        progressing = (dp < dp_prev - 1e-3 * self._period) or (da < da_prev - np.radians(0.5) * self._period)
+        timer = timer + self._period if far and not progressing else 0.0
+        new_flag = 1.0 if timer >= self._after else 0.0
+        if new_flag and not flag:
+            log.warning("baxter.%s: target unreachable at t=%.2f s (endpoint command %.1f mm / %.2f deg away)",
+                        self._side, context.get_time(), 1e3 * dp, np.degrees(da))
+        elif flag and not new_flag:
+            log.info("baxter.%s: target reachable again at t=%.2f s", self._side, context.get_time())
+        discrete_state.get_mutable_vector(0).SetFromVector([timer, new_flag, dp, da])
+
+    def _output(self, context, output):
+        output.SetFromVector(context.get_discrete_state(0).get_value()[1:])
+
+
+def configure_actuators(plant: MultibodyPlant, baxter: BaxterInstance, control: ControlConfig) -> None:
+    """PD gains on every Baxter actuator; gripper force limit; gravity off for Baxter (compensation)."""
+    finger_joints = {baxter.finger_joint_names[s][0] for s in SIDES}
+    # GetJointActuatorIndices(instance) is empty before Finalize(), so walk all actuators.
+    for i in range(plant.num_actuators()):
+        actuator = plant.get_mutable_joint_actuator(JointActuatorIndex(i))
+        if actuator.model_instance() != baxter.model_instance:
+            continue
+        if actuator.joint().name() in finger_joints:
+            actuator.set_controller_gains(PdControllerGains(p=control.gripper_kp, d=control.gripper_kd))
+            actuator.set_effort_limit(control.gripper_force_limit)
+        else:
+            actuator.set_controller_gains(PdControllerGains(p=control.arm_kp, d=control.arm_kd))
+    plant.set_gravity_enabled(baxter.model_instance, False)
+
+
+def desired_state_selector(plant: MultibodyPlant, baxter: BaxterInstance) -> np.ndarray:
+    """Matrix mapping Baxter's [q; v] (instance order) to the desired-state port's [q_a; v_a] order."""
+    nq = plant.num_positions(baxter.model_instance)
+    nv = plant.num_velocities(baxter.model_instance)
+    q_start = min(plant.get_joint(j).position_start() for j in plant.GetJointIndices(baxter.model_instance)
+                  if plant.get_joint(j).num_positions() > 0)
+    v_start = min(plant.get_joint(j).velocity_start() for j in plant.GetJointIndices(baxter.model_instance)
+                  if plant.get_joint(j).num_velocities() > 0)
+    actuators = [plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices(baxter.model_instance)]
+    na = len(actuators)
+    S = np.zeros((2 * na, nq + nv))
+    for k, a in enumerate(actuators):
+        S[k, a.joint().position_start() - q_start] = 1.0
+        S[na + k, nq + a.joint().velocity_start() - v_start] = 1.0
+    return S

@@ -1,0 +1,50 @@
+"""Meshcat for the station: optional, headless, and recordable to a self-contained HTML replay.
+
+``StartMeshcat()`` serves on localhost without opening a browser, so it works on a headless CI
+machine.  A recording (``meshcat.StartRecording()`` ... ``PublishRecording()``) is turned into one
+offline HTML file by ``meshcat.StaticHtml()``.  Colours (illustration role): Baxter red and black
+(from the model), table wood, target area green, cubes as in the scenario.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+log = logging.getLogger(__name__)
+
+
+def start_meshcat():
+    """A Meshcat server (headless; no browser is opened)."""
+    from pydrake.geometry import StartMeshcat
+
+    meshcat = StartMeshcat()
+    log.info("meshcat at %s", meshcat.web_url())
+    return meshcat
+
+
+def add_meshcat(builder, station, meshcat):
+    """Illustration visualizer of the station's SceneGraph in ``meshcat``; returns the visualizer."""
+    from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
+
+    params = MeshcatVisualizerParams(publish_period=station.scenario.visualization.publish_period)
+    visualizer = MeshcatVisualizer.AddToBuilder(builder, station.scene_graph, meshcat, params)
+    visualizer.set_name("meshcat_visualizer")
+    station.systems["meshcat_visualizer"] = visualizer
+    return visualizer
+
+
+def start_recording(meshcat, set_visualizations_while_recording: bool = False) -> None:
+    """Begin recording every frame the visualizer publishes."""
+    meshcat.StartRecording(set_visualizations_while_recording=set_visualizations_while_recording)
+
+
+def save_recording(meshcat, path: str | Path) -> Path:
+    """Stop recording, publish it, and write the offline HTML replay to ``path``."""
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(meshcat.StaticHtml())
+    log.info("wrote meshcat replay %s (%.1f kB)", path, path.stat().st_size / 1e3)
+    return path
