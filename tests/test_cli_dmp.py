@@ -274,3 +274,12 @@ def test_rollout_csv_reads_back_as_a_demonstration(fitted, tmp_path):
         f.writelines(",".join(repr(v) for v in row) + "\n" for row in data[:, keep].tolist())
     demo = load_demonstration(tmp_path / "again.csv")
     assert demo.n_samples == 40 and demo.position_columns == ("x", "y", "z")
+
+
+def test_output_folder_must_exist_before_any_work(fitted, tmp_path, capsys):
+    _, demo_csv, model = fitted
+    for argv in (["fit", str(demo_csv)], ["rollout", str(model)]):
+        rc = main([*argv, "-o", str(tmp_path / "absent" / "out")])
+        _assert_clean_failure(rc, capsys, "does not exist", tmp_path, [])
+        rc = main([*argv, "-o", str(tmp_path)])
+        _assert_clean_failure(rc, capsys, "is a folder", tmp_path, [])

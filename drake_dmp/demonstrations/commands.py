@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -32,10 +33,21 @@ def _positive_float(value, option: str) -> float | None:
     return value
 
 
+def _output(path: str) -> Path:
+    """Check ``-o`` before any work: its folder must exist and it must not be a folder itself."""
+    out = Path(path)
+    if out.is_dir():
+        raise field_error(ParameterError, "--output", path, "is a folder; give a file name")
+    if not out.parent.is_dir():
+        raise field_error(ParameterError, "--output", path, f"folder {str(out.parent)!r} does not exist")
+    return out
+
+
 def fit_command(args) -> int:
     """``drake-dmp fit DEMO -o MODEL.json``: learn a DMP and save it."""
     import drake_dmp
 
+    output = _output(args.output)
     n_basis = _positive_int(args.basis, "--basis")
     rotation_basis = _positive_int(args.rotation_basis, "--rotation-basis")
     smooth = _positive_float(args.smooth, "--smooth")
@@ -46,7 +58,7 @@ def fit_command(args) -> int:
                           orientation=args.orientation, preset=args.preset,
                           scaling=args.scaling, smooth=smooth)
     log.info("fitted in %.3f s", time.perf_counter() - tic)
-    path = model.save(args.output)
+    path = model.save(output)
     parts = []
     if demo.positions is not None:
         parts.append("positions " + ",".join(demo.position_columns))
@@ -89,6 +101,7 @@ def rollout_command(args) -> int:
     """
     import drake_dmp
 
+    output = _output(args.output)
     duration = _positive_float(args.duration, "--duration")
     samples = args.samples
     if samples is not None and samples < 2:
@@ -112,7 +125,7 @@ def rollout_command(args) -> int:
         value = getattr(traj, name)
         if value is not None and not np.all(np.isfinite(value)):
             raise field_error(ParameterError, name, "NaN/inf", "the rollout diverged; nothing written")
-    path = write_rollout_csv(args.output, traj)
+    path = write_rollout_csv(output, traj)
     t = np.asarray(traj.t)
     print(f"wrote {path} ({t.size} samples over {t[-1] - t[0]:g} s)")
     return 0

@@ -59,6 +59,20 @@ def _write_rows(path, header, columns) -> None:
 
 
 # --- CSV -------------------------------------------------------------------------------------
+def _parse_cells(rows, header) -> np.ndarray:
+    values = np.empty((len(rows), len(header)))
+    for k, (line, row) in enumerate(rows):
+        if len(row) != len(header):
+            raise field_error(DemonstrationError, f"line {line}", len(row),
+                              f"has a different number of fields than the header ({len(header)})")
+        for j, cell in enumerate(row):
+            try:
+                values[k, j] = float(cell)
+            except ValueError:
+                raise field_error(DemonstrationError, f"{header[j]}[{k}]", cell, f"line {line}: not a number") from None
+    return values
+
+
 def _read_csv(path: Path) -> Demonstration:
     with open(path, newline="") as f:
         rows = [(i + 1, r) for i, r in enumerate(csv.reader(f))
@@ -82,15 +96,10 @@ def _read_csv(path: Path) -> Demonstration:
     pos = [c for c in AXES if c in header]
     if not pos and not quat:
         raise field_error(DemonstrationError, "column", "x", "missing: no position (x, y, z) or orientation (qw..qz) columns")
-    values = np.empty((len(rows) - 1, len(header)))
-    for k, (line, row) in enumerate(rows[1:]):
-        if len(row) != len(header):
-            raise field_error(DemonstrationError, f"line {line}", len(row), f"has a different number of fields than the header ({len(header)})")
-        for j, cell in enumerate(row):
-            try:
-                values[k, j] = float(cell)
-            except ValueError:
-                raise field_error(DemonstrationError, f"{header[j]}[{k}]", cell, f"line {line}: not a number") from None
+    try:  # fast path; on failure the loop below names the offending line and column
+        values = np.array([r for _, r in rows[1:]], dtype=float).reshape(len(rows) - 1, len(header))
+    except ValueError:
+        values = _parse_cells(rows[1:], header)
     bad = np.argwhere(~np.isfinite(values))
     if bad.size:
         k, j = bad[0]
