@@ -22,12 +22,15 @@ on Euler ZYX angles, A.5) into the same orientation outputs.
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.common.value import AbstractValue
+from pydrake.math import RotationMatrix
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from ..dmp import so3
 from ..dmp.dynamics import transformation_acceleration
 from ..errors import ParameterError, field_error
-from .common import check_array, check_positive, check_time_step, optional_tau
+from .common import check_array, check_positive, check_time_step, optional_tau, optional_vector
 
 ERRORS = ("matrix", "quaternion")
 ORIENTATION_OUTPUTS = ("orientation", "rotation_matrix", "angular_velocity", "euler_zyx")
@@ -51,15 +54,20 @@ def _declare_orientation_outputs(system, rotation_of, omega_of, prerequisites):
 class RotationalTransformationSystem(LeafSystem):
     """Inputs ``goal`` (quaternion w, x, y, z), ``forcing`` (3), ``temporal_scale`` (optional).
 
-    Outputs ``orientation`` (unit quaternion, ``w >= 0``), ``rotation_matrix`` (9, row-major),
+    ``start`` and ``goal`` are rotation matrices (``goal`` is used while the input is not
+    connected).  Outputs ``orientation`` (unit quaternion, ``w >= 0``), ``rotation_matrix`` (9, row-major),
     ``angular_velocity`` (world frame, ``dR/dt = [omega]x R``), ``euler_zyx`` (A.7-A.9) and
     ``angular_acceleration``.
     """
 
-    def __init__(self, start, alpha_y_dot: float = 25.0, alpha_y: float = 4.0, tau: float = 1.0,
-                 start_angular_velocity=None, error: str = "matrix", time_step: float | None = None):
+    def __init__(self, start, goal=None, alpha_y_dot: float = 25.0, alpha_y: float = 4.0,
+                 tau: float = 1.0, start_angular_velocity=None, error: str = "matrix",
+                 time_step: float | None = None):
         super().__init__()
         r0 = so3.check_rotations(check_array("start_orientation", start, (3, 3)), "start_orientation")
+        rg = r0 if goal is None else so3.check_rotations(check_array("goal_orientation", goal, (3, 3)),
+                                                          "goal_orientation")
+        self.default_goal = so3.matrix_to_quat(rg)
         omega0 = np.zeros(3) if start_angular_velocity is None else check_array(
             "start_angular_velocity", start_angular_velocity, (3,))
         if error not in ERRORS:
@@ -77,41 +85,56 @@ class RotationalTransformationSystem(LeafSystem):
         else:
             self.DeclareDiscreteState(np.concatenate([r0.reshape(9), omega0]))
             self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
+        self._rotation_cache = self.DeclareCacheEntry(
+            "rotation matrix of the state", ValueProducer(
+                allocate=lambda: AbstractValue.Make(np.eye(3)), calc=self._calc_rotation),
+            {self.all_state_ticket()})
+        self._goal_cache = self.DeclareCacheEntry(
+            "goal rotation (9, row-major) and quaternion (4)", ValueProducer(
+                allocate=lambda: AbstractValue.Make(np.zeros(13)), calc=self._calc_goal_rotation),
+            {self.goal_port.ticket()})
         _declare_orientation_outputs(self, self.rotation, self.angular_velocity, {self.all_state_ticket()})
         self.angular_acceleration_port = self.DeclareVectorOutputPort(
             "angular_acceleration", 3, lambda c, o: o.SetFromVector(self.angular_acceleration(c)))
 
-    # --- state access -------------------------------------------------------------------------
+    # --- state access (cached: each is computed once per context change) ----------------------
     def _state(self, context) -> np.ndarray:
         if self.time_step is None:
             return context.get_continuous_state_vector().CopyToVector()
         return context.get_discrete_state(0).CopyToVector()
 
+    def _calc_rotation(self, context, value):
+        if self.time_step is None:
+            q = self._state(context)[:4]
+            value.set_value(_quat_to_matrix(q / np.linalg.norm(q)))
+        else:
+            value.set_value(self._state(context)[:9].reshape(3, 3))
+
+    def _calc_goal_rotation(self, context, value):
+        q = so3.check_quaternions(optional_vector(self.goal_port, context, self.default_goal),
+                                  "goal_orientation")
+        value.set_value(np.concatenate([_quat_to_matrix(q).reshape(9), q]))
+
     def quaternion(self, context) -> np.ndarray:
-        """The unit quaternion of the state (normalised; continuous mode stores it unnormalised)."""
+        """The unit quaternion of the state (continuous mode stores it unnormalised)."""
         if self.time_step is None:
             q = self._state(context)[:4]
             return q / np.linalg.norm(q)
         return so3.matrix_to_quat(self.rotation(context))
 
     def rotation(self, context) -> np.ndarray:
-        if self.time_step is None:
-            return so3.quat_to_matrix(self.quaternion(context))
-        return self._state(context)[:9].reshape(3, 3)
+        return self._rotation_cache.Eval(context)
 
     def angular_velocity(self, context) -> np.ndarray:
         return self._state(context)[-3:]
 
     # --- dynamics -----------------------------------------------------------------------------
-    def goal_quaternion(self, context) -> np.ndarray:
-        return so3.check_quaternions(self.goal_port.Eval(context), "goal_orientation")
-
     def rotation_error(self, context) -> np.ndarray:
         """``gamma`` of 2.14 (or Ude's quaternion error) at the context's state and goal."""
-        q_goal = self.goal_quaternion(context)
+        goal = self._goal_cache.Eval(context)
         if self.error == "quaternion":
-            return so3.quat_log(so3.quat_multiply(q_goal, so3.quat_conjugate(self.quaternion(context))))
-        return so3.rotation_error(so3.quat_to_matrix(q_goal), self.rotation(context))
+            return so3.quat_log(so3.quat_multiply(goal[9:], so3.quat_conjugate(self.quaternion(context))))
+        return so3.rotation_error(goal[:9].reshape(3, 3), self.rotation(context))
 
     def angular_acceleration(self, context) -> np.ndarray:
         """``d(omega)/dt`` of 2.14 / 2.20."""
@@ -123,7 +146,9 @@ class RotationalTransformationSystem(LeafSystem):
     def DoCalcTimeDerivatives(self, context, derivatives):
         state = self._state(context)
         q, omega = state[:4], state[4:]
-        q_dot = 0.5 * so3.quat_multiply(np.concatenate([[0.0], omega]), q)
+        wx, wy, wz = omega  # dq/dt = 1/2 [0, omega] * q (Hamilton product), i.e. dR/dt = [omega]x R
+        q_dot = 0.5 * np.array([[0.0, -wx, -wy, -wz], [wx, 0.0, -wz, wy],
+                                [wy, wz, 0.0, -wx], [wz, -wy, wx, 0.0]]) @ q
         derivatives.get_mutable_vector().SetFromVector(
             np.concatenate([q_dot, self.angular_acceleration(context)]))
 
@@ -132,6 +157,11 @@ class RotationalTransformationSystem(LeafSystem):
         omega = state[9:] + self.time_step * self.angular_acceleration(context)          # 2.21
         rotation = so3.exp_so3(self.time_step * omega) @ state[:9].reshape(3, 3)        # 2.23
         discrete_state.get_mutable_vector(0).SetFromVector(np.concatenate([rotation.reshape(9), omega]))
+
+
+def _quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """Unit quaternion (w, x, y, z) -> matrix with Drake's C++ (a third of scipy's cost)."""
+    return RotationMatrix(Quaternion(q)).matrix()
 
 
 def euler_zyx_rates_to_angular_velocity(angles, rates) -> np.ndarray:

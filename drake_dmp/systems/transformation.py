@@ -11,7 +11,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..dmp.dynamics import transformation_acceleration
-from .common import check_array, check_positive, check_time_step, optional_tau
+from .common import check_array, check_positive, check_time_step, optional_tau, optional_vector
 
 
 class TransformationSystem(LeafSystem):
@@ -22,17 +22,19 @@ class TransformationSystem(LeafSystem):
     Args:
         start: initial position ``y0`` (D,); the movement starts at rest unless
             ``start_velocity`` is given (the thesis's assumption).
+        goal: goal used while the ``goal`` input is not connected (default: ``start``).
         alpha_y_dot, alpha_y: gains of 2.3.
         tau: temporal scale used while ``temporal_scale`` is not connected.
         time_step: ``None`` for continuous state; ``dt`` for the thesis's semi-implicit Euler update
             2.13 (``v <- v + a dt``, then ``y <- y + v dt`` with the *new* ``v``).
     """
 
-    def __init__(self, start, alpha_y_dot: float = 25.0, alpha_y: float = 4.0, tau: float = 1.0,
-                 start_velocity=None, time_step: float | None = None):
+    def __init__(self, start, goal=None, alpha_y_dot: float = 25.0, alpha_y: float = 4.0,
+                 tau: float = 1.0, start_velocity=None, time_step: float | None = None):
         super().__init__()
         start = check_array("start", start, (-1,))
         dim = start.size
+        self.default_goal = start.copy() if goal is None else check_array("goal", goal, (dim,))
         velocity = np.zeros(dim) if start_velocity is None else check_array(
             "start_velocity", start_velocity, (dim,))
         self.dim = dim
@@ -63,7 +65,7 @@ class TransformationSystem(LeafSystem):
         """``dv/dt`` (2.3 / 2.12) at the context's state, goal, forcing and temporal scale."""
         state = self._state_of(context)
         y, v = state[:self.dim], state[self.dim:]
-        goal = self.goal_port.Eval(context)
+        goal = optional_vector(self.goal_port, context, self.default_goal)
         force = self.forcing_port.Eval(context)
         tau = optional_tau(self.temporal_scale_port, context, self.tau)
         return transformation_acceleration(goal - y, v, force, tau, self.alpha_y_dot, self.alpha_y)

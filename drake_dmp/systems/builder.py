@@ -1,0 +1,233 @@
+"""Build a learned DMP into a Drake Diagram, and simulate it.
+
+:class:`DmpDiagram` (made by :func:`build_dmp_diagram`) wires, per part of the model::
+
+    canonical ──phase──▶ forcing ──forcing──▶ transformation ──▶ position/velocity ─┐
+                  goal ─┘          goal ──────┘                                     ├─▶ pose ──▶ dmp.pose
+    canonical ──phase──▶ forcing ──forcing──▶ rotational transformation ──▶ R, w ───┘            dmp.spatial_velocity
+
+Every system is named (``translation.forcing``, ``orientation.transformation`` ...).  Exported
+ports (dotted names):
+
+* outputs ``dmp.pose`` (``RigidTransform`` X_WE), ``dmp.spatial_velocity`` (``SpatialVelocity``
+  V_WE), ``dmp.phase``; with a translation part ``dmp.position``, ``dmp.velocity``,
+  ``dmp.acceleration``; with an orientation part ``dmp.quaternion`` (w, x, y, z),
+  ``dmp.rotation_matrix`` (9, row-major), ``dmp.euler_zyx``, ``dmp.angular_velocity``;
+* inputs ``dmp.temporal_scale`` (tau; unconnected: ``duration / phase_horizon``), ``dmp.coupling``
+  (tracking error for phase stopping; unconnected: none) and, with ``goal_port=True``,
+  ``dmp.goal`` and ``dmp.goal_orientation`` (quaternion) so the goal may change while running
+  (unconnected: the goal given to the builder).
+
+:func:`simulate_dmp` runs a Diagram in Drake's ``Simulator`` with an integrator chosen through
+``SimulatorConfig``: error-controlled ``"runge_kutta3"`` by default, any other Drake scheme by
+name, or ``"thesis"``: the systems' discrete mode, the fixed-step update 2.13 / 2.21 / 2.23.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Demultiplexer, Multiplexer
+
+from ..dmp import so3
+from ..dmp.phase import tau_for
+from ..errors import ParameterError, field_error
+from .canonical import CanonicalSystem
+from .forcing import ForcingTerm
+from .goals import EulerGoal, as_rotation, euler_goal_near
+from .pose import PoseAssembler
+from .rotation import EulerAxesCombiner, RotationalTransformationSystem
+from .transformation import TransformationSystem
+
+log = logging.getLogger(__name__)
+
+
+class DmpDiagram(Diagram):
+    """A learned DMP as a Diagram; see the module doc for its ports.
+
+    Attributes kept for :func:`simulate_dmp` and users: ``model``, ``duration``, ``tau``,
+    ``time_step``, ``position_columns``, ``systems`` (name -> subsystem).
+    """
+
+    def __init__(self, model, start=None, goal=None, start_orientation=None, goal_orientation=None,
+                 duration=None, goal_port: bool = False, start_velocity=None,
+                 start_angular_velocity=None, time_step: float | None = None,
+                 phase_stop_gain: float = 0.0, coupling_size: int = 3, fixed_position=(0.0, 0.0, 0.0),
+                 name: str = "dmp"):
+        super().__init__()
+        if model.translation is None and model.orientation is None:
+            raise field_error(ParameterError, "model", model, "has neither translation nor orientation")
+        self.model = model
+        self.duration = float(model.duration if duration is None else duration)
+        if not (np.isfinite(self.duration) and self.duration > 0):
+            raise field_error(ParameterError, "duration", duration, "must be positive")
+        self.tau = tau_for(self.duration, model.phase_horizon)
+        self.time_step = time_step
+        self.position_columns = () if model.translation is None else tuple(model.translation.columns)
+        self.systems: dict[str, object] = {}
+        self._b = DiagramBuilder()
+        self._inputs: set[str] = set()
+        self._canonical: dict[float, CanonicalSystem] = {}
+        self._phase_stop = (float(phase_stop_gain), int(coupling_size))
+        b = self._b
+        pose = self._add("pose", PoseAssembler(self.position_columns, model.orientation is not None,
+                                               fixed_position))
+        if model.translation is not None:
+            position, velocity, acceleration = self._add_translation(
+                "translation", model.translation, start, goal, start_velocity, goal_port)
+            b.Connect(position, pose.position_port)
+            b.Connect(velocity, pose.velocity_port)
+            b.ExportOutput(position, "dmp.position")
+            b.ExportOutput(velocity, "dmp.velocity")
+            b.ExportOutput(acceleration, "dmp.acceleration")
+        if model.orientation is not None:
+            rot = self._add_orientation(model.orientation, start_orientation, goal_orientation,
+                                        start_angular_velocity, goal_port)
+            b.Connect(rot.orientation_port, pose.orientation_port)
+            b.Connect(rot.angular_velocity_port, pose.angular_velocity_port)
+            b.ExportOutput(rot.orientation_port, "dmp.quaternion")
+            b.ExportOutput(rot.rotation_matrix_port, "dmp.rotation_matrix")
+            b.ExportOutput(rot.euler_zyx_port, "dmp.euler_zyx")
+            b.ExportOutput(rot.angular_velocity_port, "dmp.angular_velocity")
+        b.ExportOutput(pose.pose_port, "dmp.pose")
+        b.ExportOutput(pose.spatial_velocity_port, "dmp.spatial_velocity")
+        b.ExportOutput(next(iter(self._canonical.values())).phase_port, "dmp.phase")
+        b.BuildInto(self)
+        self.set_name(name)
+        del self._b
+
+    # --- wiring helpers -----------------------------------------------------------------------
+    def _add(self, name: str, system):
+        system.set_name(name)
+        self._b.AddSystem(system)
+        self.systems[name] = system
+        return system
+
+    def _input(self, name: str, port) -> None:
+        """Export ``port`` as the diagram input ``name`` (fanning out when it already exists)."""
+        if name in self._inputs:
+            self._b.ConnectInput(name, port)
+        else:
+            self._b.ExportInput(port, name)
+            self._inputs.add(name)
+
+    def _phase(self, alpha_x: float):
+        """The phase output for ``alpha_x`` (one canonical system per distinct gain)."""
+        key = float(alpha_x)
+        if key not in self._canonical:
+            gain, size = self._phase_stop
+            suffix = "" if not self._canonical else f"_{len(self._canonical)}"
+            canonical = self._add(f"canonical{suffix}", CanonicalSystem(
+                key, self.tau, alpha_e=gain, coupling_size=size, time_step=self.time_step))
+            self._input("dmp.temporal_scale", canonical.temporal_scale_port)
+            self._input("dmp.coupling", canonical.coupling_port)
+            self._canonical[key] = canonical
+        return self._canonical[key].phase_port
+
+    def _goal(self, exported: bool, ports, input_name: str) -> None:
+        """Export ``ports`` as the goal input ``input_name``, or leave them unconnected.
+
+        Unconnected, each system uses the goal it was constructed with.  (A
+        ``ConstantVectorSource`` would read the same, but its output depends on the Diagram's
+        parameters, which the simulator invalidates every step: the forcing term's cached
+        ``(S, b)`` would then be recomputed on every derivative evaluation.)
+        """
+        if exported:
+            for port in ports:
+                self._input(input_name, port)
+
+    def _add_translation(self, prefix: str, dmp, start, goal, start_velocity, goal_port: bool,
+                         wire_goal: bool = True):
+        """Forcing term and transformation system of one translational DMP (or Euler axis).
+
+        The goal is a named constant or (``goal_port``) the input ``dmp.goal``; with
+        ``wire_goal=False`` the caller connects it.
+        """
+        y0 = _vector("start" if prefix == "translation" else f"{prefix}.start", dmp.start, start)
+        g = _vector("goal" if prefix == "translation" else f"{prefix}.goal", dmp.goal, goal)
+        forcing = self._add(f"{prefix}.forcing", ForcingTerm(
+            dmp.weights, dmp.basis.centers, dmp.basis.widths,
+            lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal), g))
+        transformation = self._add(f"{prefix}.transformation", TransformationSystem(
+            y0, g, dmp.gains.alpha_y_dot, dmp.gains.alpha_y, self.tau, start_velocity, self.time_step))
+        self._b.Connect(self._phase(dmp.gains.alpha_x), forcing.phase_port)
+        self._b.Connect(forcing.forcing_port, transformation.forcing_port)
+        self._input("dmp.temporal_scale", transformation.temporal_scale_port)
+        if wire_goal:
+            self._goal(goal_port, (forcing.goal_port, transformation.goal_port), "dmp.goal")
+        return transformation.position_port, transformation.velocity_port, transformation.acceleration_port
+
+    def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
+        r0 = as_rotation("start_orientation", dmp.start if start is None else start)
+        rg = as_rotation("goal_orientation", dmp.goal if goal is None else goal)
+        if dmp.kind == "axes":
+            return self._add_axes(dmp, r0, rg, start_angular_velocity, goal_port)
+        forcing = self._add("orientation.forcing", ForcingTerm(
+            dmp.weights, dmp.basis.centers, dmp.basis.widths,
+            lambda q: dmp.scaling_terms(r0, so3.quat_to_matrix(q)), so3.matrix_to_quat(rg)))
+        error = "quaternion" if dmp.kind == "quaternion" else "matrix"
+        rot = self._add("orientation.transformation", RotationalTransformationSystem(
+            r0, rg, dmp.gains.alpha_y_dot, dmp.gains.alpha_y, self.tau, start_angular_velocity,
+            error, self.time_step))
+        self._b.Connect(self._phase(dmp.gains.alpha_x), forcing.phase_port)
+        self._b.Connect(forcing.forcing_port, rot.forcing_port)
+        self._input("dmp.temporal_scale", rot.temporal_scale_port)
+        self._goal(goal_port, (forcing.goal_port, rot.goal_port), "dmp.goal_orientation")
+        return rot
+
+    def _add_axes(self, dmp, r0, rg, start_angular_velocity, goal_port):
+        """Thesis 2.1.4 per-axis variant: three 1-D DMPs on unwrapped Euler ZYX angles."""
+        if start_angular_velocity is not None:
+            raise field_error(ParameterError, "start_angular_velocity", start_angular_velocity,
+                              "is not supported by the per-axis (Euler) orientation DMP")
+        demo_start = np.array([a.start[0] for a in dmp.axes])
+        demo_goal = np.array([a.goal[0] for a in dmp.axes])
+        angles0 = euler_goal_near(r0, demo_start)
+        goals = euler_goal_near(rg, demo_goal)
+        split = None
+        if goal_port:
+            converter = self._add("orientation.goal_euler", EulerGoal(demo_goal))
+            self._input("dmp.goal_orientation", converter.quaternion_port)
+            split = self._add("orientation.goal_split", Demultiplexer(3))
+            self._b.Connect(converter.euler_port, split.get_input_port())
+        angle_mux = self._add("orientation.angles", Multiplexer([1, 1, 1]))
+        rate_mux = self._add("orientation.rates", Multiplexer([1, 1, 1]))
+        for i, (axis, label) in enumerate(zip(dmp.axes, ("alpha", "beta", "gamma"))):
+            prefix = f"orientation.{label}"
+            position, velocity, _ = self._add_translation(
+                prefix, axis, [angles0[i]], [goals[i]], None, False, wire_goal=not goal_port)
+            self._b.Connect(position, angle_mux.get_input_port(i))
+            self._b.Connect(velocity, rate_mux.get_input_port(i))
+            forcing, transformation = self.systems[f"{prefix}.forcing"], self.systems[f"{prefix}.transformation"]
+            if goal_port:
+                self._b.Connect(split.get_output_port(i), forcing.goal_port)
+                self._b.Connect(split.get_output_port(i), transformation.goal_port)
+        combiner = self._add("orientation.combiner", EulerAxesCombiner())
+        self._b.Connect(angle_mux.get_output_port(), combiner.angles_port)
+        self._b.Connect(rate_mux.get_output_port(), combiner.rates_port)
+        return combiner
+
+
+def _vector(field: str, default, value) -> np.ndarray:
+    default = np.asarray(default, dtype=float)
+    if value is None:
+        return default
+    arr = np.asarray(value, dtype=float).reshape(-1)
+    if arr.shape != default.shape or not np.all(np.isfinite(arr)):
+        raise field_error(ParameterError, field, value, f"must be {default.size} finite numbers")
+    return arr
+
+
+def build_dmp_diagram(model, start=None, goal=None, start_orientation=None, goal_orientation=None,
+                      duration=None, goal_port: bool = False, **options) -> DmpDiagram:
+    """The Diagram of a learned model (see :class:`DmpDiagram` for ``options``).
+
+    ``start``/``goal`` are positions of the model's columns, ``start_orientation``/
+    ``goal_orientation`` a 3x3 rotation matrix or a (w, x, y, z) quaternion; defaults are the
+    demonstration's.  ``duration`` rescales time (``tau = duration / phase_horizon``).
+    """
+    return DmpDiagram(model, start=start, goal=goal, start_orientation=start_orientation,
+                      goal_orientation=goal_orientation, duration=duration, goal_port=goal_port,
+                      **options)

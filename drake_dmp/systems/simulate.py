@@ -1,0 +1,113 @@
+"""Simulate a DMP Diagram with Drake's ``Simulator`` and sample it into a ``Trajectory``.
+
+The integrator is chosen with :class:`pydrake.systems.analysis.SimulatorConfig` and
+``ApplySimulatorConfig`` (pydrake binds only the RK2/RK3 integrators as classes; the config
+reaches all of Drake's schemes by name):
+
+* ``"runge_kutta3"`` (default): error-controlled third-order Runge-Kutta, ``accuracy`` settable;
+* any other Drake scheme name (``"runge_kutta5"``, ``"radau3"``, ``"implicit_euler"`` ...);
+* ``"thesis"``: the Diagram is built in discrete mode with ``dt = duration / (samples - 1)``, so
+  each periodic update is the thesis's semi-implicit Euler step 2.13 / 2.21 and the exponential
+  map step 2.23; this equals ``model.rollout(method="thesis")``.
+
+Outputs are sampled by ``VectorLogSink``s publishing every ``dt`` (``samples`` points from 0 to
+``duration`` inclusive).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput
+
+from ..errors import ParameterError, field_error
+
+log = logging.getLogger(__name__)
+
+THESIS = "thesis"
+
+
+def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str = "runge_kutta3",
+                 accuracy: float = 1e-6, max_step_size: float = 0.1, stats: dict | None = None,
+                 **build_options):
+    """Simulate a learned model (built with ``build_options``) or a ``DmpDiagram``.
+
+    Returns the model's ``Trajectory`` (``t``, positions, velocities, accelerations,
+    orientations ``(T, 3, 3)``, angular velocities).  ``stats``, if given, receives the
+    integrator's counts (``derivative_evaluations``, ``steps``, ``discrete_updates``) and the
+    wall time.
+    """
+    from ..dmp.model import Trajectory
+    from .builder import DmpDiagram, build_dmp_diagram
+
+    if isinstance(model_or_diagram, DmpDiagram):
+        diagram = model_or_diagram
+        model = diagram.model
+        if integrator == THESIS and diagram.time_step is None:
+            raise field_error(ParameterError, "integrator", integrator,
+                              "needs a DmpDiagram built with time_step (or pass the model)")
+        duration = diagram.duration if duration is None else duration
+    else:
+        model = model_or_diagram
+        duration = model.duration if duration is None else duration
+    samples = model.n_samples if samples is None else samples
+    duration = float(duration)
+    if not (np.isfinite(duration) and duration > 0):
+        raise field_error(ParameterError, "duration", duration, "must be positive")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
+        raise field_error(ParameterError, "samples", samples, "must be an integer >= 2")
+    dt = duration / (samples - 1)
+    if not isinstance(model_or_diagram, DmpDiagram):
+        time_step = dt if integrator == THESIS else None
+        diagram = build_dmp_diagram(model, duration=duration, time_step=time_step, **build_options)
+
+    builder = DiagramBuilder()
+    builder.AddSystem(diagram)
+    names = ["dmp.phase"]
+    if diagram.position_columns:
+        names += ["dmp.position", "dmp.velocity", "dmp.acceleration"]
+    if model.orientation is not None:
+        names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
+    sinks = {n: LogVectorOutput(diagram.GetOutputPort(n), builder, dt) for n in names}
+    for sink_name, sink in sinks.items():
+        sink.set_name(f"log[{sink_name}]")
+    root = builder.Build()
+    root.set_name("simulate_dmp")
+
+    simulator = Simulator(root)
+    if integrator != THESIS:
+        ApplySimulatorConfig(SimulatorConfig(integration_scheme=integrator, accuracy=accuracy,
+                                             max_step_size=max_step_size, use_error_control=True,
+                                             target_realtime_rate=0.0), simulator)
+    import time
+
+    start = time.perf_counter()
+    simulator.Initialize()
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    logs = {}
+    for name, sink in sinks.items():
+        sink_log = sink.FindLog(context)
+        if sink_log.num_samples() < samples:  # the last publish time rounded past `duration`
+            sink.ForcedPublish(sink.GetMyContextFromRoot(context))
+        logs[name] = sink_log.data().T[:samples]
+        t = sink_log.sample_times()[:samples]
+    wall = time.perf_counter() - start
+    if stats is not None:
+        integ = simulator.get_integrator()
+        stats.update(derivative_evaluations=int(integ.get_num_derivative_evaluations()),
+                     steps=int(integ.get_num_steps_taken()),
+                     discrete_updates=int(simulator.get_num_discrete_updates()), wall_time=wall)
+    log.info("simulated %s for %.3g s (%s) in %.3g s", diagram.get_name(), duration, integrator, wall)
+    traj = Trajectory(t=np.asarray(t), position_columns=diagram.position_columns)
+    if diagram.position_columns:
+        traj.positions, traj.velocities, traj.accelerations = (
+            logs["dmp.position"], logs["dmp.velocity"], logs["dmp.acceleration"])
+    if model.orientation is not None:
+        traj.orientations = logs["dmp.rotation_matrix"].reshape(-1, 3, 3)
+        traj.angular_velocities = logs["dmp.angular_velocity"]
+    traj.phase = logs["dmp.phase"][:, 0]
+    return traj
