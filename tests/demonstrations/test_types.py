@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -93,8 +93,7 @@ def test_resampling_reproduces_cubics_exactly(coef, n):
     rng = np.random.default_rng(n)
     t = np.sort(rng.uniform(0.0, 2.0, 9))
     t = t[np.concatenate([[True], np.diff(t) > 1e-3])]
-    if t.size < 5:
-        return
+    assume(t.size >= 5)
     poly = np.polynomial.Polynomial(coef)
     d = Demonstration(t, poly(t)).resampled(n)
     assert d.n_samples == n
