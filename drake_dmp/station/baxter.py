@@ -23,7 +23,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import Frame, Joint, ModelInstanceIndex
+from pydrake.multibody.tree import Frame, Joint, JointActuatorIndex, ModelInstanceIndex
 
 from drake_dmp import paths
 from drake_dmp.errors import ParameterError, field_error
@@ -88,9 +88,12 @@ class BaxterInstance:
     # --- joints and indices ---------------------------------------------------------------------
     @property
     def actuated_joint_names(self) -> tuple[str, ...]:
-        """Every joint with an actuator: both arms, ``head_pan`` and the l finger of each hand."""
-        names = [n for s in SIDES for n in self.arm_joint_names[s]] + [HEAD_JOINT]
-        return tuple(names + [self.finger_joint_names[s][0] for s in SIDES])
+        """Every joint with an actuator (both arms, ``head_pan``, the l finger of each hand), in the
+        plant's actuator order, which is the order of this instance's actuation and desired-state
+        input ports."""
+        actuators = (self.plant.get_joint_actuator(JointActuatorIndex(k))
+                     for k in range(self.plant.num_actuators()))
+        return tuple(a.joint().name() for a in actuators if a.model_instance() == self.model_instance)
 
     def joint(self, name: str) -> Joint:
         return self.plant.GetJointByName(name, self.model_instance)
