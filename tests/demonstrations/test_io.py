@@ -108,3 +108,19 @@ def test_atomic_output_keeps_the_old_file_and_leaves_no_temporary(tmp_path):
         f.write("new\n")
     assert target.read_text() == "new\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.csv"]
+
+
+def test_rollout_csv_columns_and_values(tmp_path):
+    from drake_dmp.demonstrations.io import write_rollout_csv
+    from drake_dmp.dmp.model import Trajectory
+
+    w = np.tile([0.3, -0.2, 1.1], (T.size, 1))
+    traj = Trajectory(t=T, positions=P[:, [0, 2]], velocities=2 * P[:, [0, 2]], orientations=R,
+                      angular_velocities=w, position_columns=("x", "z"))
+    path = write_rollout_csv(tmp_path / "r.csv", traj)
+    lines = path.read_text().splitlines()
+    assert lines[0] == "t,x,z,vx,vz,qw,qx,qy,qz,wx,wy,wz" and len(lines) == T.size + 1
+    data = np.array([line.split(",") for line in lines[1:]], dtype=float)
+    np.testing.assert_array_equal(data[:, :5], np.column_stack([T, P[:, [0, 2]], 2 * P[:, [0, 2]]]))
+    np.testing.assert_array_equal(data[:, 5:9], traj.quaternions)
+    np.testing.assert_array_equal(data[:, 9:], w)
