@@ -124,6 +124,7 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None,
     ctl.configure_actuators(plant, baxter, scenario.control)
     plant.Finalize()
     scene.filter_scene_collisions(scene_graph, handles, scenario.plant.contact_model)
+    scene.configure_finger_pads(plant, scene_graph, baxter, scenario.plant)
     for cube in scenario.cubes:
         plant.SetDefaultFloatingBaseBodyPose(handles.cube_bodies[cube.name], scene.cube_initial_pose(scenario, cube))
 

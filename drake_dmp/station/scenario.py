@@ -79,7 +79,7 @@ class TableConfig:
     size: list[float] = dc.field(default_factory=lambda: [0.6, 1.2])
     thickness: float = 0.04
     height: float = 0.78
-    xy: list[float] = dc.field(default_factory=lambda: [0.75, 0.0])
+    xy: list[float] = dc.field(default_factory=lambda: [0.70, 0.0])
     friction: float = 0.6
 
 

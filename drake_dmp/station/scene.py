@@ -153,6 +153,37 @@ def filter_scene_collisions(scene_graph, handles: SceneHandles, contact_model: s
                                                                   GeometrySet(handles.table_geometry)))
 
 
+#: Friction of the gripper's finger pads (rubber-like; the model gives none).
+PAD_FRICTION = 1.0
+
+
+def finger_pad_geometries(plant: MultibodyPlant, baxter) -> list:
+    """Collision geometries of the four finger tips (the pads that touch a grasped cube)."""
+    ids = []
+    for side in ("left", "right"):
+        for finger in ("l", "r"):
+            body = plant.GetBodyByName(f"{side[0]}_gripper_{finger}_finger_tip", baxter.model_instance)
+            ids += list(plant.GetCollisionGeometriesForBody(body))
+    return ids
+
+
+def configure_finger_pads(plant: MultibodyPlant, scene_graph, baxter, plant_cfg: PlantConfig) -> None:
+    """Give the finger pads rubber-like friction and, with hydroelastic contact, compliant pads.
+
+    The model's geometries carry no contact properties; a grasp is a face-on-face contact, which
+    point contact resolves with a single point, so the pads are made compliant hydroelastic (a
+    pressure patch) in the hydroelastic option.  Replaced in SceneGraph after Finalize().
+    """
+    from pydrake.geometry import RoleAssign
+
+    inspector = scene_graph.model_inspector()
+    for gid in finger_pad_geometries(plant, baxter):
+        shape = inspector.GetShape(gid)
+        size = min(shape.size()) if isinstance(shape, Box) else 2.0 * getattr(shape, "radius", lambda: 0.004)()
+        props = proximity(plant_cfg, PAD_FRICTION, True, size)
+        scene_graph.AssignRole(plant.get_source_id(), gid, props, RoleAssign.kReplace)
+
+
 def set_cube_poses(plant: MultibodyPlant, plant_context, scenario: Scenario, handles: SceneHandles,
                    poses: dict[str, RigidTransform] | None = None) -> None:
     """Put each cube at its pose (default: resting on the table at its scenario pose), at rest."""

@@ -2,14 +2,14 @@
 # front of it, the thesis's two cubes (4.5 x 2.8 x 4.5 cm) and a target area, both arms active.
 # Every key is optional; see drake_dmp/station/scenario.py for the meaning and defaults.
 plant:
-  time_step: 0.002
+  time_step: 0.005
   discrete_contact_approximation: lagged
   contact_model: hydroelastic
 table:
   size: [0.6, 1.2]
   thickness: 0.04
   height: 0.78
-  xy: [0.75, 0.0]
+  xy: [0.70, 0.0]
 cubes:
   - name: red
     xy: [0.65, 0.10]
