@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import sys
 import time
 from pathlib import Path
@@ -38,8 +39,29 @@ def _parser():
     p.add_argument("--only", nargs="+", default=None, choices=SECTIONS, metavar="SECTION",
                    help=f"sections to run, of {', '.join(SECTIONS)}")
     p.add_argument("--repeats", type=int, default=None, help="repeats per measurement (default 20, quick 3)")
+    p.add_argument("--blas-threads", type=int, default=1, metavar="N",
+                   help="BLAS/OpenMP threads for every library (default 1; 0 keeps the environment's)")
     p.add_argument("-v", "--verbose", action="store_true")
     return p
+
+
+BLAS_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _pin_blas(threads: int) -> str:
+    """Pin the BLAS thread pools before numpy loads; say what was done.
+
+    On this shared 2-core machine a multi-threaded OpenBLAS turns a 4x4 ``scipy.linalg.expm``
+    (normally ~10 us) into 1-20 ms whenever the other cores are busy (measured), so by default
+    every library runs single-threaded, which is also what a sweep worker process gets.
+    """
+    if threads <= 0:
+        return "environment"
+    if "numpy" in sys.modules:
+        return "environment (numpy was already imported; set OPENBLAS_NUM_THREADS yourself)"
+    for var in BLAS_VARS:
+        os.environ[var] = str(threads)
+    return str(threads)
 
 
 def _run(name, fn, results):
@@ -60,6 +82,7 @@ def main(argv: list[str] | None = None) -> int:
                             format="%(levelname)s %(name)s: %(message)s")
     elif args.verbose:
         logging.getLogger().setLevel(logging.INFO)
+    blas = _pin_blas(args.blas_threads)
     import bench_common as bc
     import bench_peers as peers
 
@@ -75,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     repeats = args.repeats or (3 if args.quick else 20)
     import drake_dmp
 
-    results: dict = {"machine": bc.machine_info(), "repeats": repeats, "numpy_shim": shim,
+    results: dict = {"machine": bc.machine_info(), "repeats": repeats, "numpy_shim": shim, "blas_threads": blas,
                      "drake_dmp_path": str(Path(drake_dmp.__file__).parent),
                      "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
 
@@ -120,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
 def _print(results, rep):
     m = results["machine"]
     print(f"drake-dmp benchmarks  ({results['started']}, {m['cpus']} cpus, load {m.get('load_avg_1min', '?')}, "
-          f"medians of {results['repeats']} repeats; pydmps {m['pydmps']}, movement_primitives "
+          f"medians of {results['repeats']} repeats, BLAS threads {results['blas_threads']}; pydmps {m['pydmps']}, movement_primitives "
           f"{m['movement-primitives']}, drake {m['drake']}, numpy {m['numpy']})")
     rows = results.get("translation", []) + results.get("pose", [])
     if rows:
