@@ -33,10 +33,11 @@ from pydrake.systems.primitives import Demultiplexer, Multiplexer
 
 from ..dmp import so3
 from ..dmp.phase import tau_for
+from ..dmp.rollout import as_rotation, euler_rates_from_omega
 from ..errors import ParameterError, field_error
 from .canonical import CanonicalSystem
 from .forcing import ForcingTerm
-from .goals import EulerGoal, as_rotation, euler_goal_near
+from .goals import EulerGoal, euler_near
 from .pose import PoseAssembler
 from .rotation import EulerAxesCombiner, RotationalTransformationSystem
 from .transformation import TransformationSystem
@@ -160,8 +161,8 @@ class DmpDiagram(Diagram):
         return transformation.position_port, transformation.velocity_port, transformation.acceleration_port
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
-        r0 = as_rotation("start_orientation", dmp.start if start is None else start)
-        rg = as_rotation("goal_orientation", dmp.goal if goal is None else goal)
+        r0 = dmp.start if start is None else as_rotation(start, "start_orientation")
+        rg = dmp.goal if goal is None else as_rotation(goal, "goal_orientation")
         if dmp.kind == "axes":
             return self._add_axes(dmp, r0, rg, start_angular_velocity, goal_port)
         forcing = self._add("orientation.forcing", ForcingTerm(
@@ -178,17 +179,20 @@ class DmpDiagram(Diagram):
         return rot
 
     def _add_axes(self, dmp, r0, rg, start_angular_velocity, goal_port):
-        """Thesis 2.1.4 per-axis variant: three 1-D DMPs on unwrapped Euler ZYX angles."""
-        if start_angular_velocity is not None:
-            raise field_error(ParameterError, "start_angular_velocity", start_angular_velocity,
-                              "is not supported by the per-axis (Euler) orientation DMP")
-        demo_start = np.array([a.start[0] for a in dmp.axes])
-        demo_goal = np.array([a.goal[0] for a in dmp.axes])
-        angles0 = euler_goal_near(r0, demo_start)
-        goals = euler_goal_near(rg, demo_goal)
+        """Thesis 2.1.4 per-axis variant: three 1-D DMPs on unwrapped Euler ZYX angles.
+
+        Start and goal angles are read as :mod:`drake_dmp.dmp.rollout` reads them: the start on
+        the demonstrated start's branch, the goal on the branch of start + demonstrated change.
+        """
+        omega0 = np.zeros(3) if start_angular_velocity is None else _vector(
+            "start_angular_velocity", np.zeros(3), start_angular_velocity)
+        angles0 = euler_near(r0, [a.start[0] for a in dmp.axes])
+        reference = angles0 + np.array([a.goal[0] - a.start[0] for a in dmp.axes])
+        goals = euler_near(rg, reference)
+        rates0 = euler_rates_from_omega(so3.matrix_to_euler_zyx(r0), omega0)
         split = None
         if goal_port:
-            converter = self._add("orientation.goal_euler", EulerGoal(demo_goal))
+            converter = self._add("orientation.goal_euler", EulerGoal(reference))
             self._input("dmp.goal_orientation", converter.quaternion_port)
             split = self._add("orientation.goal_split", Demultiplexer(3))
             self._b.Connect(converter.euler_port, split.get_input_port())
@@ -197,13 +201,12 @@ class DmpDiagram(Diagram):
         for i, (axis, label) in enumerate(zip(dmp.axes, ("alpha", "beta", "gamma"))):
             prefix = f"orientation.{label}"
             position, velocity, _ = self._add_translation(
-                prefix, axis, [angles0[i]], [goals[i]], None, False, wire_goal=not goal_port)
+                prefix, axis, [angles0[i]], [goals[i]], [rates0[i]], False, wire_goal=not goal_port)
             self._b.Connect(position, angle_mux.get_input_port(i))
             self._b.Connect(velocity, rate_mux.get_input_port(i))
-            forcing, transformation = self.systems[f"{prefix}.forcing"], self.systems[f"{prefix}.transformation"]
             if goal_port:
-                self._b.Connect(split.get_output_port(i), forcing.goal_port)
-                self._b.Connect(split.get_output_port(i), transformation.goal_port)
+                for system in ("forcing", "transformation"):
+                    self._b.Connect(split.get_output_port(i), self.systems[f"{prefix}.{system}"].goal_port)
         combiner = self._add("orientation.combiner", EulerAxesCombiner())
         self._b.Connect(angle_mux.get_output_port(), combiner.angles_port)
         self._b.Connect(rate_mux.get_output_port(), combiner.rates_port)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..dmp.phase import phase_rate
+from ..dmp.phase import phase, phase_rate
 from .common import check_positive, check_time_step, optional_tau, optional_vector
 
 
@@ -25,8 +25,10 @@ class CanonicalSystem(LeafSystem):
         tau: temporal scale used while the ``temporal_scale`` input is not connected.
         alpha_e: phase-stopping gain (0 disables the coupling even when connected).
         coupling_size: size of the tracking-error input ``coupling``.
-        time_step: ``None`` for continuous state; ``dt`` for the thesis's explicit Euler step
-            ``x <- x + dt * dx/dt`` as a periodic discrete update.
+        time_step: ``None`` for continuous state; ``dt`` for the thesis's fixed-step mode, a
+            periodic discrete update ``x <- x exp(-alpha_x dt / tau')`` with
+            ``tau' = tau (1 + alpha_e |e|^2)``: the closed-form phase 2.5 that the thesis (and
+            ``rollout(method="thesis")``) evaluates at every sample, advanced one step.
     """
 
     def __init__(self, alpha_x: float = 1.0, tau: float = 1.0, alpha_e: float = 0.0,
@@ -46,20 +48,20 @@ class CanonicalSystem(LeafSystem):
             self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
         self.phase_port = self.DeclareStateOutputPort("phase", self._state)
 
-    def rate(self, context, x: float) -> float:
-        """``dx/dt`` at phase ``x`` with the context's temporal scale and coupling."""
+    def effective_tau(self, context) -> float:
+        """``tau (1 + alpha_e |e|^2)``: the temporal scale slowed by phase stopping."""
         tau = optional_tau(self.temporal_scale_port, context, self.tau)
-        rate = float(phase_rate(x, tau, self.alpha_x))
         if self.alpha_e != 0.0:
             e = optional_vector(self.coupling_port, context, self._no_coupling)
-            rate /= 1.0 + self.alpha_e * float(e @ e)
-        return rate
+            tau *= 1.0 + self.alpha_e * float(e @ e)
+        return tau
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = context.get_continuous_state_vector().GetAtIndex(0)
-        derivatives.get_mutable_vector().SetAtIndex(0, self.rate(context, x))
+        rate = float(phase_rate(x, self.effective_tau(context), self.alpha_x))
+        derivatives.get_mutable_vector().SetAtIndex(0, rate)
 
     def _discrete_update(self, context, discrete_state):
         x = context.get_discrete_state(0).GetAtIndex(0)
-        discrete_state.get_mutable_vector(0).SetAtIndex(0, x + self.time_step * self.rate(context, x))
-
+        decay = float(phase(self.time_step, self.effective_tau(context), self.alpha_x))
+        discrete_state.get_mutable_vector(0).SetAtIndex(0, x * decay)

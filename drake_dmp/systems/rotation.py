@@ -4,16 +4,20 @@
 
 ``tau^2 d(omega)/dt = alpha_y_dot (alpha_y gamma - tau omega) + F``,  ``dR/dt = [omega]x R``,
 
-with ``gamma = log(R_g R^T)`` (2.14, :func:`drake_dmp.dmp.so3.rotation_error`) or, for the
-quaternion DMP of Ude et al. (2014), ``gamma = 2 log(q_g * conj(q))`` - the same rotation vector
-taken the short way.  The acceleration is :func:`drake_dmp.dmp.dynamics.transformation_acceleration`,
-the function the learner inverts (2.16).
+with ``gamma = log(R_g R^T)`` (2.14, :func:`drake_dmp.dmp.so3.rotation_error`) for the matrix
+DMP, or Ude et al.'s (2014) ``gamma = 2 log(q_g * conj(q))`` on the continuous quaternion (the
+goal's sign aligned with the start's once, so the error may exceed pi) for the quaternion DMP,
+exactly as :mod:`drake_dmp.dmp.rollout` does.  The acceleration is
+:func:`drake_dmp.dmp.dynamics.transformation_acceleration`, the function the learner inverts (2.16).
 
-State: continuous mode keeps a quaternion (4) and ``omega`` (3); ``dq/dt = 1/2 [0, omega] * q``
-keeps ``|q|`` constant along the exact flow, and the outputs use the normalised ``q``, so the
-rotation matrix is orthonormal to rounding whatever the integrator's error.  Discrete mode (the
-thesis's update) keeps ``R`` (9, row-major) and ``omega``: ``omega <- omega + a dt`` (2.21) then
-``R <- exp(dt [omega]x) R`` (2.23), an exact rotation at every step.
+State:
+
+* continuous mode: a quaternion (4) and ``omega`` (3); ``dq/dt = 1/2 [0, omega] * q`` keeps
+  ``|q|`` constant along the exact flow and the outputs use the normalised ``q``, so the rotation
+  matrix is orthonormal to rounding whatever the integrator's error;
+* discrete mode (the thesis's update): ``omega <- omega + a dt`` (2.21), then
+  ``R <- exp(dt [omega]x) R`` (2.23) with state ``R`` (9, row-major) for the matrix DMP, or
+  ``q <- exp(dt omega / 2) * q`` (normalised) for the quaternion DMP.
 
 :class:`EulerAxesCombiner` turns the per-axis DMP of the thesis (three 1-D transformation systems
 on Euler ZYX angles, A.5) into the same orientation outputs.
@@ -29,19 +33,22 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from ..dmp import so3
 from ..dmp.dynamics import transformation_acceleration
+from ..dmp.rollout import omega_from_euler_rates
 from ..errors import ParameterError, field_error
 from .common import check_array, check_positive, check_time_step, optional_tau, optional_vector
 
 ERRORS = ("matrix", "quaternion")
-ORIENTATION_OUTPUTS = ("orientation", "rotation_matrix", "angular_velocity", "euler_zyx")
+
+
+def _quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """Unit quaternion (w, x, y, z) -> matrix with Drake's C++ (a third of scipy's cost)."""
+    return RotationMatrix(Quaternion(q)).matrix()
 
 
 def _declare_orientation_outputs(system, rotation_of, omega_of, prerequisites):
     """The four orientation outputs shared by both systems below, from two context functions."""
-    def quaternion(c, o):
-        o.SetFromVector(so3.matrix_to_quat(rotation_of(c)))
-
-    system.orientation_port = system.DeclareVectorOutputPort("orientation", 4, quaternion, prerequisites)
+    system.orientation_port = system.DeclareVectorOutputPort(
+        "orientation", 4, lambda c, o: o.SetFromVector(so3.matrix_to_quat(rotation_of(c))), prerequisites)
     system.rotation_matrix_port = system.DeclareVectorOutputPort(
         "rotation_matrix", 9, lambda c, o: o.SetFromVector(rotation_of(c).reshape(9)), prerequisites)
     system.angular_velocity_port = system.DeclareVectorOutputPort(
@@ -55,9 +62,9 @@ class RotationalTransformationSystem(LeafSystem):
     """Inputs ``goal`` (quaternion w, x, y, z), ``forcing`` (3), ``temporal_scale`` (optional).
 
     ``start`` and ``goal`` are rotation matrices (``goal`` is used while the input is not
-    connected).  Outputs ``orientation`` (unit quaternion, ``w >= 0``), ``rotation_matrix`` (9, row-major),
-    ``angular_velocity`` (world frame, ``dR/dt = [omega]x R``), ``euler_zyx`` (A.7-A.9) and
-    ``angular_acceleration``.
+    connected).  Outputs ``orientation`` (unit quaternion, ``w >= 0``), ``rotation_matrix``
+    (9, row-major), ``angular_velocity`` (world frame, ``dR/dt = [omega]x R``), ``euler_zyx``
+    (A.7-A.9) and ``angular_acceleration``.
     """
 
     def __init__(self, start, goal=None, alpha_y_dot: float = 25.0, alpha_y: float = 4.0,
@@ -67,7 +74,6 @@ class RotationalTransformationSystem(LeafSystem):
         r0 = so3.check_rotations(check_array("start_orientation", start, (3, 3)), "start_orientation")
         rg = r0 if goal is None else so3.check_rotations(check_array("goal_orientation", goal, (3, 3)),
                                                           "goal_orientation")
-        self.default_goal = so3.matrix_to_quat(rg)
         omega0 = np.zeros(3) if start_angular_velocity is None else check_array(
             "start_angular_velocity", start_angular_velocity, (3,))
         if error not in ERRORS:
@@ -77,13 +83,18 @@ class RotationalTransformationSystem(LeafSystem):
         self.alpha_y = check_positive("alpha_y", alpha_y)
         self.tau = check_positive("tau", tau)
         self.time_step = check_time_step(time_step)
+        self._q0 = so3.matrix_to_quat(r0)
+        self.default_goal = so3.matrix_to_quat(rg)
         self.goal_port = self.DeclareVectorInputPort("goal", 4)
         self.forcing_port = self.DeclareVectorInputPort("forcing", 3)
         self.temporal_scale_port = self.DeclareVectorInputPort("temporal_scale", 1)
+        # the state holds a quaternion except in the thesis update of the matrix DMP
+        self._matrix_state = self.time_step is not None and error == "matrix"
+        head = r0.reshape(9) if self._matrix_state else self._q0
         if self.time_step is None:
-            self.DeclareContinuousState(BasicVector(np.concatenate([so3.matrix_to_quat(r0), omega0])))
+            self.DeclareContinuousState(BasicVector(np.concatenate([head, omega0])))
         else:
-            self.DeclareDiscreteState(np.concatenate([r0.reshape(9), omega0]))
+            self.DeclareDiscreteState(np.concatenate([head, omega0]))
             self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
         self._rotation_cache = self.DeclareCacheEntry(
             "rotation matrix of the state", ValueProducer(
@@ -91,7 +102,7 @@ class RotationalTransformationSystem(LeafSystem):
             {self.all_state_ticket()})
         self._goal_cache = self.DeclareCacheEntry(
             "goal rotation (9, row-major) and quaternion (4)", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros(13)), calc=self._calc_goal_rotation),
+                allocate=lambda: AbstractValue.Make(np.zeros(13)), calc=self._calc_goal),
             {self.goal_port.ticket()})
         _declare_orientation_outputs(self, self.rotation, self.angular_velocity, {self.all_state_ticket()})
         self.angular_acceleration_port = self.DeclareVectorOutputPort(
@@ -103,24 +114,18 @@ class RotationalTransformationSystem(LeafSystem):
             return context.get_continuous_state_vector().CopyToVector()
         return context.get_discrete_state(0).CopyToVector()
 
-    def _calc_rotation(self, context, value):
-        if self.time_step is None:
-            q = self._state(context)[:4]
-            value.set_value(_quat_to_matrix(q / np.linalg.norm(q)))
-        else:
-            value.set_value(self._state(context)[:9].reshape(3, 3))
-
-    def _calc_goal_rotation(self, context, value):
-        q = so3.check_quaternions(optional_vector(self.goal_port, context, self.default_goal),
-                                  "goal_orientation")
-        value.set_value(np.concatenate([_quat_to_matrix(q).reshape(9), q]))
-
     def quaternion(self, context) -> np.ndarray:
         """The unit quaternion of the state (continuous mode stores it unnormalised)."""
-        if self.time_step is None:
-            q = self._state(context)[:4]
-            return q / np.linalg.norm(q)
-        return so3.matrix_to_quat(self.rotation(context))
+        if self._matrix_state:
+            return so3.matrix_to_quat(self.rotation(context))
+        q = self._state(context)[:4]
+        return q / np.linalg.norm(q)
+
+    def _calc_rotation(self, context, value):
+        if self._matrix_state:
+            value.set_value(self._state(context)[:9].reshape(3, 3))
+        else:
+            value.set_value(_quat_to_matrix(self.quaternion(context)))
 
     def rotation(self, context) -> np.ndarray:
         return self._rotation_cache.Eval(context)
@@ -129,11 +134,19 @@ class RotationalTransformationSystem(LeafSystem):
         return self._state(context)[-3:]
 
     # --- dynamics -----------------------------------------------------------------------------
+    def _calc_goal(self, context, value):
+        q = so3.check_quaternions(optional_vector(self.goal_port, context, self.default_goal),
+                                  "goal_orientation")
+        q = q if q @ self._q0 >= 0 else -q  # Ude's error: goal on the start's hemisphere
+        value.set_value(np.concatenate([_quat_to_matrix(q).reshape(9), q]))
+
     def rotation_error(self, context) -> np.ndarray:
-        """``gamma`` of 2.14 (or Ude's quaternion error) at the context's state and goal."""
+        """``gamma`` of 2.14 (matrix) or Ude et al.'s quaternion error, at the context's state."""
         goal = self._goal_cache.Eval(context)
         if self.error == "quaternion":
-            return so3.quat_log(so3.quat_multiply(goal[9:], so3.quat_conjugate(self.quaternion(context))))
+            state_q = self._state(context)[:4]
+            return so3.quat_log(so3.quat_multiply(goal[9:], so3.quat_conjugate(state_q / np.linalg.norm(state_q))),
+                                shortest=False)
         return so3.rotation_error(goal[:9].reshape(3, 3), self.rotation(context))
 
     def angular_acceleration(self, context) -> np.ndarray:
@@ -154,25 +167,13 @@ class RotationalTransformationSystem(LeafSystem):
 
     def _discrete_update(self, context, discrete_state):
         state = self._state(context)
-        omega = state[9:] + self.time_step * self.angular_acceleration(context)          # 2.21
-        rotation = so3.exp_so3(self.time_step * omega) @ state[:9].reshape(3, 3)        # 2.23
-        discrete_state.get_mutable_vector(0).SetFromVector(np.concatenate([rotation.reshape(9), omega]))
-
-
-def _quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w, x, y, z) -> matrix with Drake's C++ (a third of scipy's cost)."""
-    return RotationMatrix(Quaternion(q)).matrix()
-
-
-def euler_zyx_rates_to_angular_velocity(angles, rates) -> np.ndarray:
-    """World-frame ``omega`` of ``R = Rz(alpha) Ry(beta) Rx(gamma)`` (A.5) from the angle rates.
-
-    ``omega = alpha' e_z + beta' Rz(alpha) e_y + gamma' Rz(alpha) Ry(beta) e_x``.
-    """
-    a, b = float(angles[0]), float(angles[1])
-    da, db, dg = (float(r) for r in rates)
-    ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
-    return np.array([-sa * db + ca * cb * dg, ca * db + sa * cb * dg, da - sb * dg])
+        omega = state[-3:] + self.time_step * self.angular_acceleration(context)     # 2.21
+        if self._matrix_state:
+            head = (so3.exp_so3(self.time_step * omega) @ state[:9].reshape(3, 3)).reshape(9)  # 2.23
+        else:
+            head = so3.quat_multiply(so3.quat_exp(self.time_step * omega), state[:4])   # 2.23 on S^3
+            head = head / np.linalg.norm(head)
+        discrete_state.get_mutable_vector(0).SetFromVector(np.concatenate([head, omega]))
 
 
 class EulerAxesCombiner(LeafSystem):
@@ -180,7 +181,8 @@ class EulerAxesCombiner(LeafSystem):
 
     Inputs ``euler_zyx`` (alpha, beta, gamma of A.5, as the three 1-D DMPs produce them,
     unwrapped) and ``euler_zyx_rates``.  Outputs as :class:`RotationalTransformationSystem`
-    (``euler_zyx`` here passes the DMPs' unwrapped angles through).
+    (``euler_zyx`` re-extracted from the matrix, so in the principal range of A.7-A.9); the
+    angular velocity is :func:`drake_dmp.dmp.rollout.omega_from_euler_rates`.
     """
 
     def __init__(self):
@@ -194,5 +196,4 @@ class EulerAxesCombiner(LeafSystem):
         return so3.euler_zyx_to_matrix(self.angles_port.Eval(context))
 
     def angular_velocity(self, context) -> np.ndarray:
-        return euler_zyx_rates_to_angular_velocity(self.angles_port.Eval(context),
-                                                   self.rates_port.Eval(context))
+        return omega_from_euler_rates(self.angles_port.Eval(context), self.rates_port.Eval(context))
