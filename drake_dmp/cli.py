@@ -51,7 +51,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     # --- DMP core (handlers: drake_dmp.demonstrations.commands) -------------------------------
     f = sub.add_parser("fit", help="learn a DMP from a demonstration file")
-    f.add_argument("demo", help="demonstration: .csv, .npz or a ROS bag (.bag file or ROS 2 bag folder)")
+    f.add_argument("demo", nargs="+", help="demonstration(s): .csv, .npz or a ROS bag (.bag file or ROS 2 bag"
+                   " folder); several files are learned together (LWR over all their samples, thesis 2.9)")
     f.add_argument("-o", "--output", required=True, metavar="MODEL.json")
     f.add_argument("--basis", type=int, default=None, help="basis functions per position dimension")
     f.add_argument("--rotation-basis", type=int, default=None, help="basis functions of the orientation DMP")

@@ -283,3 +283,19 @@ def test_output_folder_must_exist_before_any_work(fitted, tmp_path, capsys):
         _assert_clean_failure(rc, capsys, "does not exist", tmp_path, [])
         rc = main([*argv, "-o", str(tmp_path)])
         _assert_clean_failure(rc, capsys, "is a folder", tmp_path, [])
+
+
+def test_fit_from_several_demonstrations(tmp_path, capsys):
+    """Several DEMO files are learned together (LWR over the samples of all, thesis 2.9)."""
+    slow = thesis_demo("nonlinear")
+    fast = Demonstration(slow.t[::2] * 0.5, slow.positions[::2])  # same path, half the time
+    a = save_demonstration(slow, tmp_path / "a.csv")
+    b = save_demonstration(fast, tmp_path / "b.csv")
+    model = tmp_path / "model.json"
+    assert main(["fit", str(a), str(b), "-o", str(model), "--basis", "100"]) == 0
+    assert "2 demonstrations" in capsys.readouterr().out
+    out = tmp_path / "out.csv"
+    assert main(["rollout", str(model), "-o", str(out), "--samples", "500"]) == 0
+    _, data = _read(out)
+    err = np.abs(data[:, 1:4] - slow.positions).max(axis=0) / np.ptp(slow.positions, axis=0)
+    assert np.all(err < 0.05), err

@@ -51,20 +51,25 @@ def fit_command(args) -> int:
     n_basis = _positive_int(args.basis, "--basis")
     rotation_basis = _positive_int(args.rotation_basis, "--rotation-basis")
     smooth = _positive_float(args.smooth, "--smooth")
-    demo = load_demonstration(args.demo, topic=args.topic)
-    log.info("loaded %r from %s", demo, args.demo)
+    paths = [args.demo] if isinstance(args.demo, str) else list(args.demo)
+    demos = [load_demonstration(path, topic=args.topic) for path in paths]
+    for path, one in zip(paths, demos):
+        log.info("loaded %r from %s", one, path)
+    demo = demos[0] if len(demos) == 1 else demos
     tic = time.perf_counter()
     model = drake_dmp.fit(demo, n_basis=n_basis, rotation_basis=rotation_basis,
                           orientation=args.orientation, preset=args.preset,
                           scaling=args.scaling, smooth=smooth)
     log.info("fitted in %.3f s", time.perf_counter() - tic)
     path = model.save(output)
+    first = demos[0]
     parts = []
-    if demo.positions is not None:
-        parts.append("positions " + ",".join(demo.position_columns))
-    if demo.orientations is not None:
+    if first.positions is not None:
+        parts.append("positions " + ",".join(first.position_columns))
+    if first.orientations is not None:
         parts.append(f"{args.orientation} orientation")
-    print(f"wrote {path} ({' + '.join(parts)}; {demo.n_samples} samples over {demo.duration:g} s)")
+    count = f"{len(demos)} demonstrations, " if len(demos) > 1 else ""
+    print(f"wrote {path} ({' + '.join(parts)}; {count}{first.n_samples} samples over {first.duration:g} s)")
     return 0
 
 
