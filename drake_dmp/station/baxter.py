@@ -139,10 +139,10 @@ class BaxterInstance:
     def finger_position_for_gap(self, side: str, gap: float) -> float:
         """The l-finger position q that opens the jaw of ``side`` to ``gap`` metres (gap = closed + 2q)."""
         closed, opened = self.jaw_gap_range(side)
-        if not closed <= gap <= opened:
+        if not closed - 1e-9 <= gap <= opened + 1e-9:  # 1 nm slack for round-off, then clip
             raise field_error(ParameterError, "gap", gap,
                               f"{side} jaw opens from {closed:.4f} to {opened:.4f} m")
-        return 0.5 * (gap - closed)
+        return float(np.clip(0.5 * (gap - closed), 0.0, self.finger_stroke))
 
     # --- frames -----------------------------------------------------------------------------------
     def base_frame(self) -> Frame:

@@ -68,6 +68,7 @@ def test_loads_from_installed_package_path_with_callers_parser():
     resolved = parser.package_map().GetPath("drake_dmp")
     assert (paths.models_dir() / "baxter" / "baxter.urdf").exists()
     assert resolved.rstrip("/") == str(paths.models_dir()).rstrip("/")
+    parser.SetStrictParsing()  # any warning (unsupported element, ignored mimic...) is an error
     baxter = add_baxter(plant, parser=parser, X_WB=RigidTransform([0.1, 0.0, 0.9242]))
     plant.Finalize()
     assert plant.GetModelInstanceName(baxter.model_instance) == "baxter"
@@ -366,6 +367,31 @@ def test_jaw_gap_range_at_slot_2(station):
         assert abs(baxter.finger_position_for_gap(side, 0.045) - (0.045 - closed) / 2) < 1e-15
         with pytest.raises(ParameterError, match="gap"):
             baxter.finger_position_for_gap(side, opened + 1e-3)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.floats(0.0, 1.0), st.sampled_from(SIDES))
+def test_jaw_gap_is_closed_gap_plus_twice_the_finger_position(station, u, side):
+    plant, scene_graph, baxter, _, root = station
+    context = plant.GetMyContextFromRoot(root)
+    q = u * baxter.finger_stroke
+    l_joint, r_joint = (plant.GetJointByName(n) for n in baxter.finger_joint_names[side])
+    l_joint.set_translation(context, q)
+    r_joint.set_translation(context, -q)
+    gap = _tip_gap(plant, scene_graph, side, context)
+    assert abs(gap - (baxter.jaw_gap_range(side)[0] + 2 * q)) < 1e-12
+    assert abs(baxter.finger_position_for_gap(side, min(gap, baxter.jaw_gap_range(side)[1])) - q) < 1e-12
+
+
+def test_pedestal_feet_end_at_the_sheets_floor_height(station):
+    """Sheet §2.2: the pedestal's lowest point is z = -0.9242 in base, so with the default weld at
+    0.93 m the feet float 5.8 mm above the floor, as in Rethink's simulator."""
+    plant, scene_graph, _, _, _ = station
+    inspector = scene_graph.model_inspector()
+    lowest = min(inspector.GetPoseInFrame(g).translation()[2] - inspector.GetShape(g).height() / 2
+                 for g in plant.GetCollisionGeometriesForBody(plant.GetBodyByName("pedestal"))
+                 if isinstance(inspector.GetShape(g), Box))
+    assert abs(lowest - (-0.9242)) < 1e-9
 
 
 def test_coupled_fingers_and_pd_actuators_are_stable_under_sap():
