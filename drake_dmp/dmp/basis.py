@@ -62,18 +62,22 @@ def centers_and_widths(
 
 def log_activations(x, c: np.ndarray, h: np.ndarray) -> np.ndarray:
     """``log psi_k(x)``, shape ``x.shape + (N,)``."""
-    x = np.asarray(x, dtype=float)[..., None]
-    return -h * (x - c) ** 2
+    out = np.subtract(np.asarray(x, dtype=float)[..., None], c)
+    np.multiply(out, out, out=out)
+    np.multiply(out, -h, out=out)
+    return out
 
 
 def activations(x, c: np.ndarray, h: np.ndarray) -> np.ndarray:
     """Unnormalised activations ``psi_k(x)`` (eq. 2.4), as LWR weights them (2.10/2.25)."""
-    return np.exp(log_activations(x, c, h))
+    out = log_activations(x, c, h)
+    return np.exp(out, out=out)
 
 
 def normalized_activations(x, c: np.ndarray, h: np.ndarray) -> np.ndarray:
     """``psi_k / sum_j psi_j``, computed stably (never 0/0, even far outside the basis)."""
-    log_psi = log_activations(x, c, h)
-    log_psi = log_psi - log_psi.max(axis=-1, keepdims=True)
-    psi = np.exp(log_psi)
-    return psi / psi.sum(axis=-1, keepdims=True)
+    psi = log_activations(x, c, h)
+    psi -= psi.max(axis=-1, keepdims=True)
+    np.exp(psi, out=psi)
+    psi /= psi.sum(axis=-1, keepdims=True)
+    return psi

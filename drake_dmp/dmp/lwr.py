@@ -36,7 +36,8 @@ def lwr_weights(x, targets, scale_diag, offset, centers, widths, ridge: float = 
     s = x[:, None] * np.broadcast_to(np.asarray(scale_diag, float), f.shape)
     r = f - x[:, None] * np.broadcast_to(np.asarray(offset, float), f.shape)
     psi = activations(x, centers, widths)  # (M, N)
-    num = psi.T @ (s * r)
-    den = psi.T @ (s * s)
+    d = f.shape[1]
+    sums = np.concatenate([s * r, s * s], axis=1).T @ psi  # one product: (2D, N)
+    num, den = sums[:d].T, sums[d:].T
     eps = ridge * max(float(den.max(initial=0.0)), 1e-300) + 1e-300
     return num / (den + eps)

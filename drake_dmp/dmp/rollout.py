@@ -8,8 +8,9 @@ Translation (state ``z = (y - g, v)`` per dimension, linear and time-invariant):
 
 ``"exact"`` (default)
     ``z' = A z + B F(t) / tau^2`` is integrated exactly per step with the matrix exponential of
-    the augmented system (first-order hold on ``F`` between grid points), vectorised over the
-    dimensions; ``substeps`` refine the hold.
+    the augmented system, ``F`` held piecewise-quadratic through its values at each step's
+    ends and midpoint; the linear recursion runs as an IIR filter (vectorised over dimensions
+    and samples); ``substeps`` refine the hold.
 ``"thesis"``
     2.12/2.13: ``a_i = acc(y_{i-1}, v_{i-1}, F_{i-1})``, ``v_i = v_{i-1} + a_i dt``,
     ``y_i = y_{i-1} + v_i dt`` (semi-implicit Euler), ``dt = duration / (samples - 1)``.
@@ -44,7 +45,7 @@ import math
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.linalg import expm
+from scipy.signal import lfilter
 
 from ..errors import DemonstrationError, ParameterError, field_error
 from . import dynamics, so3
@@ -52,7 +53,8 @@ from .phase import phase, tau_for
 
 TRANSLATION_METHODS = ("exact", "thesis", "rk")
 ORIENTATION_METHODS = ("rk4", "thesis", "rk")
-DEFAULT_SUBSTEPS = {"exact": 2, "rk4": 2, "thesis": 1, "rk": 1}
+DEFAULT_SUBSTEPS = {"exact": 1}
+RK4_STEP = 0.3  # default RK4 substeps keep h * (fastest rate of the linear part) below this
 
 
 def rollout(model, start=None, goal=None, start_orientation=None, goal_orientation=None,
@@ -148,51 +150,95 @@ def _grid(t: np.ndarray, substeps: int) -> np.ndarray:
     return np.linspace(t[0], t[-1], m + 1)
 
 
+def _linear_coefficients(tau, gains) -> tuple[float, float, float]:
+    """``a = -k (y - g) - d v + u F``: the coefficients of :func:`.dynamics.transformation_acceleration`.
+
+    The transformation system is affine in ``(g - y, v, F)``; probing the one formula with unit
+    inputs gives the matrix of the linear system without writing the formula a second time.
+    """
+    def acc(e, v, f):
+        return float(dynamics.transformation_acceleration(e, v, f, tau, gains.alpha_y_dot, gains.alpha_y))
+
+    return acc(1.0, 0.0, 0.0), -acc(0.0, 1.0, 0.0), acc(0.0, 0.0, 1.0)
+
+
+def _expm(m: np.ndarray) -> np.ndarray:
+    """Matrix exponential of a small matrix: scaling and squaring of an 18-term Taylor series."""
+    norm = float(np.abs(m).sum(axis=1).max())
+    squarings = max(0, int(np.ceil(np.log2(norm / 0.25))) if norm > 0.25 else 0)
+    a = m / 2.0**squarings
+    term = np.eye(len(m))
+    out = term.copy()
+    for i in range(1, 18):
+        term = term @ a / i
+        out += term
+    for _ in range(squarings):
+        out = out @ out
+    return out
+
+
+def linear_recursion(phi: np.ndarray, z0: np.ndarray, drive: np.ndarray) -> np.ndarray:
+    """``z_{k+1} = phi z_k + drive_k`` for a 2x2 ``phi``, vectorised: ``z0 (2, D)``, ``drive (M, 2, D)``.
+
+    The recursion is a second-order IIR filter per state component (``(qI - phi)^-1`` by its
+    adjugate over ``det(qI - phi)``), run by :func:`scipy.signal.lfilter` with ``z0`` injected
+    as the first input sample.  Returns ``(M + 1, 2, D)``.
+    """
+    m = drive.shape[0]
+    c = np.zeros((m + 2,) + drive.shape[1:])
+    c[0], c[1:m + 1] = z0, drive
+    a = [1.0, -(phi[0, 0] + phi[1, 1]), phi[0, 0] * phi[1, 1] - phi[0, 1] * phi[1, 0]]
+    z = np.empty((m + 2,) + drive.shape[1:])
+    z[:, 0] = lfilter([0.0, 1.0, -phi[1, 1]], a, c[:, 0], axis=0) + lfilter([0.0, 0.0, phi[0, 1]], a, c[:, 1], axis=0)
+    z[:, 1] = lfilter([0.0, 0.0, phi[1, 0]], a, c[:, 0], axis=0) + lfilter([0.0, 1.0, -phi[0, 0]], a, c[:, 1], axis=0)
+    return z[1:]
+
+
 def translation_rollout(p, t, tau, y0, g, v0, S, b, method="exact", substeps=None):
     """``(y, v, a)`` of a :class:`TranslationDmp` on times ``t`` (uniform)."""
     gains = p.gains
-    k, d = gains.stiffness, gains.alpha_y_dot
     c, h = p.basis.centers, p.basis.widths
 
     def force(times):
         return dynamics.forcing(phase(times, tau, gains.alpha_x), p.weights, c, h, S, b)
 
+    z0 = np.stack([y0 - g, v0])
+    kk, dd, uu = _linear_coefficients(tau, gains)
     if method == "exact":
         n_sub = substeps or DEFAULT_SUBSTEPS["exact"]
         tf = _grid(t, n_sub)
-        u = force(tf) / tau**2  # (M+1, D)
         step = tf[1] - tf[0]
-        aug = np.zeros((4, 4))
-        aug[:2, :2] = [[0.0, 1.0], [-k / tau**2, -d / tau]]
-        aug[1, 2] = 1.0
-        aug[2, 3] = 1.0
-        e = expm(aug * step)
-        phi, g0, g1 = e[:2, :2], e[:2, 2], e[:2, 3]
-        du = np.diff(u, axis=0) / step
-        drive = g0[None, :, None] * u[:-1, None, :] + g1[None, :, None] * du[:, None, :]  # (M, 2, D)
-        z = np.empty((len(tf), 2, p.dim))
-        z[0, 0], z[0, 1] = y0 - g, v0
-        for i in range(len(tf) - 1):
-            np.matmul(phi, z[i], out=z[i + 1])
-            z[i + 1] += drive[i]
-        z = z[::n_sub]
+        # the forcing's contribution to the acceleration at the steps and their midpoints
+        u = uu * force(np.linspace(tf[0], tf[-1], 2 * len(tf) - 1))
+        u0, um, u1 = u[:-2:2], u[1::2], u[2::2]
+        # piecewise-quadratic hold through the three values: u(s) = u0 + b1 s + b2 s^2
+        b1 = (4.0 * um - 3.0 * u0 - u1) / step
+        b2 = 2.0 * (u0 - 2.0 * um + u1) / step**2
+        aug = np.zeros((5, 5))  # state (y - g, v, u, du, ddu), the hold's third derivative is 0
+        aug[:2, :2] = [[0.0, 1.0], [-kk, -dd]]
+        aug[1, 2] = aug[2, 3] = aug[3, 4] = 1.0
+        e = _expm(aug * step)
+        phi, gu = e[:2, :2], e[:2, 2:]
+        drive = (gu[None, :, 0, None] * u0[:, None] + gu[None, :, 1, None] * b1[:, None]
+                 + gu[None, :, 2, None] * (2.0 * b2[:, None]))
+        z = linear_recursion(phi, z0, drive)[::n_sub]
         y, v = z[:, 0] + g, z[:, 1]
     elif method == "thesis":
+        # 2.12/2.13 (semi-implicit Euler), a linear map of (y - g, v) per step:
+        # v_i = v + dt a(y, v, F),  y_i = y + dt v_i
         dt = t[1] - t[0]
-        f = force(t)
-        y = np.empty((len(t), p.dim))
-        v = np.empty_like(y)
-        y[0], v[0] = y0, v0
-        for i in range(1, len(t)):
-            a = dynamics.transformation_acceleration(g - y[i - 1], v[i - 1], f[i - 1], tau, d, gains.alpha_y)
-            v[i] = v[i - 1] + a * dt
-            y[i] = y[i - 1] + v[i] * dt
+        u = uu * force(t)
+        phi = np.array([[1.0 - kk * dt * dt, dt * (1.0 - dd * dt)], [-kk * dt, 1.0 - dd * dt]])
+        drive = np.stack([dt * dt * u[:-1], dt * u[:-1]], 1)
+        z = linear_recursion(phi, z0, drive)
+        y, v = z[:, 0] + g, z[:, 1]
     elif method == "rk":
         dim = p.dim
 
         def rhs(time, s):
             f = force(np.array([time]))[0]
-            acc = dynamics.transformation_acceleration(g - s[:dim], s[dim:], f, tau, d, gains.alpha_y)
+            acc = dynamics.transformation_acceleration(g - s[:dim], s[dim:], f, tau, gains.alpha_y_dot,
+                                                       gains.alpha_y)
             return np.concatenate([s[dim:], acc])
 
         sol = solve_ivp(rhs, (t[0], t[-1]), np.concatenate([y0, v0]), method="DOP853", t_eval=t,
@@ -200,19 +246,11 @@ def translation_rollout(p, t, tau, y0, g, v0, S, b, method="exact", substeps=Non
         y, v = sol.y[:dim].T, sol.y[dim:].T
     else:
         raise field_error(ParameterError, "method", method, f"translation methods are {TRANSLATION_METHODS}")
-    acc = dynamics.transformation_acceleration(g - y, v, force(t), tau, d, gains.alpha_y)
+    acc = dynamics.transformation_acceleration(g - y, v, force(t), tau, gains.alpha_y_dot, gains.alpha_y)
     return y, v, acc
 
 
 # ---- orientation --------------------------------------------------------------------------
-def _jr_inv_coefficient(theta: float) -> float:
-    """``(1 - (th/2) cot(th/2)) / th^2`` of ``J_r^{-1}`` (series below 1e-3; finite up to 2 pi)."""
-    if theta < 1e-3:
-        return 1.0 / 12.0 + theta * theta / 720.0
-    half = 0.5 * theta
-    return (1.0 - half * math.cos(half) / math.sin(half)) / (theta * theta)
-
-
 def _initial_error(o, r0, rg) -> np.ndarray:
     if o.kind == "quaternion":
         q0 = so3.matrix_to_quat(r0)
@@ -222,10 +260,17 @@ def _initial_error(o, r0, rg) -> np.ndarray:
     return so3.rotation_error(rg, r0)
 
 
+def _rk4_substeps(dt: float, kk: float, dd: float) -> int:
+    """Substeps so that ``h * lambda_max <= RK4_STEP`` (RK4 is stable below 2.78, accurate well below)."""
+    disc = dd * dd - 4.0 * kk
+    rate = 0.5 * (dd + math.sqrt(disc)) if disc >= 0 else math.sqrt(kk)
+    return max(1, math.ceil(dt * rate / RK4_STEP))
+
+
 def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
     """``(R (T,3,3), omega (T,3))`` of a matrix or quaternion :class:`OrientationDmp`."""
     gains = o.gains
-    k, d = gains.stiffness, gains.alpha_y_dot
+    d = gains.alpha_y_dot
     S, b = o.scaling_terms(r0, rg)
 
     def force(times):
@@ -234,13 +279,13 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
 
     wrap = o.kind == "matrix"
     if method == "rk4":
-        n_sub = substeps or DEFAULT_SUBSTEPS["rk4"]
+        kk, dd, uu = _linear_coefficients(tau, gains)  # omega' = kk gamma - dd omega + uu F
+        n_sub = substeps or _rk4_substeps(t[1] - t[0], kk, dd)
         tf = _grid(t, n_sub)
         step = tf[1] - tf[0]
-        half_grid = np.linspace(tf[0], tf[-1], 2 * len(tf) - 1)
-        u = (force(half_grid) / tau**2).tolist()  # forcing at steps and midpoints
-        gam = _rk4_gamma(_initial_error(o, r0, rg).tolist(), list(map(float, w0)), u, step,
-                         k / tau**2, d / tau, wrap)[::n_sub]
+        u = (uu * force(np.linspace(tf[0], tf[-1], 2 * len(tf) - 1))).tolist()  # steps and midpoints
+        gam = _rk4_gamma(_initial_error(o, r0, rg).tolist(), list(map(float, w0)), u, step, kk, dd,
+                         wrap)[::n_sub]
         gamma, omega = gam[:, :3], gam[:, 3:]
         r = so3.exp_so3(-gamma) @ rg
         return r, omega
@@ -273,41 +318,56 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
 
 
 def _rk4_gamma(gamma, omega, u, h, kk, dd, wrap):
-    """Fixed-step RK4 on ``(gamma, omega)`` in plain floats (3-vectors; see the module doc)."""
+    """Fixed-step RK4 on ``(gamma, omega)`` in plain floats (see the module doc).
 
-    def rhs(g, w, f):
-        g0, g1, g2 = g
-        w0, w1, w2 = w
-        c = _jr_inv_coefficient(math.sqrt(g0 * g0 + g1 * g1 + g2 * g2))
-        x0, x1, x2 = g1 * w2 - g2 * w1, g2 * w0 - g0 * w2, g0 * w1 - g1 * w0  # gamma x omega
-        y0, y1, y2 = g1 * x2 - g2 * x1, g2 * x0 - g0 * x2, g0 * x1 - g1 * x0  # gamma x (gamma x omega)
-        dg = (-(w0 + 0.5 * x0 + c * y0), -(w1 + 0.5 * x1 + c * y1), -(w2 + 0.5 * x2 + c * y2))
-        dw = (kk * g0 - dd * w0 + f[0], kk * g1 - dd * w1 + f[1], kk * g2 - dd * w2 + f[2])
-        return dg, dw
+    ``u`` holds the forcing's acceleration at every step and midpoint (``2 n + 1`` rows).  Per
+    stage: ``gamma' = -(w + gamma x w / 2 + c(|gamma|) gamma x (gamma x w))`` with
+    ``c = (1 - (th/2) cot(th/2)) / th^2`` (series near 0, finite up to 2 pi) and
+    ``omega' = kk gamma - dd omega + u``.  Written out in scalars: a numpy call on a 3-vector
+    costs more than the arithmetic.
+    """
+    sqrt, cos, sin, pi = math.sqrt, math.cos, math.sin, math.pi
 
-    def axpy(a, x, y):
-        return (y[0] + a * x[0], y[1] + a * x[1], y[2] + a * x[2])
+    def rhs(g0, g1, g2, w0, w1, w2, f):
+        th2 = g0 * g0 + g1 * g1 + g2 * g2
+        if th2 < 1e-6:
+            c = 1.0 / 12.0 + th2 / 720.0
+        else:
+            half = 0.5 * sqrt(th2)
+            c = (1.0 - half * cos(half) / sin(half)) / th2
+        x0, x1, x2 = g1 * w2 - g2 * w1, g2 * w0 - g0 * w2, g0 * w1 - g1 * w0
+        return (-(w0 + 0.5 * x0 + c * (g1 * x2 - g2 * x1)),
+                -(w1 + 0.5 * x1 + c * (g2 * x0 - g0 * x2)),
+                -(w2 + 0.5 * x2 + c * (g0 * x1 - g1 * x0)),
+                kk * g0 - dd * w0 + f[0], kk * g1 - dd * w1 + f[1], kk * g2 - dd * w2 + f[2])
 
     n = (len(u) - 1) // 2
-    out = np.empty((n + 1, 6))
-    g, w = tuple(gamma), tuple(omega)
-    out[0] = g + w
+    out = [None] * (n + 1)
+    s0, s1, s2, s3, s4, s5 = tuple(gamma) + tuple(omega)
+    out[0] = (s0, s1, s2, s3, s4, s5)
     h2, h6 = 0.5 * h, h / 6.0
     for i in range(n):
-        f0, fm, f1 = u[2 * i], u[2 * i + 1], u[2 * i + 2]
-        k1g, k1w = rhs(g, w, f0)
-        k2g, k2w = rhs(axpy(h2, k1g, g), axpy(h2, k1w, w), fm)
-        k3g, k3w = rhs(axpy(h2, k2g, g), axpy(h2, k2w, w), fm)
-        k4g, k4w = rhs(axpy(h, k3g, g), axpy(h, k3w, w), f1)
-        g = tuple(g[j] + h6 * (k1g[j] + 2.0 * (k2g[j] + k3g[j]) + k4g[j]) for j in range(3))
-        w = tuple(w[j] + h6 * (k1w[j] + 2.0 * (k2w[j] + k3w[j]) + k4w[j]) for j in range(3))
+        fm = u[2 * i + 1]
+        a0, a1, a2, a3, a4, a5 = rhs(s0, s1, s2, s3, s4, s5, u[2 * i])
+        b0, b1, b2, b3, b4, b5 = rhs(s0 + h2 * a0, s1 + h2 * a1, s2 + h2 * a2, s3 + h2 * a3, s4 + h2 * a4,
+                                     s5 + h2 * a5, fm)
+        c0, c1, c2, c3, c4, c5 = rhs(s0 + h2 * b0, s1 + h2 * b1, s2 + h2 * b2, s3 + h2 * b3, s4 + h2 * b4,
+                                     s5 + h2 * b5, fm)
+        d0, d1, d2, d3, d4, d5 = rhs(s0 + h * c0, s1 + h * c1, s2 + h * c2, s3 + h * c3, s4 + h * c4,
+                                     s5 + h * c5, u[2 * i + 2])
+        s0 += h6 * (a0 + 2.0 * (b0 + c0) + d0)
+        s1 += h6 * (a1 + 2.0 * (b1 + c1) + d1)
+        s2 += h6 * (a2 + 2.0 * (b2 + c2) + d2)
+        s3 += h6 * (a3 + 2.0 * (b3 + c3) + d3)
+        s4 += h6 * (a4 + 2.0 * (b4 + c4) + d4)
+        s5 += h6 * (a5 + 2.0 * (b5 + c5) + d5)
         if wrap:
-            th = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2])
-            if th > math.pi:
-                s = 1.0 - 2.0 * math.pi / th
-                g = (g[0] * s, g[1] * s, g[2] * s)
-        out[i + 1] = g + w
-    return out
+            th = sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+            if th > pi:  # the matrix log jumps to the antipode: same rotation, angle th - 2 pi
+                k = 1.0 - 2.0 * pi / th
+                s0, s1, s2 = s0 * k, s1 * k, s2 * k
+        out[i + 1] = (s0, s1, s2, s3, s4, s5)
+    return np.array(out, dtype=float)
 
 
 def _rk_reference(o, t, tau, r0, rg, w0, force):
