@@ -43,7 +43,7 @@ class Waypoint:
 @dataclass(frozen=True)
 class OperatorConfig:
     dt: float = THESIS_STEP
-    speed: float = 0.10          # m/s at full stick
+    speed: float = 0.15          # m/s at full stick
     careful_speed: float = 0.04  # m/s in contact
     turn_rate: float = 0.6       # rad/s at full stick
     gain: float = 4.0            # 1/s, stick deflection per metre (or rad) of error / speed
@@ -52,8 +52,8 @@ class OperatorConfig:
     spike_prob: float = 0.01     # per step
     spike_size: float = 1.5      # stick deflection of a spike (fraction of full; > 1 overshoots)
     reach_tol: float = 0.004     # m, "close enough" to go on
-    turn_tol: float = 0.02       # rad
-    pause: tuple[float, float] = (0.1, 0.5)  # s, hesitation at a waypoint (uniform)
+    turn_tol: float = 0.03       # rad
+    pause: tuple[float, float] = (0.1, 0.4)  # s, hesitation at a waypoint (uniform)
     max_time: float = 120.0
 
     def __post_init__(self):

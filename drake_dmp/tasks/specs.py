@@ -57,11 +57,13 @@ class Tool:
     ``grasp_depth``: how far above the cube centre E sits when the fingers straddle the cube.
     """
 
-    tip_depth: float = 0.0
-    pusher_half: float = 0.012
-    grasp_depth: float = 0.0
-    open_width: float = 0.08
+    tip_depth: float = 0.0035       # Baxter's extended fingers: tips 3.5 mm past the endpoint
+    pusher_half: float = 0.021      # the finger tips reach +-21 mm along tool x
+    grasp_depth: float = -0.012     # endpoint 12 mm below the cube centre: tips 6 mm above the table
+    floor_clearance: float = 0.007  # finger tips above the table while pushing
+    open_width: float = 0.057
     closed_width: float = 0.0
+    preferred_yaw: float = 0.75 * np.pi  # heading of tool x at the start (right arm, neutral pose)
 
 
 def tool_down(yaw: float) -> np.ndarray:
@@ -83,34 +85,50 @@ def reach_waypoints(geometry: SceneGeometry, tool: Tool, cube: int = 0) -> list[
 
 
 def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
-                   clearance: float = 0.03, lift: float = 0.10) -> list[Waypoint]:
-    """Push cube ``cube`` in a straight line until its centre is at ``goal_xy``.
+                   clearance: float = 0.03, lift: float = 0.10, min_leg: float = 0.005) -> list[Waypoint]:
+    """Push cube ``cube`` until its centre is at ``goal_xy``, in straight legs along its face normals.
 
-    The tool comes down behind the cube (on the side away from the goal), its flat side facing
-    the push direction, pushes with the finger tips at a third of the cube's height, backs off and
-    lifts.
+    A push against a face with the finger tips' broad, flat side is stable; a push across a corner
+    spins the box (we saw it do so), so the displacement is split into a leg along the cube's x
+    axis and one along its y axis.  For each leg the tool comes down behind the cube (on the side
+    away from the goal) with the finger tips just above the table, pushes, backs off and lifts.
     """
     p_C = geometry.cube_p(cube)
-    goal = np.array([goal_xy[0], goal_xy[1], p_C[2]])
-    d = goal - p_C
-    dist = float(np.linalg.norm(d[:2]))
-    if dist < 1e-6:
+    yaw = geometry.cubes_yaw[cube]
+    axes = np.array([[np.cos(yaw), np.sin(yaw)], [-np.sin(yaw), np.cos(yaw)]])
+    delta = np.asarray(goal_xy, dtype=float) - p_C[:2]
+    if np.linalg.norm(delta) < min_leg:
         raise field_error(ParameterError, "goal_xy", tuple(goal_xy), "coincides with the cube")
-    d = d / dist
-    half = support_half(geometry, cube, d)
-    z_push = geometry.table_top_z + geometry.cube_size[2] / 3.0 + tool.tip_depth
-    R = tool_down(float(np.arctan2(d[1], d[0])))
-    behind = p_C - d * (half + tool.pusher_half + clearance)
-    end = goal - d * (half + tool.pusher_half)
-    back = end - d * clearance
-    up = np.array([0, 0, 1.0])
-    return [
-        _wp(behind + up * (z_push - p_C[2] + lift), R, label="above"),
-        _wp([behind[0], behind[1], z_push], R, label="behind"),
-        _wp([end[0], end[1], z_push], R, careful=True, label="push"),
-        _wp([back[0], back[1], z_push], R, careful=True, label="back"),
-        _wp([back[0], back[1], z_push + lift], R, label="lift"),
-    ]
+    z_push = geometry.table_top_z + tool.floor_clearance + tool.tip_depth
+    out: list[Waypoint] = []
+    xy = p_C[:2].copy()
+    for k in (0, 1):
+        length = float(delta @ axes[k])
+        if abs(length) < min_leg:
+            continue
+        d = np.sign(length) * axes[k]
+        half = 0.5 * geometry.cube_size[k]
+        # the two finger tips lead along tool x (they reach +-21 mm, past the finger bars), a
+        # two-point pusher 28 mm wide: tool x = +-d, whichever turns the wrist less
+        R = tool_down(_nearest_yaw(float(np.arctan2(d[1], d[0])), tool.preferred_yaw))
+        behind = xy - d * (half + tool.pusher_half + clearance)
+        xy = xy + d * abs(length)
+        end = xy - d * (half + tool.pusher_half)
+        back = end - d * clearance
+        out += [
+            _wp([*behind, z_push + lift], R, label=f"above {k}"),
+            _wp([*behind, z_push], R, label=f"behind {k}"),
+            _wp([*end, z_push], R, careful=True, label=f"push {k}"),
+            _wp([*back, z_push], R, careful=True, label=f"back {k}"),
+            _wp([*back, z_push + lift], R, label=f"lift {k}"),
+        ]
+    return out
+
+
+def _nearest_yaw(yaw: float, preferred: float) -> float:
+    """``yaw`` or ``yaw + pi`` (same pushing face for a symmetric tool), nearest to ``preferred``."""
+    best = min((yaw, yaw + np.pi), key=lambda a: abs((a - preferred + np.pi) % (2 * np.pi) - np.pi))
+    return float((best + np.pi) % (2 * np.pi) - np.pi)
 
 
 def support_half(geometry: SceneGeometry, cube: int, d) -> float:
@@ -132,21 +150,29 @@ def target_slots(geometry: SceneGeometry, n: int) -> list[np.ndarray]:
     return [c + axis * s for s in np.linspace(-0.5 * span, 0.5 * span, n)]
 
 
-def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool) -> list[Waypoint]:
-    """The operator's script for task ``name`` on ``geometry``."""
+def task_cubes(name: str, geometry: SceneGeometry) -> list[int]:
+    """Indices of the cubes task ``name`` moves: the ones nearest to the target, nearest first."""
     s = spec(name)
     if len(geometry.cubes_xy) < s.n_cubes:
         raise field_error(ParameterError, "cubes", len(geometry.cubes_xy),
                           f"task {name} needs {s.n_cubes} cube(s)")
+    c = np.asarray(geometry.target.center_xy)
+    order = sorted(range(len(geometry.cubes_xy)), key=lambda i: np.linalg.norm(geometry.cube_p(i)[:2] - c))
+    return order[: s.n_cubes]
+
+
+def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool) -> list[Waypoint]:
+    """The operator's script for task ``name`` on ``geometry``."""
+    cubes = task_cubes(name, geometry)
     if name == "reach":
-        return reach_waypoints(geometry, tool)
-    slots = target_slots(geometry, s.n_cubes)
+        return reach_waypoints(geometry, tool, cubes[0])
+    slots = target_slots(geometry, len(cubes))
     if name in ("push-one", "push-two"):
         out: list[Waypoint] = []
-        for i in range(s.n_cubes):
-            out += push_waypoints(geometry, tool, i, slots[i])
+        for i, slot in zip(cubes, slots):
+            out += push_waypoints(geometry, tool, i, slot)
         return out
-    return pick_place_waypoints(geometry, tool, 0, slots[0])
+    return pick_place_waypoints(geometry, tool, cubes[0], slots[0])
 
 
 def pick_place_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,

@@ -1,0 +1,75 @@
+"""Scripted demonstrations (issue 4, item 1b): the joystick operator executed on the station.
+
+The operator's commanded poses (``operator.py``) drive the arm through differential IK in a
+full contact simulation; the *executed* endpoint pose is sampled every 50 ms (the thesis's step,
+3.2) into a :class:`~drake_dmp.demonstrations.types.Demonstration`, as the thesis extracted its
+data from the simulator's monitor.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..station.baxter import named_pose
+from .control import PoseSource
+from .geometry import SceneGeometry
+from .operator import THESIS_STEP, OperatorConfig, OperatorSignal, drive
+from .rig import RunLog, build_rig
+from .scene import scene_geometry
+from .specs import Tool, task_waypoints
+
+log = logging.getLogger(__name__)
+SETTLE = 1.0  # s simulated after the operator lets go
+#: How far the finger tips reach along tool x (our model: paddle tips 42 mm long on the left hand,
+#: half-round tips of radius 8 mm on the right).
+PUSHER_HALF = {"left": 0.021, "right": 0.008}
+
+
+@dataclass
+class Recording:
+    demo: object            # Demonstration
+    signal: OperatorSignal  # what the operator commanded
+    log: RunLog             # what the station executed
+    geometry: SceneGeometry
+    side: str
+
+
+def arm_side(geometry: SceneGeometry) -> str:
+    """The arm on the target's side of the table (Baxter's left is +y)."""
+    return "left" if geometry.target.center_xy[1] >= 0.0 else "right"
+
+
+def record(task: str, scenario, seed: int, tool: Tool | None = None, config: OperatorConfig | None = None,
+           meshcat=None, recording=False) -> Recording:
+    """Record a scripted demonstration of ``task`` on ``scenario`` (different per ``seed``)."""
+    from ..demonstrations.types import Demonstration
+
+    geometry = scene_geometry(scenario)
+    side = arm_side(geometry)
+    q0 = named_pose(scenario.baxter.initial_pose)[side]
+    probe = build_rig(scenario, side, PoseSource([0.0, 1.0], [np.zeros(3)] * 2, [np.eye(3)] * 2))
+    X0 = probe.endpoint_pose(q0)
+    R0 = X0.rotation().matrix()
+    tool = tool or replace(Tool(), preferred_yaw=float(np.arctan2(R0[1, 0], R0[0, 0])),
+                           pusher_half=PUSHER_HALF[side])
+    waypoints = task_waypoints(task, geometry, tool)
+    signal = drive(X0.translation(), X0.rotation().matrix(), waypoints, seed, config)
+    gripper = None
+    if np.any(np.isfinite(signal.gripper)):
+        closed = probe.baxter.jaw_gap_range(side)[0]
+        widths = np.where(np.isfinite(signal.gripper), signal.gripper, closed)
+        gripper = (signal.t, widths)
+    rig = build_rig(scenario, side, PoseSource(signal.t, signal.p, signal.R), gripper=gripper, meshcat=meshcat)
+    log.info("%s demonstration (seed %d): %d operator steps, %.1f s", task, seed, len(signal.t), signal.t[-1])
+    run = rig.run(signal.t[-1] + SETTLE, rate_hz=scenario.logging.rate_hz,
+                  record=_recorder(meshcat) if recording else None)
+    t, p, R = run.resampled(THESIS_STEP)
+    demo = Demonstration(t, positions=p, orientations=R, name=f"{task} seed {seed}")
+    return Recording(demo, signal, run, geometry, side)
+
+
+def _recorder(meshcat):
+    return meshcat

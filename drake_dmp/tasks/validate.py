@@ -1,0 +1,161 @@
+"""The validation sweep (issue 4, item 5): task x perturbation set x seed, run in parallel.
+
+Each case is independent and deterministic (its seed fixes the perturbation, and the
+demonstration of each task is recorded once, with the sweep's ``demo_seed``, before the sweep), so
+the same seed gives the same result whichever worker runs it.  Cases run in local processes
+(:class:`concurrent.futures.ProcessPoolExecutor`) by default, or on a Dask cluster when a scheduler
+address is given; a tqdm bar shows progress.  The results are a CSV file (one row per case) and a
+Markdown table (one row per task and set: success rate, final cube errors, run time).
+"""
+
+from __future__ import annotations
+
+import csv
+import logging
+import math
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from ..errors import ParameterError, field_error
+from .perturbations import SETS, TASK_SETS
+
+log = logging.getLogger(__name__)
+
+COLUMNS = ("task", "set", "seed", "success", "reason", "cube_error_max", "cube_error_mean",
+           "sim_seconds", "wall_seconds", "realtime_factor", "error")
+
+
+@dataclass(frozen=True)
+class Case:
+    task: str
+    set: str
+    seed: int
+    model: str          # path of the learned model (JSON) of the task's demonstration
+    demo: str           # path of that demonstration (NPZ), for the scene it was recorded in
+    scenario: str = "default"
+
+
+def plan(tasks: Iterable[str], sets: Iterable[str] | None, seeds: int) -> list[tuple[str, str, int]]:
+    """The (task, set, seed) triples of a sweep; a set that does not apply to a task is skipped."""
+    if seeds < 1:
+        raise field_error(ParameterError, "seeds", seeds, "must be >= 1")
+    if sets is not None:
+        for s in sets:
+            if s not in SETS:
+                raise field_error(ParameterError, "sets", s, f"unknown perturbation set; have {SETS}")
+    out = []
+    for task in tasks:
+        for s in TASK_SETS[task]:
+            if sets is None or s in sets:
+                out += [(task, s, seed) for seed in range(seeds)]
+    return out
+
+
+def _run_case(case: Case) -> dict:
+    """Run one case in a worker; never raises (a crash is a failed row with its error)."""
+    from .runner import run_case
+
+    try:
+        return run_case(case)
+    except Exception as exc:
+        log.exception("case %s failed", case)
+        return {"task": case.task, "set": case.set, "seed": case.seed, "success": False,
+                "reason": "error", "error": f"{type(exc).__name__}: {exc}"}
+
+
+def run_cases(cases: list[Case], workers: int | None = None, scheduler: str | None = None,
+              progress: bool = True, run: Callable[[Case], dict] = _run_case) -> list[dict]:
+    """Run ``cases`` locally (processes) or on the Dask scheduler at ``scheduler``; rows in case order."""
+    from tqdm import tqdm
+
+    bar = tqdm(total=len(cases), desc="validate", unit="case", disable=not progress)
+    rows: dict[int, dict] = {}
+    if scheduler:
+        from distributed import Client
+        from distributed import as_completed as dask_completed
+
+        with Client(scheduler) as client:
+            futures = client.map(run, cases, pure=False)
+            index = {f.key: i for i, f in enumerate(futures)}
+            for fut in dask_completed(futures):
+                rows[index[fut.key]] = fut.result()
+                bar.update()
+    elif workers == 1 or len(cases) <= 1:
+        for i, case in enumerate(cases):
+            rows[i] = run(case)
+            bar.update()
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = {pool.submit(run, case): i for i, case in enumerate(cases)}
+            for fut in as_completed(futures):
+                rows[futures[fut]] = fut.result()
+                bar.update()
+    bar.close()
+    return [{**{k: "" for k in COLUMNS}, **rows[i]} for i in range(len(cases))]
+
+
+def write_csv(rows: list[dict], path: Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+    return path
+
+
+def _num(v) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def summarize(rows: list[dict]) -> list[dict]:
+    """One row per (task, set): n, successes, rate, mean/max final cube error, run times."""
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        groups.setdefault((r["task"], r["set"]), []).append(r)
+    out = []
+    for (task, s), rs in groups.items():
+        ok = sum(bool(r["success"]) for r in rs)
+        errs = [_num(r["cube_error_max"]) for r in rs if not math.isnan(_num(r["cube_error_max"]))]
+        sim = [_num(r["sim_seconds"]) for r in rs if not math.isnan(_num(r["sim_seconds"]))]
+        wall = [_num(r["wall_seconds"]) for r in rs if not math.isnan(_num(r["wall_seconds"]))]
+        out.append({
+            "task": task, "set": s, "n": len(rs), "successes": ok, "rate": ok / len(rs),
+            "cube_error_mean": sum(errs) / len(errs) if errs else math.nan,
+            "cube_error_max": max(errs) if errs else math.nan,
+            "sim_seconds": sum(sim) / len(sim) if sim else math.nan,
+            "wall_seconds": sum(wall) / len(wall) if wall else math.nan,
+            "realtime_factor": sum(sim) / sum(wall) if wall and sum(wall) > 0 else math.nan,
+        })
+    return out
+
+
+def markdown(summary: list[dict]) -> str:
+    """The summary as a Markdown table."""
+    head = ("| task | set | success | rate | cube error mean [mm] | cube error max [mm] "
+            "| sim [s] | wall [s] | real-time factor |\n|---|---|---|---|---|---|---|---|---|\n")
+    lines = []
+    for r in summary:
+        lines.append(f"| {r['task']} | {r['set']} | {r['successes']}/{r['n']} | {100 * r['rate']:.0f} % "
+                     f"| {1000 * r['cube_error_mean']:.1f} | {1000 * r['cube_error_max']:.1f} "
+                     f"| {r['sim_seconds']:.1f} | {r['wall_seconds']:.1f} | {r['realtime_factor']:.2f} |")
+    return head + "\n".join(lines) + "\n"
+
+
+def write_tables(rows: list[dict], out: Path) -> tuple[Path, Path]:
+    """``results.csv`` and ``summary.md`` in ``out``."""
+    out = Path(out)
+    csv_path = write_csv(rows, out / "results.csv")
+    md = out / "summary.md"
+    md.write_text(markdown(summarize(rows)))
+    return csv_path, md
+
+
+def case_dict(case: Case) -> dict:
+    return asdict(case)
