@@ -1,7 +1,9 @@
 """Sections ``translation`` and ``pose``: fit and 500-sample rollout, ours against the peers.
 
 Each row: library, variant (integrator/path), ``n`` basis functions, median fit time, median
-rollout time, RMS and end error (see :mod:`bench_common` for how errors are measured).  A row
+rollout time, RMS and end error.  Diagram rows time the Diagram build alone (``build_s``) and
+``simulate_dmp(model)`` as a whole (``rollout_s``, which builds its own Diagram: a Drake Diagram
+can be added to one parent only, so ``simulate_dmp`` cannot be handed the same Diagram twice) (see :mod:`bench_common` for how errors are measured).  A row
 whose library is missing or raises is kept, with the error text, so a table never silently
 drops a contender.
 """
@@ -57,12 +59,14 @@ def translation(repeats: int, basis_counts=(100, 800)) -> list[dict]:
         if diag_why is None:
             model = ours.fit(t, y, n)
             for integ in (None, "thesis"):
-                label = "diagram " + (integ or "default")
+                stats: dict = {}
                 rows.append(_measure(
-                    "translation", "drake-dmp", label, n,
-                    lambda m=model: ours.build_diagram(m),
-                    lambda d, i=integ: ours.simulate(d, integrator=i), err_traj, repeats,
+                    "translation", "drake-dmp", "diagram " + (integ or "default"), n,
+                    lambda m=model, i=integ: ours.build_diagram(m, i),
+                    lambda _d, m=model, i=integ, s=stats: ours.simulate(m, integrator=i, stats=s),
+                    err_traj, repeats,
                     fit_key="build_s"))
+                rows[-1]["integrator_stats"] = {k: v for k, v in stats.items() if k != "wall_seconds"}
         else:
             rows.append(_row("translation", "drake-dmp", "diagram", n, error=diag_why))
         rows.append(_measure("translation", "pydmps", "0.2 euler", n,
@@ -98,10 +102,12 @@ def pose(repeats: int, basis_counts=(100, 800)) -> list[dict]:
                                  lambda m: ours.rollout(m), err_ours, repeats))
         if diag_why is None:
             model = ours.fit(t, y, n, r, orientation="quaternion")
+            stats = {}
             rows.append(_measure("pose", "drake-dmp", "diagram default", n,
                                  lambda m=model: ours.build_diagram(m),
-                                 lambda d: ours.simulate(d), err_ours, repeats,
+                                 lambda _d, m=model, s=stats: ours.simulate(m, stats=s), err_ours, repeats,
                                  fit_key="build_s"))
+            rows[-1]["integrator_stats"] = {k: v for k, v in stats.items() if k != "wall_seconds"}
         else:
             rows.append(_row("pose", "drake-dmp", "diagram", n, error=diag_why))
         rows.append(_measure("pose", "movement_primitives", "CartesianDMP rk4-cython+cython", n,

@@ -38,27 +38,30 @@ def rollout(model, n_samples: int = N_SAMPLES, method: str | None = None):
 
 def diagram_available() -> str | None:
     try:
-        from drake_dmp.systems import builder
+        from drake_dmp.systems import builder, simulate  # noqa: F401
     except Exception as exc:  # noqa: BLE001 - report why the Diagram rows are missing
         return f"{type(exc).__name__}: {exc}"
-    if not hasattr(builder, "simulate_dmp"):
-        return "drake_dmp.systems.builder has no simulate_dmp"
     return None
 
 
-def build_diagram(model):
+def build_diagram(model, integrator: str | None = None, n_samples: int = N_SAMPLES):
+    """The DMP Diagram; for the ``"thesis"`` integrator in discrete mode with ``dt = T / (samples - 1)``."""
     from drake_dmp.systems.builder import build_dmp_diagram
 
+    if integrator == "thesis":
+        return build_dmp_diagram(model, time_step=model.duration / (n_samples - 1))
     return build_dmp_diagram(model)
 
 
-def simulate(diagram, n_samples: int = N_SAMPLES, duration: float = DURATION,
-             integrator: str | None = None):
-    from drake_dmp.systems.builder import simulate_dmp
+def simulate(model_or_diagram, n_samples: int = N_SAMPLES, duration: float = DURATION,
+             integrator: str | None = None, stats: dict | None = None):
+    """``simulate_dmp`` in Drake's Simulator; ``stats`` receives its integrator counts."""
+    from drake_dmp.systems.simulate import simulate_dmp
 
-    if integrator is None:
-        return simulate_dmp(diagram, duration, n_samples)
-    return simulate_dmp(diagram, duration, n_samples, integrator=integrator)
+    kw = {"stats": stats} if stats is not None else {}
+    if integrator is not None:
+        kw["integrator"] = integrator
+    return simulate_dmp(model_or_diagram, duration, n_samples, **kw)
 
 
 def traj_positions(traj):

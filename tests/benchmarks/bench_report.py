@@ -58,6 +58,13 @@ def dmp_table(rows) -> str:
                      f"{_ms(r.get('rollout_s')):>9} {_sci(r.get('rms')):>8} {_sci(r.get('end')):>8} "
                      f"{_sci(r.get('rot_rms')):>8} {_sci(r.get('rot_end')):>8} {fr:>7} {rr:>8}")
     lines.append("fit ms of diagram rows (suffix b) is the Diagram build time; errors in m and rad.")
+    for r in rows:
+        st = r.get("integrator_stats")
+        if st and "error" not in r:
+            evals, steps, upd = st.get("derivative_evaluations", 0), st.get("steps", 0), st.get("discrete_updates", 0)
+            per = r["rollout_s"] / max(evals or upd, 1)
+            lines.append(f"  {r['section']} {r['variant']} n={r['n']}: {evals} derivative evaluations, {steps} steps, "
+                         f"{upd} discrete updates ({per * 1e6:.0f} us of wall time each)")
     return "\n".join(lines)
 
 
