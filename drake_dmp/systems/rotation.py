@@ -35,7 +35,7 @@ from ..dmp import so3
 from ..dmp.dynamics import transformation_acceleration
 from ..dmp.rollout import omega_from_euler_rates
 from ..errors import ParameterError, field_error
-from .common import check_array, check_positive, check_time_step, optional_tau, optional_vector
+from .common import check_array, check_positive, check_time_step, optional_tau
 
 ERRORS = ("matrix", "quaternion")
 
@@ -85,6 +85,7 @@ class RotationalTransformationSystem(LeafSystem):
         self.time_step = check_time_step(time_step)
         self._q0 = so3.matrix_to_quat(r0)
         self.default_goal = so3.matrix_to_quat(rg)
+        self._goal_matrix = rg
         self.goal_port = self.DeclareVectorInputPort("goal", 4)
         self.forcing_port = self.DeclareVectorInputPort("forcing", 3)
         self.temporal_scale_port = self.DeclareVectorInputPort("temporal_scale", 1)
@@ -135,10 +136,13 @@ class RotationalTransformationSystem(LeafSystem):
 
     # --- dynamics -----------------------------------------------------------------------------
     def _calc_goal(self, context, value):
-        q = so3.check_quaternions(optional_vector(self.goal_port, context, self.default_goal),
-                                  "goal_orientation")
+        if self.goal_port.HasValue(context):
+            q = so3.check_quaternions(self.goal_port.Eval(context), "goal_orientation")
+            matrix = _quat_to_matrix(q)
+        else:  # the constructor's matrix itself, not its round trip through a quaternion
+            q, matrix = self.default_goal, self._goal_matrix
         q = q if q @ self._q0 >= 0 else -q  # Ude's error: goal on the start's hemisphere
-        value.set_value(np.concatenate([_quat_to_matrix(q).reshape(9), q]))
+        value.set_value(np.concatenate([matrix.reshape(9), q]))
 
     def rotation_error(self, context) -> np.ndarray:
         """``gamma`` of 2.14 (matrix) or Ude et al.'s quaternion error, at the context's state."""
