@@ -141,7 +141,7 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None,
     command = add("baxter.command", ctl.BaxterCommand(ctrl_baxter, scenario.baxter.active_arms, q0, widths))
     interp = add("baxter.desired_state",
                  StateInterpolatorWithDiscreteDerivative(len(q0), scenario.control.diff_ik_period, True))
-    selector = add("baxter.actuated_state", MatrixGain(ctl.desired_state_selector(plant, baxter)))
+    selector = add("baxter.actuated_state", MatrixGain(ctl.desired_state_selector(plant, baxter, ctrl_plant)))
     builder.Connect(command.get_output_port(), interp.get_input_port())
     builder.Connect(interp.get_output_port(), selector.get_input_port())
     builder.Connect(selector.get_output_port(), plant.get_desired_state_input_port(baxter.model_instance))

@@ -276,18 +276,18 @@ def configure_actuators(plant: MultibodyPlant, baxter: BaxterInstance, control: 
     plant.set_gravity_enabled(baxter.model_instance, False)
 
 
-def desired_state_selector(plant: MultibodyPlant, baxter: BaxterInstance) -> np.ndarray:
-    """Matrix mapping Baxter's [q; v] (instance order) to the desired-state port's [q_a; v_a] order."""
-    nq = plant.num_positions(baxter.model_instance)
-    nv = plant.num_velocities(baxter.model_instance)
-    q_start = min(plant.get_joint(j).position_start() for j in plant.GetJointIndices(baxter.model_instance)
-                  if plant.get_joint(j).num_positions() > 0)
-    v_start = min(plant.get_joint(j).velocity_start() for j in plant.GetJointIndices(baxter.model_instance)
-                  if plant.get_joint(j).num_velocities() > 0)
+def desired_state_selector(plant: MultibodyPlant, baxter: BaxterInstance, ctrl_plant: MultibodyPlant) -> np.ndarray:
+    """Matrix mapping Baxter's [q; v] to the desired-state port's [q_a; v_a] (actuator order).
+
+    Baxter's [q; v] is in the controller plant's order (Baxter alone, so its indices are the
+    instance's); the station plant's actuators are matched to it by joint name.
+    """
+    nq, nv = ctrl_plant.num_positions(), ctrl_plant.num_velocities()
     actuators = [plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices(baxter.model_instance)]
     na = len(actuators)
     S = np.zeros((2 * na, nq + nv))
     for k, a in enumerate(actuators):
-        S[k, a.joint().position_start() - q_start] = 1.0
-        S[na + k, nq + a.joint().velocity_start() - v_start] = 1.0
+        joint = ctrl_plant.GetJointByName(a.joint().name())
+        S[k, joint.position_start()] = 1.0
+        S[na + k, nq + joint.velocity_start()] = 1.0
     return S

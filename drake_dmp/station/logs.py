@@ -1,0 +1,116 @@
+"""Station logs: endpoint poses, joint positions and velocities, cube poses at a fixed rate.
+
+A :class:`StationLogger` samples its inputs on a periodic publish event (``logging.rate_hz``) and
+keeps the samples in memory; :meth:`StationLogger.log` returns a :class:`StationLog` of arrays
+with :meth:`StationLog.to_csv`.  Poses are stored as position (m) and quaternion (w, x, y, z).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from .baxter import SIDES
+
+
+def pose_row(X: RigidTransform) -> np.ndarray:
+    """[x, y, z, qw, qx, qy, qz] of a pose."""
+    return np.concatenate([X.translation(), X.rotation().ToQuaternion().wxyz()])
+
+
+POSE_COLUMNS = ("x", "y", "z", "qw", "qx", "qy", "qz")
+
+
+@dc.dataclass
+class StationLog:
+    """Samples of one run (rows = times)."""
+
+    t: np.ndarray
+    X_WE: dict[str, np.ndarray]          # side -> (n, 7) endpoint position + quaternion
+    q: np.ndarray                        # (n, nq) Baxter joint positions
+    v: np.ndarray                        # (n, nv) Baxter joint velocities
+    X_WC: dict[str, np.ndarray]          # cube name -> (n, 7)
+    joint_names: tuple[str, ...] = ()
+
+    def columns(self) -> list[str]:
+        cols = ["t"]
+        cols += [f"{s}_E_{c}" for s in self.X_WE for c in POSE_COLUMNS]
+        cols += [f"q_{n}" for n in self.joint_names] + [f"v_{n}" for n in self.joint_names]
+        cols += [f"cube_{n}_{c}" for n in self.X_WC for c in POSE_COLUMNS]
+        return cols
+
+    def table(self) -> np.ndarray:
+        parts = [self.t[:, None]] + list(self.X_WE.values()) + [self.q, self.v] + list(self.X_WC.values())
+        return np.hstack(parts)
+
+    def to_csv(self, path: str | Path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savetxt(path, self.table(), delimiter=",", header=",".join(self.columns()), comments="", fmt="%.9g")
+        return path
+
+
+class StationLogger(LeafSystem):
+    """Samples endpoint poses, Baxter's state and cube poses every ``1/rate_hz`` seconds."""
+
+    def __init__(self, nx: int, sides, cube_names, rate_hz: float, joint_names=()):
+        super().__init__()
+        self._sides, self._cubes, self._nx = tuple(sides), tuple(cube_names), nx
+        self._joint_names = tuple(joint_names)
+        self.DeclareVectorInputPort("baxter.state", nx)
+        for s in self._sides:
+            self.DeclareAbstractInputPort(f"baxter.{s}.X_WE", AbstractValue.Make(RigidTransform()))
+        for c in self._cubes:
+            self.DeclareAbstractInputPort(f"cube.{c}.X_WC", AbstractValue.Make(RigidTransform()))
+        self.DeclarePeriodicPublishEvent(1.0 / rate_hz, 0.0, self._sample)
+        self.clear()
+
+    def clear(self) -> None:
+        self._rows: list[tuple] = []
+
+    def _sample(self, context):
+        x = np.array(self.GetInputPort("baxter.state").Eval(context))
+        ends = [pose_row(self.GetInputPort(f"baxter.{s}.X_WE").Eval(context)) for s in self._sides]
+        cubes = [pose_row(self.GetInputPort(f"cube.{c}.X_WC").Eval(context)) for c in self._cubes]
+        if self._rows and context.get_time() <= self._rows[-1][0]:
+            self._rows.pop()  # a re-initialised simulator publishes t again
+        self._rows.append((context.get_time(), x, ends, cubes))
+
+    def log(self) -> StationLog:
+        n, nq = len(self._rows), self._nx // 2
+        t = np.array([r[0] for r in self._rows])
+        x = np.array([r[1] for r in self._rows]).reshape(n, self._nx)
+        ends = {s: np.array([r[2][i] for r in self._rows]).reshape(n, 7) for i, s in enumerate(self._sides)}
+        cubes = {c: np.array([r[3][i] for r in self._rows]).reshape(n, 7) for i, c in enumerate(self._cubes)}
+        return StationLog(t, ends, x[:, :nq], x[:, nq:], cubes, self._joint_names)
+
+
+def baxter_position_names(ctrl_plant) -> tuple[str, ...]:
+    """Names of Baxter's positions in state order, from the controller plant (Baxter alone)."""
+    names = [""] * ctrl_plant.num_positions()
+    for j in ctrl_plant.GetJointIndices():
+        joint = ctrl_plant.get_joint(j)
+        if joint.num_positions() == 1:
+            names[joint.position_start()] = joint.name()
+    return tuple(names)
+
+
+def add_station_logger(builder, station, rate_hz: float | None = None) -> StationLogger:
+    """Wire a :class:`StationLogger` to a station in ``builder`` (both sides, every cube)."""
+    rate = station.scenario.logging.rate_hz if rate_hz is None else rate_hz
+    cubes = [c.name for c in station.scenario.cubes]
+    nx = station.plant.num_multibody_states(station.baxter.model_instance)
+    logger = builder.AddNamedSystem("station_logger", StationLogger(
+        nx, SIDES, cubes, rate, baxter_position_names(station.controller_plant)))
+    builder.Connect(station.output_port("baxter.state"), logger.GetInputPort("baxter.state"))
+    for s in SIDES:
+        builder.Connect(station.output_port(f"baxter.{s}.X_WE"), logger.GetInputPort(f"baxter.{s}.X_WE"))
+    for c in cubes:
+        builder.Connect(station.output_port(f"cube.{c}.X_WC"), logger.GetInputPort(f"cube.{c}.X_WC"))
+    station.systems["station_logger"] = logger
+    return logger

@@ -1,0 +1,84 @@
+"""Scenario files: shipped ones load, bad input is a ScenarioError naming the field."""
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from drake_dmp.errors import ScenarioError
+from drake_dmp.station.scenario import (
+    THESIS_CUBE_SIZE,
+    CubeConfig,
+    Scenario,
+    TableConfig,
+    load_scenario,
+    scenario_from_yaml,
+    validate_scenario,
+)
+
+
+@pytest.mark.parametrize("name", ["default", "one_cube"])
+def test_shipped_scenarios_load(name):
+    s = load_scenario(name)
+    assert isinstance(s, Scenario) and s.cubes
+    assert tuple(s.cubes[0].size) == THESIS_CUBE_SIZE
+    assert s.baxter.base_height == 0.93
+
+
+def test_default_scene_contents():
+    s = load_scenario("default")
+    assert [c.name for c in s.cubes] == ["red", "blue"]
+    assert s.target_area is not None and s.plant.contact_model == "hydroelastic"
+
+
+@pytest.mark.parametrize("text, field", [
+    ("tabel: {height: 0.8}", "tabel"),
+    ("cubes: [{name: a, colour: [1, 0, 0, 1]}]", "cubes[0].colour"),
+    ("plant: {time_step: -0.001}", "plant.time_step"),
+    ("plant: {time_step: fast}", "plant.time_step"),
+    ("plant: {discrete_contact_approximation: tamsi}", "plant.discrete_contact_approximation"),
+    ("cubes: [{name: a, size: [0.045, -0.028, 0.045]}]", "cubes[0].size"),
+    ("cubes: [{name: a, mass: -0.05}]", "cubes[0].mass"),
+    ("cubes: [{name: a, mass: 0}]", "cubes[0].mass"),
+    ("table: {size: [0.6, -1.0]}", "table.size"),
+    ("cubes: [{name: a, xy: [0.6, 0.0]}, {name: b, xy: [0.62, 0.01]}]", "cubes[1].xy"),
+    ("cubes: [{name: a, xy: [0.6, 0.0]}, {name: a, xy: [0.6, 0.3]}]", "cubes[1].name"),
+    ("cubes: [{name: a, xy: [0.99, 0.0]}]", "cubes[0].xy"),
+    ("cubes: [{name: a, xy: [0.6, 0.59], yaw_deg: 45}]", "cubes[0].xy"),
+    ("target_area: {xy: [1.2, 0.0]}", "target_area.xy"),
+    ("target_area: {xy: [0.7, 0.0], size: [0.1, 2.0]}", "target_area.xy"),
+    ("baxter: {initial_pose: relaxed}", "baxter.initial_pose"),
+    ("baxter: {left_q: [0, 0, 0]}", "baxter.left_q"),
+    ("baxter: {active_arms: [middle]}", "baxter.active_arms"),
+    ("control: {velocity_limit_scale: 1.5}", "control.velocity_limit_scale"),
+])
+def test_bad_scenarios_name_the_field(text, field):
+    with pytest.raises(ScenarioError) as info:
+        scenario_from_yaml(text)
+    assert str(info.value).startswith(f"{field}=") or f": {field}" in str(info.value), str(info.value)
+
+
+def test_unknown_file_is_a_scenario_error(tmp_path):
+    with pytest.raises(ScenarioError, match="scenario="):
+        load_scenario(tmp_path / "missing.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("cubes: [{name: a,\n")
+    with pytest.raises(ScenarioError, match="not valid YAML"):
+        load_scenario(bad)
+
+
+@given(x=st.floats(0.45, 0.9), y=st.floats(-0.5, 0.5), yaw0=st.floats(-180, 180), yaw1=st.floats(-180, 180),
+       dist=st.floats(0.0, 0.2), angle=st.floats(-3.14, 3.14))
+def test_cube_overlap_agrees_with_distance(x, y, yaw0, yaw1, dist, angle):
+    """Footprints overlap below the inscribed distance and never beyond the circumscribed one."""
+    import math
+
+    w = THESIS_CUBE_SIZE
+    x1, y1 = x + dist * math.cos(angle), y + dist * math.sin(angle)
+    s = Scenario(table=TableConfig(size=[2.0, 2.0], xy=[1.3, 0.0]),
+                 cubes=[CubeConfig(name="a", xy=[x, y], yaw_deg=yaw0), CubeConfig(name="b", xy=[x1, y1], yaw_deg=yaw1)])
+    inscribed, circumscribed = min(w[0], w[1]), math.hypot(w[0], w[1])
+    if dist < inscribed * 0.999:
+        with pytest.raises(ScenarioError, match="overlaps"):
+            validate_scenario(s)
+    elif dist > circumscribed * 1.001:
+        assert len(validate_scenario(s).cubes) == 2
