@@ -108,7 +108,7 @@ def goals(results) -> list[dict]:
             note = f"rot RMS ours {o['rot_rms']:.1e} vs CartesianDMP {peer['rot_rms']:.1e} rad"
         out.append({"goal": f"pose rollout n={n} vs CartesianDMP", "target": "ours/peer <= 0.100",
                     "value": val, "met": None if val is None else val <= 0.1, "note": note})
-    for task in results.get("station", {}).get("tasks", []):
+    for task in results.get("tasks", {}).get("tasks", []):
         rtf = task.get("rtf")
         out.append({"goal": f"station {task['task']} real-time factor", "target": ">= 3.0",
                     "value": rtf, "met": None if rtf is None else rtf >= 3.0, "note": task.get("note", "")})

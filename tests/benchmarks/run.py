@@ -122,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
         if "station" in sections:
             _run("station_contact", lambda: bench_tasks.station_contact(args.quick), results)
         if "tasks" in sections:
-            _run("station", lambda: bench_tasks.tasks(args.quick), results)
+            _run("tasks", lambda: bench_tasks.tasks(args.quick), results)
         if "sweep" in sections:
             _run("sweep", lambda: bench_tasks.sweep(args.quick), results)
     if "profile" in sections:
@@ -154,7 +154,7 @@ def _print(results, rep):
         print(rep.scaling_table(results["scaling"]))
     if "memory" in results:
         print("\n" + rep.memory_line(results["memory"]))
-    for key in ("station_contact", "station", "sweep"):
+    for key in ("station_contact", "tasks", "sweep"):
         if key in results and results[key].get("table"):
             print(f"\n{results[key]['table']}")
     if "profile" in results:

@@ -1,0 +1,129 @@
+"""Sections ``station``, ``tasks`` and ``sweep`` (issue 5 item 3): the speed of the simulated station.
+
+* ``station``: H5's ``bench_station.py`` (real-time factor of the default scene for each contact
+  option), run from here so one command measures everything;
+* ``tasks``: for each task (reach, push-one, push-two, pick-place) record the scripted
+  demonstration (``tasks.demonstrator.record``), learn it (``tasks.runner.learn``) and execute the
+  learned DMP with contact (``tasks.runner.execute``).  The real-time factor is simulated seconds
+  per wall second of the contact simulation itself (``Simulator.AdvanceTo`` loop, as the task
+  layer times it), for the demonstration run and for the DMP run;
+* ``sweep``: the same small validation sweep (``tasks.validate.run_cases``, nominal cases of
+  reach and push-one, 2 seeds each; quick: reach only) on 1 and on 2 workers.  One worker runs
+  the cases in this process (what ``drake-dmp validate --workers 1`` does), two workers run
+  them in a process pool whose start-up (importing pydrake in each worker) is part of the time;
+  the demonstrations are recorded and learned once, before both sweeps, and not timed.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import io
+import logging
+import os
+import tempfile
+import time
+from contextlib import redirect_stdout
+from pathlib import Path
+
+log = logging.getLogger("drake_dmp.bench")
+
+TASKS = ("reach", "push-one", "push-two", "pick-place")
+HERE = Path(__file__).resolve().parent
+
+
+def station_contact(quick: bool) -> dict:
+    """H5's contact-option benchmark; its printed table is kept as it is."""
+    path = HERE / "bench_station.py"
+    if not path.exists():
+        raise FileNotFoundError(f"{path.name} (H5's station benchmark) is not in {HERE} yet")
+    spec = importlib.util.spec_from_file_location("bench_station", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    buf = io.StringIO()
+    with redirect_stdout(buf):
+        result = mod.main(["--quick"] if quick else [])
+    text = buf.getvalue().strip()
+    out = {"table": "Station, contact options (tests/benchmarks/bench_station.py):\n" + text}
+    if isinstance(result, dict):
+        out["result"] = result
+    return out
+
+
+def _one_task(task: str, scenario, seed: int = 0) -> dict:
+    from drake_dmp.tasks.demonstrator import record
+    from drake_dmp.tasks.runner import execute, learn
+
+    rec = record(task, scenario, seed)
+    demo_sim, demo_wall = float(rec.log.t[-1]), float(rec.log.wall_seconds)
+    model = learn(rec.demo, task)
+    out = execute(task, scenario, model, rec.demo)
+    rtf = out.sim_seconds / out.wall_seconds if out.wall_seconds else None
+    row = {"task": task, "success": bool(out.success), "reason": out.reason,
+           "sim_seconds": out.sim_seconds, "wall_seconds": out.wall_seconds, "rtf": rtf,
+           "demo_sim_seconds": demo_sim, "demo_wall_seconds": demo_wall,
+           "demo_rtf": demo_sim / demo_wall if demo_wall else None}
+    row["note"] = (f"DMP run {out.sim_seconds:.1f} s simulated in {out.wall_seconds:.1f} s; demonstration "
+                   f"{demo_sim:.1f} s in {demo_wall:.1f} s; task {'succeeded' if out.success else 'FAILED'}")
+    log.info("task %s", row)
+    return row
+
+
+def tasks(quick: bool) -> dict:
+    from drake_dmp.station.scenario import load_scenario
+
+    scenario = load_scenario("default")
+    rows = []
+    for task in (TASKS[:2] if quick else TASKS):
+        try:
+            rows.append(_one_task(task, scenario))
+        except Exception as exc:  # noqa: BLE001 - one task failing must not hide the others
+            log.warning("task %s not measured: %s", task, exc)
+            rows.append({"task": task, "rtf": None, "note": f"not measured: {type(exc).__name__}: {exc}"})
+    lines = ["Station, task simulations (real-time factor = simulated s / wall s of the contact simulation):",
+             f"  {'task':11} {'DMP run RTF':>11} {'demo RTF':>9} {'sim s':>6} {'wall s':>7}  outcome"]
+    for r in rows:
+        if r.get("rtf") is None:
+            lines.append(f"  {r['task']:11} {r['note']}")
+            continue
+        lines.append(f"  {r['task']:11} {r['rtf']:11.2f} {r['demo_rtf']:9.2f} {r['sim_seconds']:6.1f} "
+                     f"{r['wall_seconds']:7.1f}  {'success' if r['success'] else 'failure: ' + r['reason']}")
+    return {"tasks": rows, "table": "\n".join(lines)}
+
+
+def _prepare_cases(task_names, seeds: int, folder: Path):
+    from drake_dmp.demonstrations.io import save_demonstration
+    from drake_dmp.station.scenario import load_scenario
+    from drake_dmp.tasks.demonstrator import record
+    from drake_dmp.tasks.runner import learn
+    from drake_dmp.tasks.validate import Case, plan
+
+    scenario = load_scenario("default")
+    files = {}
+    for task in task_names:
+        rec = record(task, scenario, 0)
+        demo_path = save_demonstration(rec.demo, folder / f"{task}.npz")
+        model_path = learn(rec.demo, task).save(folder / f"{task}.json")
+        files[task] = (str(model_path), str(demo_path))
+    return [Case(task, s, seed, *files[task]) for task, s, seed in plan(task_names, ["nominal"], seeds)]
+
+
+def sweep(quick: bool) -> dict:
+    from drake_dmp.tasks.validate import run_cases
+
+    task_names = ("reach",) if quick else ("reach", "push-one")
+    with tempfile.TemporaryDirectory(prefix="drake_dmp_bench_") as tmp:
+        cases = _prepare_cases(task_names, 2, Path(tmp))
+        walls, outcomes = {}, {}
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            rows = run_cases(cases, workers=workers, progress=False)
+            walls[workers] = time.perf_counter() - t0
+            outcomes[workers] = [bool(r.get("success")) for r in rows]
+            log.info("sweep %d worker(s): %.1f s, success %s", workers, walls[workers], outcomes[workers])
+    speedup = walls[1] / walls[2] if walls[2] else None
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    note = (f"{len(cases)} cases ({', '.join(task_names)} x nominal x 2 seeds): 1 worker {walls[1]:.1f} s, "
+            f"2 workers {walls[2]:.1f} s; same outcomes: {outcomes[1] == outcomes[2]}; load {load:.1f}")
+    table = "Validation sweep, 1 vs 2 workers:\n  " + note + f"\n  speedup {speedup:.2f}"
+    return {"cases": len(cases), "wall_1": walls[1], "wall_2": walls[2], "speedup": speedup,
+            "same_outcomes": outcomes[1] == outcomes[2], "note": note, "table": table}
