@@ -1,0 +1,70 @@
+"""Station ports and handle, Meshcat replay written headless, logs to CSV."""
+
+import base64
+import re
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_dmp.station import add_station, build_station, build_station_with_handle, load_scenario
+from drake_dmp.station.logs import add_station_logger
+from drake_dmp.station.visualization import save_recording, start_meshcat, start_recording
+
+
+def test_exported_port_names():
+    diagram = build_station("default")
+    inputs = {diagram.get_input_port(i).get_name() for i in range(diagram.num_input_ports())}
+    outputs = {diagram.get_output_port(i).get_name() for i in range(diagram.num_output_ports())}
+    assert inputs == {f"baxter.{s}.{p}" for s in ("left", "right") for p in ("X_WE_desired", "gripper_width")}
+    for name in ("baxter.state", "baxter.left.X_WE", "baxter.right.X_WE", "baxter.left.ik_status",
+                 "baxter.left.q_command", "cube.red.X_WC", "cube.blue.X_WC", "contact_results", "query_object"):
+        assert name in outputs
+    assert diagram.get_name() == "station"
+
+
+def test_one_arm_scenario_has_inputs_for_active_arm_only():
+    diagram = build_station("one_cube")
+    inputs = {diagram.get_input_port(i).get_name() for i in range(diagram.num_input_ports())}
+    assert "baxter.left.X_WE_desired" in inputs and "baxter.right.X_WE_desired" not in inputs
+
+
+def test_measured_endpoint_matches_plant_kinematics():
+    diagram, st = build_station_with_handle("default")
+    context = diagram.CreateDefaultContext()
+    st.set_initial_conditions(context)
+    plant_context = st.plant.GetMyContextFromRoot(context)
+    for side in ("left", "right"):
+        X_port = diagram.GetOutputPort(f"baxter.{side}.X_WE").Eval(context)
+        X_plant = st.baxter.gripper_frame(side).CalcPoseInWorld(plant_context)
+        assert np.allclose(X_port.GetAsMatrix4(), X_plant.GetAsMatrix4(), atol=1e-12)
+    # the neutral endpoint of the facts sheet (section 6.2), in world
+    assert np.allclose(st.initial_endpoint_pose("left").translation(), [0.64626, 0.84126, 0.99262], atol=1e-5)
+
+
+def test_meshcat_replay_and_csv_logs(tmp_path):
+    scenario = load_scenario("one_cube")
+    meshcat = start_meshcat()
+    builder = DiagramBuilder()
+    st = add_station(builder, scenario, meshcat=meshcat)
+    logger = add_station_logger(builder, st, rate_hz=20.0)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    st.set_initial_conditions(simulator.get_mutable_context())
+    start_recording(meshcat)
+    simulator.AdvanceTo(0.5)
+    html = save_recording(meshcat, tmp_path / "replay.html")
+    text = html.read_text()
+    assert text.lstrip().lower().startswith("<!doctype html") or "<html" in text[:500].lower()
+    # the scene and the animation are embedded as base64 msgpack commands: decode and look inside
+    blobs = b"".join(base64.b64decode(b) for b in re.findall(r"base64,([A-Za-z0-9+/=]+)", text))
+    assert b"table_top" in blobs and b"cube_red" in blobs and b"set_animation" in blobs
+    log = logger.log()
+    assert np.allclose(np.diff(log.t), 0.05)
+    assert log.q.shape == (len(log.t), 19) and log.X_WC["red"].shape == (len(log.t), 7)
+    path = log.to_csv(tmp_path / "log.csv")
+    header = path.read_text().splitlines()[0].split(",")
+    assert header[0] == "t" and "left_E_x" in header and "q_left_s0" in header and "cube_red_qw" in header
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    assert data.shape == (len(log.t), len(header))
+    assert np.allclose(data[:, header.index("cube_red_z")], scenario.cube_center_z(scenario.cubes[0]), atol=1e-3)
