@@ -54,7 +54,7 @@ from .phase import phase, tau_for
 TRANSLATION_METHODS = ("exact", "thesis", "rk")
 ORIENTATION_METHODS = ("rk4", "thesis", "rk")
 DEFAULT_SUBSTEPS = {"exact": 1}
-RK4_STEP = 0.3  # default RK4 substeps keep h * (fastest rate of the linear part) below this
+RK4_STEP = 0.2  # default RK4 substeps keep h * (fastest rate of the linear part) below this
 
 
 def rollout(model, start=None, goal=None, start_orientation=None, goal_orientation=None,
@@ -102,6 +102,9 @@ def rollout(model, start=None, goal=None, start_orientation=None, goal_orientati
         else:
             out.orientations, out.angular_velocities = orientation_rollout(
                 o, t, tau, r0, rg, w0, omethod, substeps)
+    elif start_orientation is not None or goal_orientation is not None:
+        name = "goal_orientation" if goal_orientation is not None else "start_orientation"
+        raise field_error(ParameterError, name, "given", "the model has no orientation part")
     return out
 
 
