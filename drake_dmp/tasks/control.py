@@ -180,3 +180,29 @@ class Shove(LeafSystem):
         on = self._t0 <= context.get_time() < self._t1
         f.F_Bq_W = SpatialForce(np.zeros(3), self._f if on else np.zeros(3))
         value.set_value([f])
+
+
+class TrackingError(LeafSystem):
+    """Output ``error`` (3): measured endpoint position minus the commanded ``X_WE_desired``.
+
+    Feeds ``dmp.coupling``: the phase stopping of Ijspeert et al. (2013, eq. 17) slows the
+    canonical system while the arm lags the DMP (pushed or blocked).
+    """
+
+    def __init__(self, plant, baxter, side: str):
+        super().__init__()
+        self._plant = plant
+        self._ctx = plant.CreateDefaultContext()
+        self._frame = baxter.gripper_frame(side)
+        self._n = plant.num_positions(baxter.model_instance)
+        self._instance = baxter.model_instance
+        self.state_port = self.DeclareVectorInputPort("robot_state", plant.num_multibody_states(baxter.model_instance))
+        self.X_port = self.DeclareAbstractInputPort("X_WE_desired", AbstractValue.Make(RigidTransform()))
+        self.DeclareVectorOutputPort("error", 3, self._calc)
+        self.set_name("tracking_error")
+
+    def _calc(self, context, out):
+        x = self.state_port.Eval(context)
+        self._plant.SetPositions(self._ctx, self._instance, x[: self._n])
+        p = self._plant.CalcRelativeTransform(self._ctx, self._plant.world_frame(), self._frame).translation()
+        out.SetFromVector(p - self.X_port.Eval(context).translation())

@@ -23,7 +23,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from ..station.baxter import add_baxter, named_pose
 from ..station.scene import add_scene, filter_scene_collisions, plant_config, set_cube_poses
-from .control import ArmDiffIK, GripperSchedule, Shove
+from .control import ArmDiffIK, GripperSchedule, Shove, TrackingError
 
 log = logging.getLogger(__name__)
 
@@ -139,19 +139,24 @@ def _contact_pairs(plant, plant_ctx, inspector) -> set:
     """Body-name pairs in contact now (point pairs and hydroelastic surfaces)."""
     res = plant.get_contact_results_output_port().Eval(plant_ctx)
     pairs = set()
+
+    def name(body):
+        if body is None:
+            return "world"
+        return plant.GetModelInstanceName(body.model_instance()) if body.name() == "cube" else body.name()
+
     for i in range(res.num_point_pair_contacts()):
         info = res.point_pair_contact_info(i)
-        pairs.add((plant.get_body(info.bodyA_index()).name(), plant.get_body(info.bodyB_index()).name()))
+        pairs.add((name(plant.get_body(info.bodyA_index())), name(plant.get_body(info.bodyB_index()))))
     for i in range(res.num_hydroelastic_contacts()):
         s = res.hydroelastic_contact_info(i).contact_surface()
-        a = plant.GetBodyFromFrameId(inspector.GetFrameId(s.id_M()))
-        b = plant.GetBodyFromFrameId(inspector.GetFrameId(s.id_N()))
-        pairs.add((a.name() if a else "world", b.name() if b else "world"))
+        pairs.add((name(plant.GetBodyFromFrameId(inspector.GetFrameId(s.id_M()))),
+                   name(plant.GetBodyFromFrameId(inspector.GetFrameId(s.id_N())))))
     return pairs
 
 
 def build_rig(scenario, side: str, command_system, gripper=None, shove=None, meshcat=None,
-              q_initial=None) -> Rig:
+              q_initial=None, coupling: bool = False) -> Rig:
     """Baxter + scene with arm ``side`` tracking ``command_system``'s ``X_WE`` output.
 
     ``gripper`` is ``(times, widths)`` or ``None`` (held closed for pushing); ``shove`` is
@@ -185,6 +190,11 @@ def build_rig(scenario, side: str, command_system, gripper=None, shove=None, mes
     closed = baxter.jaw_gap_range(side)[0]
     grip = builder.AddSystem(GripperSchedule(*gripper) if gripper else ConstantVectorSource([closed]))
     builder.Connect(grip.get_output_port(0), ctrl.gripper_port)
+    if cmd.HasInputPort("dmp.coupling") and coupling:
+        err = builder.AddSystem(TrackingError(plant, baxter, side))
+        builder.Connect(plant.get_state_output_port(baxter.model_instance), err.state_port)
+        builder.Connect(cmd.GetOutputPort("dmp.pose"), err.X_port)
+        builder.Connect(err.get_output_port(0), cmd.GetInputPort("dmp.coupling"))
     if shove is not None:
         body, f, t0, t1 = shove
         s = builder.AddSystem(Shove(plant.GetBodyByName(body, baxter.model_instance), f, t0, t1))

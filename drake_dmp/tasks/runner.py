@@ -1,0 +1,199 @@
+"""Execute a learned DMP on the station and decide by measurement (issue 4, items 2-4).
+
+The thesis's execution (3.2): one DMP learned on the whole demonstration, its Drake Diagram
+(``systems.builder``) wired with ``dmp.pose`` into the arm's differential IK, simulated with
+contact; the start is the robot's (possibly perturbed) initial endpoint pose, the goal the
+demonstrated one (moved with the cube for ``reach`` at another place).  With ``coupling`` the
+tracking error feeds ``dmp.coupling`` (phase stopping, Ijspeert et al. 2013).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+
+from ..station.baxter import named_pose
+from . import success
+from .control import PoseSource
+from .demonstrator import arm_side
+from .perturbations import Perturbation
+from .rig import RunLog, build_rig
+from .scene import placed, scene_geometry
+from .specs import Tool, spec, task_cubes
+
+log = logging.getLogger(__name__)
+SETTLE = 1.5  # s simulated after the DMP's duration
+PHASE_STOP_GAIN = 400.0  # 1/m^2: a 5 cm lag halves the phase speed
+
+
+@dataclass
+class Outcome:
+    task: str
+    success: bool
+    reason: str
+    cubes: list = field(default_factory=list)
+    reach: object = None
+    limits: object = None
+    bad_contacts: list = field(default_factory=list)
+    sim_seconds: float = 0.0
+    wall_seconds: float = 0.0
+    log: RunLog | None = None
+
+    def as_json(self) -> dict:
+        errs = [c.error_xy for c in self.cubes]
+        return {
+            "success": bool(self.success), "task": self.task, "reason": self.reason,
+            "cube_errors": {c.name: c.error_xy for c in self.cubes},
+            "cube_error_max": max(errs) if errs else float("nan"),
+            "cube_error_mean": float(np.mean(errs)) if errs else float("nan"),
+            "cubes": [success.as_dict(c) for c in self.cubes],
+            "reach": success.as_dict(self.reach) if self.reach else None,
+            "joint_limits": success.as_dict(self.limits) if self.limits else None,
+            "bad_contacts": [list(p) for p in self.bad_contacts],
+            "sim_seconds": self.sim_seconds, "wall_seconds": self.wall_seconds,
+            "realtime_factor": self.sim_seconds / self.wall_seconds if self.wall_seconds else float("nan"),
+        }
+
+
+BASIS_PER_SECOND = 10.0
+
+
+def learn(demo, task: str, scaling: str | None = None, thesis_counts: bool = False):
+    """Fit the task's DMP.
+
+    ``thesis_counts=True`` uses the thesis's basis counts verbatim (3.2.1, 3.2.2: N_bfs/N_dbfs =
+    50/50 reach, 50/200 push-one, 500/200 push-two).  Those were chosen for the thesis's demos;
+    our scripted operator's push-one lasts ~40 s with two push legs, and 50 basis functions
+    (one per 0.8 s) round the corners of the push by 2-4 cm, which leaves the cube short of the
+    second leg's line (measured).  By default the counts are therefore the thesis's or
+    ``BASIS_PER_SECOND`` per second of demonstration, whichever is larger.
+    """
+    from ..dmp.learn import fit
+
+    s = spec(task)
+    n, nr = s.n_basis, s.rotation_basis
+    if not thesis_counts:
+        per = int(np.ceil(BASIS_PER_SECOND * demo.duration))
+        n, nr = max(n, per), max(nr, per)
+    return fit(demo, n_basis=n, rotation_basis=nr, scaling=scaling)
+
+
+def offset_pose(X: RigidTransform, offset) -> RigidTransform:
+    """``X`` moved by ``(dx, dy, dz[, droll, dpitch, dyaw])`` in the world frame."""
+    off = np.zeros(6)
+    off[: len(offset)] = offset
+    R = RotationMatrix(RollPitchYaw(off[3], off[4], off[5])) @ X.rotation()
+    return RigidTransform(R, X.translation() + off[:3])
+
+
+def execute(task: str, scenario, model, demo, perturbation: Perturbation | None = None,
+            shove=None, coupling: bool = False, meshcat=None, html=None) -> Outcome:
+    """Run ``model`` (learned on ``demo``, recorded on ``scenario``) under ``perturbation``."""
+    from ..systems.builder import build_dmp_diagram
+
+    pert = perturbation or Perturbation()
+    geometry0 = scene_geometry(scenario)
+    side = arm_side(geometry0)
+    run_scenario = placed(scenario, cubes_xy=_full_cubes(geometry0, task, pert.cubes_xy),
+                          target_xy=pert.target_xy) if pert.moves_scene else scenario
+    geometry = scene_geometry(run_scenario)
+    goal = np.asarray(demo.positions[-1], dtype=float)
+    R_goal = np.asarray(demo.orientations[-1], dtype=float)
+    if task == "reach" and pert.cubes_xy:
+        k = task_cubes(task, geometry0)[0]
+        goal = goal + (geometry.cube_p(k) - geometry0.cube_p(k))
+    q0 = named_pose(scenario.baxter.initial_pose)[side]
+    probe = build_rig(run_scenario, side, PoseSource([0.0, 1.0], [np.zeros(3)] * 2, [np.eye(3)] * 2))
+    X0 = probe.endpoint_pose(q0)
+    q_start = None
+    if any(pert.start_offset):
+        X0 = offset_pose(X0, pert.start_offset)
+        q_start = probe.solve_ik(X0, q0)
+        X0 = probe.endpoint_pose(q_start)
+    dmp = build_dmp_diagram(model, start=X0.translation(), goal=goal, start_orientation=X0.rotation().matrix(),
+                            goal_orientation=R_goal, phase_stop_gain=PHASE_STOP_GAIN if coupling else 0.0)
+    rig = build_rig(run_scenario, side, dmp, shove=shove, meshcat=meshcat, q_initial=q_start, coupling=coupling)
+    duration = model.duration + SETTLE + (3.0 if coupling else 0.0)
+    wall = time.perf_counter()
+    recording = meshcat is not None and html is not None
+    if recording:
+        meshcat.StartRecording()
+    run = rig.run(duration, q_arm0=q_start, rate_hz=scenario.logging.rate_hz)
+    if recording:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+    wall = time.perf_counter() - wall
+    out = judge(task, run, geometry, rig, side, goal_height=_grasp_height(demo, geometry0, task))
+    out.sim_seconds, out.wall_seconds, out.log = float(run.t[-1]), wall, run
+    return out
+
+
+def _full_cubes(geometry, task: str, cubes_xy):
+    """All cubes' xy with the task's cubes moved to ``cubes_xy`` (others stay)."""
+    xy = [list(c) for c in geometry.cubes_xy]
+    for k, new in zip(task_cubes(task, geometry), cubes_xy):
+        xy[k] = list(new)
+    return xy
+
+
+def _grasp_height(demo, geometry, task) -> float:
+    if task != "reach":
+        return Tool().grasp_depth
+    k = task_cubes(task, geometry)[0]
+    return float(demo.positions[-1][2] - geometry.cube_p(k)[2])
+
+
+def judge(task: str, run: RunLog, geometry, rig, side: str, goal_height: float) -> Outcome:
+    """All success checks of issue 4 item 2 on a run's log."""
+    cubes = []
+    ks = task_cubes(task, geometry)
+    lower, upper = rig.baxter.position_limits(side)
+    limits = success.check_joint_limits(run.q, lower, upper, names=rig.baxter.arm_joint_names[side])
+    robot = {rig.plant.get_body(b).name() for b in rig.plant.GetBodyIndices(rig.baxter.model_instance)}
+    fingers = {b for b in robot if "finger" in b}
+    bad = success.forbidden_contacts(run.contacts, robot, fingers, ["world"])
+    reach = None
+    names = list(geometry.cube_names)
+    if task == "reach":
+        k = ks[0]
+        X = run.cubes[names[k]]
+        reach = success.check_reach(run.X_WE[-1], geometry.cube_p(k), geometry.cubes_yaw[k], X[-1][:3, 3],
+                                    geometry, height=goal_height)
+        ok, reason = reach.ok, "" if reach.ok else "endpoint not grasp-ready at the cube"
+    else:
+        from .specs import target_slots
+
+        target = geometry.target
+        for k, _slot in zip(ks, target_slots(geometry, len(ks))):
+            X = run.cubes[names[k]][-1]
+            cubes.append(success.check_cube(names[k], X[:3, 3], X[:3, :3], geometry, target))
+        ok = all(c.ok for c in cubes)
+        reason = "" if ok else "cube not in the target area: " + ", ".join(c.name for c in cubes if not c.ok)
+    if not limits.ok:
+        ok, reason = False, f"joint limit: {limits.worst_joint} by {limits.worst_violation:.4f}"
+    if bad:
+        ok, reason = False, f"arm-table contact: {bad}"
+    return Outcome(task, bool(ok), reason, cubes, reach, limits, bad)
+
+
+def run_case(case) -> dict:
+    """One validation case (see :mod:`.validate`): load model and demo, perturb, execute, judge."""
+    from ..demonstrations.io import load_demonstration
+    from ..dmp.model import load
+    from ..station.scenario import load_scenario
+    from .perturbations import draw
+
+    scenario = load_scenario(case.scenario)
+    demo = load_demonstration(case.demo)
+    model = load(case.model)
+    euler = np.degrees(np.ptp(np.unwrap(demo.euler_zyx, axis=0), axis=0))[::-1]  # roll, pitch, yaw
+    side = 1.0 if arm_side(scene_geometry(scenario)) == "left" else -1.0
+    pert = draw(case.set, case.task, case.seed, scene_geometry(scenario), euler_range_deg=euler, side=side)
+    out = execute(case.task, scenario, model, demo, pert)
+    row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
+    row.pop("cubes", None)
+    return row
