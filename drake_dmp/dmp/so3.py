@@ -13,6 +13,8 @@ Checked against ``scipy.spatial.transform.Rotation`` in the tests.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -52,6 +54,10 @@ def exp_so3(w) -> np.ndarray:
 def log_so3(r) -> np.ndarray:
     """Log map (A.16/A.17), stable near 0 and near pi: rotation matrix -> rotation vector."""
     r = np.asarray(r, dtype=float)
+    if r.shape == (3, 3):
+        single = _log_so3_single(r)
+        if single is not None:
+            return single
     s_vec = vee(r)  # sin(theta) n
     s = np.linalg.norm(s_vec, axis=-1)
     c = np.clip(0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
@@ -71,6 +77,21 @@ def log_so3(r) -> np.ndarray:
     sign = np.where(np.sum(n * s_vec, axis=-1) < 0.0, -1.0, 1.0)
     near_pi = (theta * sign)[..., None] * n
     return np.where((c < -0.9)[..., None], near_pi, general)
+
+
+def _log_so3_single(r: np.ndarray) -> np.ndarray | None:
+    """The general branch of :func:`log_so3` for one matrix in scalar arithmetic (a tenth of the
+    vectorised cost; the Drake LeafSystems call it once per derivative evaluation); ``None`` near
+    pi, where the vectorised code's symmetric-part branch applies."""
+    c = 0.5 * (r[0, 0] + r[1, 1] + r[2, 2] - 1.0)
+    if c < -0.9:
+        return None
+    c = min(c, 1.0)
+    s_vec = 0.5 * np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    s = math.sqrt(s_vec[0] ** 2 + s_vec[1] ** 2 + s_vec[2] ** 2)
+    theta = math.atan2(s, c)
+    factor = 1.0 + theta**2 / 6.0 if theta < 1e-4 else theta / math.sin(theta)
+    return factor * s_vec
 
 
 def rotation_error(r_goal, r) -> np.ndarray:
