@@ -234,3 +234,8 @@ def build_dmp_diagram(model, start=None, goal=None, start_orientation=None, goal
     return DmpDiagram(model, start=start, goal=goal, start_orientation=start_orientation,
                       goal_orientation=goal_orientation, duration=duration, goal_port=goal_port,
                       **options)
+
+
+from .simulate import simulate_dmp  # re-exported: build and simulate from one module
+
+__all__ = ["DmpDiagram", "build_dmp_diagram", "simulate_dmp"]
