@@ -36,6 +36,10 @@ def harness_argv(args) -> list[str]:
         argv.append("--quick")
     if getattr(args, "only", None):
         argv += ["--only", *args.only]
+    if getattr(args, "repeats", None) is not None:
+        argv += ["--repeats", str(args.repeats)]
+    if getattr(args, "blas_threads", None) is not None:
+        argv += ["--blas-threads", str(args.blas_threads)]
     if getattr(args, "verbose", False):
         argv.append("--verbose")
     return argv

@@ -114,6 +114,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", default=None, metavar="FILE")
     b.add_argument("--quick", action="store_true", help="fewer repeats, for a smoke run")
     b.add_argument("--only", nargs="+", default=None, help="sections to run")
+    b.add_argument("--repeats", type=int, default=None, metavar="N", help="repeats per measurement (default 20)")
+    b.add_argument("--blas-threads", type=int, default=None, metavar="N",
+                   help="BLAS threads for every library (default 1; 0 keeps the environment's)")
     b.set_defaults(handler="drake_dmp.bench:bench_command")
     return p
 
