@@ -42,6 +42,7 @@ class Outcome:
     sim_seconds: float = 0.0
     wall_seconds: float = 0.0
     log: RunLog | None = None
+    diagram: object = None
 
     def as_json(self) -> dict:
         errs = [c.error_xy for c in self.cubes]
@@ -128,7 +129,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         meshcat.PublishRecording()
     wall = time.perf_counter() - wall
     out = judge(task, run, geometry, rig, side, goal_height=_grasp_height(demo, geometry0, task))
-    out.sim_seconds, out.wall_seconds, out.log = float(run.t[-1]), wall, run
+    out.sim_seconds, out.wall_seconds, out.log, out.diagram = float(run.t[-1]), wall, run, rig.diagram
     return out
 
 

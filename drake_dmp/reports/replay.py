@@ -1,0 +1,45 @@
+"""Meshcat HTML replays (the thesis's videos, figures 3.21/3.24/3.27): self-contained offline files.
+
+A run is visualised with a headless :class:`pydrake.geometry.Meshcat`; its recording (started
+before and published after the simulation) is written with ``Meshcat.StaticHtml()`` so the file
+plays back in any browser without a server.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+log = logging.getLogger(__name__)
+
+
+def new_meshcat():
+    """A headless Meshcat server for one recording."""
+    from pydrake.geometry import Meshcat
+
+    return Meshcat()
+
+
+def write_html(meshcat, path) -> Path:
+    """Write the published recording of ``meshcat`` as one offline HTML file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(meshcat.StaticHtml())
+    log.info("wrote %s", path)
+    return path
+
+
+def write_diagram(diagram, path) -> list[Path]:
+    """The Graphviz DOT of ``diagram`` (and an SVG when the ``dot`` program is installed)."""
+    import shutil
+    import subprocess
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(diagram.GetGraphvizString(max_depth=2))
+    out = [path]
+    if shutil.which("dot"):
+        svg = path.with_suffix(".svg")
+        subprocess.run(["dot", "-Tsvg", str(path), "-o", str(svg)], check=True, timeout=60)
+        out.append(svg)
+    return out

@@ -1,0 +1,147 @@
+"""CLI handlers of the Baxter tasks: ``simulate``, ``demo`` and ``validate`` (issue 4, item 7).
+
+Each takes the argparse namespace of :mod:`drake_dmp.cli` and returns the exit code.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+log = logging.getLogger(__name__)
+DEMO_START_OFFSET = (0.015, -0.01, 0.01, 0.0, 0.0, np.radians(4.0))  # the demo's modified start
+
+
+def _say(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def _source(args, scenario, task):
+    """(model, demonstration-like) from --model / --demo, or a freshly recorded scripted demo."""
+    from ..demonstrations.io import load_demonstration
+    from ..dmp.model import load
+    from .demonstrator import record
+    from .runner import learn
+
+    if args.model:
+        model = load(args.model)
+        return model, model.rollout()
+    if args.demo:
+        demo = load_demonstration(args.demo)
+        return learn(demo, task), demo
+    rec = record(task, scenario, args.seed)
+    return learn(rec.demo, task), rec.demo
+
+
+def simulate_command(args) -> int:
+    from ..station.scenario import load_scenario
+    from .perturbations import Perturbation
+    from .runner import execute
+
+    t0 = time.perf_counter()
+    scenario = load_scenario(args.scenario)
+    model, demo = _source(args, scenario, args.task)
+    pert = Perturbation("cli", args.seed, start_offset=tuple(args.start_offset or (0.0,) * 6),
+                        cubes_xy=tuple(tuple(c) for c in (args.cube_xy or ())),
+                        target_xy=tuple(args.target_xy) if args.target_xy else None)
+    meshcat = None
+    if args.html:
+        from ..reports.replay import new_meshcat
+
+        meshcat = new_meshcat()
+    out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html)
+    if args.html:
+        from ..reports.replay import write_html
+
+        write_html(meshcat, args.html)
+    result = out.as_json()
+    result["total_wall_seconds"] = time.perf_counter() - t0
+    if args.json:
+        print(json.dumps(result, default=float))
+    else:
+        print(f"{args.task}: {'success' if out.success else 'FAILURE'} {out.reason}".rstrip())
+        for name, err in result["cube_errors"].items():
+            print(f"  {name}: {1000 * err:.1f} mm from the target centre")
+        print(f"  simulated {out.sim_seconds:.1f} s in {out.wall_seconds:.1f} s")
+    return 0 if out.success else 1
+
+
+def demo_command(args) -> int:
+    """Record push-one, learn, replay from a modified start; figures, replays, diagrams into --out."""
+    from ..demonstrations.io import save_demonstration
+    from ..reports import task_figures
+    from ..reports.replay import new_meshcat, write_diagram, write_html
+    from ..station.scenario import load_scenario
+    from .demonstrator import record
+    from .perturbations import Perturbation
+    from .runner import execute, learn
+
+    task = "push-one"
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    scenario = load_scenario("default")
+    t0 = time.perf_counter()
+    _say(f"[1/5] recording a scripted {task} demonstration (seed {args.seed}) on the default scene ...")
+    mc = new_meshcat()
+    rec = record(task, scenario, args.seed, meshcat=mc, recording=True)
+    files = [save_demonstration(rec.demo, out / "demonstration.csv"), write_html(mc, out / "demonstration.html")]
+    _say(f"      {rec.demo.n_samples} samples over {rec.demo.duration:.1f} s")
+    _say("[2/5] learning the DMP ...")
+    model = learn(rec.demo, task)
+    files.append(model.save(out / "model.json"))
+    _say("[3/5] replaying it on Baxter from a modified start ...")
+    mc2 = new_meshcat()
+    res = execute(task, scenario, model, rec.demo, Perturbation("start", args.seed, start_offset=DEMO_START_OFFSET),
+                  meshcat=mc2, html=True)
+    files.append(write_html(mc2, out / "dmp_execution.html"))
+    result = res.as_json()
+    (out / "outcome.json").write_text(json.dumps(result, indent=2, default=float))
+    files.append(out / "outcome.json")
+    _say("[4/5] figures ...")
+    X0 = res.log.X_WE[0]
+    traj = model.rollout(start=X0[:3, 3], start_orientation=X0[:3, :3], samples=rec.demo.n_samples)
+    files.append(task_figures.plot_paths(rec.demo, traj, out / "figures" / "paths.png",
+                                         f"{task}: demonstration vs DMP (modified start)"))
+    demo_run = task_figures.Motion(rec.log.t, rec.log.positions, rec.log.orientations, "demonstration")
+    dmp_run = task_figures.Motion(res.log.t, res.log.positions, res.log.orientations, "DMP")
+    files.append(task_figures.plot_monitor(demo_run, dmp_run, out / "figures" / "monitor.png",
+                                           f"{task}: real-time monitor (executed, from the simulation logs)"))
+    _say("[5/5] diagrams ...")
+    files += write_diagram(res.diagram, out / "diagrams" / "push_one_dmp_station.dot")
+    verdict = "succeeded" if res.success else f"FAILED ({res.reason})"
+    print(f"drake-dmp demo: {task} {verdict}; cube error "
+          f"{1000 * result['cube_error_max']:.1f} mm; total {time.perf_counter() - t0:.0f} s")
+    print(f"outputs in {out.resolve()}:")
+    for f in files:
+        print(f"  {Path(f).resolve()}")
+    return 0 if res.success else 1
+
+
+def validate_command(args) -> int:
+    from ..demonstrations.io import save_demonstration
+    from ..station.scenario import load_scenario
+    from .demonstrator import record
+    from .runner import learn
+    from .validate import Case, markdown, plan, run_cases, summarize, write_tables
+
+    out = Path(args.out)
+    triples = plan(args.tasks, args.sets, args.seeds)
+    scenario = load_scenario("default")
+    paths = {}
+    for task in sorted({t for t, _, _ in triples}):
+        _say(f"recording and learning the {task} demonstration ...")
+        rec = record(task, scenario, 0)
+        demo = save_demonstration(rec.demo, out / "demos" / f"{task}.npz")
+        model = learn(rec.demo, task).save(out / "models" / f"{task}.json")
+        paths[task] = (str(model), str(demo))
+    cases = [Case(t, s, seed, *paths[t]) for t, s, seed in triples]
+    rows = run_cases(cases, workers=args.workers, scheduler=args.scheduler)
+    csv_path, md = write_tables(rows, out)
+    print(markdown(summarize(rows)))
+    print(f"results: {csv_path.resolve()}, {md.resolve()}")
+    return 0
