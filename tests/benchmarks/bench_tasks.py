@@ -39,9 +39,14 @@ def station_contact(quick: bool) -> dict:
     spec = importlib.util.spec_from_file_location("bench_station", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
+    if not hasattr(mod, "main"):
+        raise AttributeError(f"{path.name} has no main(argv)")
     buf = io.StringIO()
     with redirect_stdout(buf):
-        result = mod.main(["--quick"] if quick else [])
+        try:
+            result = mod.main(["--repeats", "1"] if quick else [])
+        except SystemExit as exc:  # its argparse refused the arguments
+            raise RuntimeError(f"{path.name} exited with {exc.code}: {buf.getvalue()[-200:]}") from None
     text = buf.getvalue().strip()
     out = {"table": "Station, contact options (tests/benchmarks/bench_station.py):\n" + text}
     if isinstance(result, dict):
