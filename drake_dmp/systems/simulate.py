@@ -17,6 +17,7 @@ Outputs are sampled by ``VectorLogSink``s publishing every ``dt`` (``samples`` p
 from __future__ import annotations
 
 import logging
+import time
 
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
@@ -36,9 +37,10 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
     """Simulate a learned model (built with ``build_options``) or a ``DmpDiagram``.
 
     Returns the model's ``Trajectory`` (``t``, positions, velocities, accelerations,
-    orientations ``(T, 3, 3)``, angular velocities).  ``stats``, if given, receives the
-    integrator's counts (``derivative_evaluations``, ``steps``, ``discrete_updates``) and the
-    wall time.
+    orientations ``(T, 3, 3)``, angular velocities) with one extra attribute, ``phase`` (T,).
+    ``accuracy`` and ``max_step_size`` configure error-controlled schemes.  ``stats``, if given,
+    receives the integrator's counts (``derivative_evaluations``, ``steps``,
+    ``discrete_updates``) and the wall time of ``AdvanceTo``.
     """
     from ..dmp.model import Trajectory
     from .builder import DmpDiagram, build_dmp_diagram
@@ -82,8 +84,6 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
         ApplySimulatorConfig(SimulatorConfig(integration_scheme=integrator, accuracy=accuracy,
                                              max_step_size=max_step_size, use_error_control=True,
                                              target_realtime_rate=0.0), simulator)
-    import time
-
     start = time.perf_counter()
     simulator.Initialize()
     simulator.AdvanceTo(duration)
