@@ -57,7 +57,7 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
                            pusher_half=PUSHER_HALF[side])
     waypoints = task_waypoints(task, geometry, tool)
     signal = drive(X0.translation(), X0.rotation().matrix(), waypoints, seed, config)
-    gripper = None
+    gripper = open_gripper(probe, side) if task == "reach" else None
     if np.any(np.isfinite(signal.gripper)):
         closed = probe.baxter.jaw_gap_range(side)[0]
         widths = np.where(np.isfinite(signal.gripper), signal.gripper, closed)
@@ -69,6 +69,11 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
     t, p, R = run.resampled(THESIS_STEP)
     demo = Demonstration(t, positions=p, orientations=R, name=f"{task} seed {seed}")
     return Recording(demo, signal, run, geometry, side)
+
+
+def open_gripper(rig, side: str):
+    """A gripper schedule holding the jaw fully open (grasp-ready)."""
+    return (np.array([0.0]), np.array([rig.baxter.jaw_gap_range(side)[1]]))
 
 
 def _recorder(meshcat):

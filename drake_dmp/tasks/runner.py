@@ -19,7 +19,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from ..station.baxter import named_pose
 from . import success
 from .control import PoseSource
-from .demonstrator import arm_side
+from .demonstrator import arm_side, open_gripper
 from .perturbations import Perturbation
 from .rig import RunLog, build_rig
 from .scene import placed, scene_geometry
@@ -117,7 +117,9 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         X0 = probe.endpoint_pose(q_start)
     dmp = build_dmp_diagram(model, start=X0.translation(), goal=goal, start_orientation=X0.rotation().matrix(),
                             goal_orientation=R_goal, phase_stop_gain=PHASE_STOP_GAIN if coupling else 0.0)
-    rig = build_rig(run_scenario, side, dmp, shove=shove, meshcat=meshcat, q_initial=q_start, coupling=coupling)
+    gripper = open_gripper(probe, side) if task == "reach" else None
+    rig = build_rig(run_scenario, side, dmp, gripper=gripper, shove=shove, meshcat=meshcat, q_initial=q_start,
+                    coupling=coupling)
     duration = model.duration + SETTLE + (3.0 if coupling else 0.0)
     wall = time.perf_counter()
     recording = meshcat is not None and html is not None

@@ -78,7 +78,11 @@ def _wp(p, R, **kw) -> Waypoint:
 def reach_waypoints(geometry: SceneGeometry, tool: Tool, cube: int = 0) -> list[Waypoint]:
     """Go above the cube, then down to the grasp-ready pose (thesis 3.2.1)."""
     p_C = geometry.cube_p(cube)
-    R = tool_down(geometry.cubes_yaw[cube])
+    # the open jaw (57 mm) fits either side of the cube: take the heading that turns the wrist least
+    yaw = geometry.cubes_yaw[cube]
+    yaw = min((yaw + k * np.pi / 2 for k in range(4)),
+              key=lambda a: abs((a - tool.preferred_yaw + np.pi) % (2 * np.pi) - np.pi))
+    R = tool_down(float(yaw))
     ready = p_C + np.array([0, 0, tool.grasp_depth])
     return [_wp(ready + [0, 0, 0.10], R, label="above"),
             _wp(ready, R, careful=True, label="ready")]
