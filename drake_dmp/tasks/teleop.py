@@ -150,24 +150,16 @@ class TeleopRecorder:
         side, c = self.config.side, self.config
         builder = DiagramBuilder()
         self.station = add_station(builder, self.scenario, meshcat)
-        q0 = None
-        if arm_q:
-            from ..station import controllers as ctl
-
-            arms = ctl.initial_arm_positions(self.scenario, self.station.controller_baxter)
-            arms.update({k: np.asarray(v, dtype=float) for k, v in arm_q.items()})
-            q0 = ctl.full_positions(self.station.controller_baxter, arms,
-                                    {s: ctl.initial_gripper_width(self.scenario, self.station.controller_baxter, s)
-                                     for s in arms})
-        X0 = self.station.initial_endpoint_pose(side, q0)
+        X0 = self.station.initial_endpoint_pose(side)  # slider ranges are centred here
         centre = np.r_[RollPitchYaw(X0.rotation()).vector(), X0.translation()]
         half = np.r_[[c.angle_range] * 3, [c.position_range] * 3]
-        self.slider_names = {a: f"{side} {a}" for a in POSE_AXES}
         self.sliders = builder.AddNamedSystem(f"teleop.{side}.pose_sliders", MeshcatPoseSliders(
             meshcat, X0, centre - half, centre + half, np.r_[[c.angle_step] * 3, [c.position_step] * 3],
             [POSE_KEYS[a][0] for a in POSE_AXES], [POSE_KEYS[a][1] for a in POSE_AXES], prefix=side))
         self.slider_names = {a: f"{side}_{a}" for a in POSE_AXES}
         builder.Connect(self.sliders.get_output_port(), self.station.input_port(f"baxter.{side}.X_WE_desired"))
+        # At initialisation the sliders take the measured endpoint pose (so ``arm_q`` starts still).
+        builder.Connect(self.station.output_port(f"baxter.{side}.X_WE"), self.sliders.get_input_port())
 
         self.gap_range = self.station.controller_baxter.jaw_gap_range(side)
         self.gripper_slider = f"{side} gripper width [m]"
@@ -191,12 +183,8 @@ class TeleopRecorder:
 
     # --- reading and commanding -------------------------------------------------------------------
     def _eval(self, port_name: str):
-        return self.station.output_port(port_name).Eval(
-            self.station.systems["baxter.command"].GetMyContextFromRoot(self.context) if False else
-            self.diagram.GetSubsystemContext(self._owner(port_name), self.context))
-
-    def _owner(self, port_name: str):
-        return self.station.output_port(port_name).get_system()
+        port = self.station.output_port(port_name)
+        return port.Eval(self.diagram.GetSubsystemContext(port.get_system(), self.context))
 
     @property
     def context(self):
@@ -221,3 +209,153 @@ class TeleopRecorder:
         """Fully open a closing/closed gripper, fully close an open one."""
         lo, hi = self.gap_range
         self.meshcat.SetSliderValue(self.gripper_slider, lo if self.gripper_width() > 0.5 * (lo + hi) else hi)
+
+    # --- polling the person ------------------------------------------------------------------------
+    def _nudge(self, axis: str, delta: float) -> None:
+        """Move one pose slider by ``delta``, carrying what the slider step rounds away to the next call."""
+        name = self.slider_names[axis]
+        wanted = self.meshcat.GetSliderValue(name) + self._residual[axis] + delta
+        got = self.meshcat.SetSliderValue(name, wanted)
+        step = self.config.angle_step if axis in POSE_AXES[:3] else self.config.position_step
+        self._residual[axis] = float(np.clip(wanted - got, -step, step))
+
+    def _poll_gamepad(self, dt: float) -> bool:
+        """Apply the gamepad's sticks for ``dt`` seconds; True when its stop button was pressed."""
+        pad = self.meshcat.GetGamepad()
+        if pad.index is None or not pad.axes:
+            return False
+        c = self.config
+        axes = np.asarray(pad.axes, dtype=float)
+        for axis, (i, sign) in GAMEPAD_AXES.items():
+            if i < axes.size and abs(axes[i]) > c.gamepad_deadzone:
+                speed = c.gamepad_angular_speed if axis == "yaw" else c.gamepad_speed
+                self._nudge(axis, sign * axes[i] * speed * dt)
+        buttons = np.asarray(pad.button_values, dtype=float)
+        pressed = buttons > 0.5
+        before = np.zeros_like(pressed)
+        n = min(self._pad_buttons.size, pressed.size)
+        before[:n] = self._pad_buttons[:n] > 0.5
+        self._pad_buttons = buttons
+        if GAMEPAD_TOGGLE < pressed.size and pressed[GAMEPAD_TOGGLE] and not before[GAMEPAD_TOGGLE]:
+            self.toggle_gripper()
+        return bool(GAMEPAD_STOP < pressed.size and pressed[GAMEPAD_STOP] and not before[GAMEPAD_STOP])
+
+    def _poll(self, dt: float) -> str | None:
+        """Read buttons and gamepad once; the reason to stop, if any."""
+        clicks = self.meshcat.GetButtonClicks(self.toggle_button)
+        for _ in range(clicks - self._toggles_seen):
+            self.toggle_gripper()
+        self._toggles_seen = clicks
+        if self._poll_gamepad(dt):
+            return "gamepad"
+        if self.meshcat.GetButtonClicks(self.stop_button) > 0:
+            return "button"
+        return None
+
+    # --- recording ---------------------------------------------------------------------------------
+    def record(self, duration: float | None = None, path=None, html=None, on_sample=None) -> TeleopRecording:
+        """Run the station until "Stop recording" (or ``duration`` simulated seconds) and sample it.
+
+        The executed endpoint pose is sampled every ``config.sample_period`` (50 ms) from the start,
+        which becomes ``t = 0``.  The simulator is paced at ``config.target_realtime_rate``.
+        ``path``: also save the demonstration there (``.csv``/``.npz``); ``html``: also write a
+        Meshcat HTML replay; ``on_sample(recorder, k)``: called after sample ``k`` (scripting, tests).
+        Ctrl-C ends the recording like the stop button.
+        """
+        from ..demonstrations.types import Demonstration
+
+        c, side = self.config, self.config.side
+        if duration is not None and (not np.isfinite(duration) or duration < 2 * c.sample_period):
+            raise field_error(ParameterError, "duration", duration,
+                              f"must be at least two samples ({2 * c.sample_period} s) or None")
+        self.meshcat.AddButton(self.stop_button, STOP_KEY)  # re-adding resets its click count
+        if html is not None:
+            from ..station.visualization import start_recording
+
+            start_recording(self.meshcat)
+        self.simulator.set_target_realtime_rate(c.target_realtime_rate)
+        t0, wall0 = self.context.get_time(), time.perf_counter()
+        n_max = None if duration is None else round(duration / c.sample_period)
+        every = max(1, round(c.log_period / c.sample_period))
+        rows: list[tuple] = []
+        k, stopped = 0, None
+        try:
+            while True:
+                rows.append(self._sample())
+                if on_sample is not None:
+                    on_sample(self, k)
+                if k % every == 0 and k:
+                    self._log_progress(k * c.sample_period, rows[-1], wall0)
+                if n_max is not None and k >= n_max:
+                    stopped = "duration"
+                    break
+                stopped = self._poll(c.sample_period)
+                if stopped:
+                    break
+                k += 1
+                self.simulator.AdvanceTo(t0 + k * c.sample_period)
+        except KeyboardInterrupt:
+            stopped = "interrupt"
+        wall = time.perf_counter() - wall0
+        if len(rows) < 3:
+            raise field_error(ParameterError, "duration", len(rows) * c.sample_period,
+                              "recording stopped before three samples were taken")
+        X, T, w, s = (np.array(v) for v in zip(*rows))
+        demo = Demonstration(np.arange(len(rows)) * c.sample_period, positions=X[:, :3, 3],
+                             orientations=X[:, :3, :3], name=f"teleop {side}")
+        result = TeleopRecording(demo, T, w, s, stopped, wall)
+        p_err, a_err = result.tracking_error()
+        log.info("teleop: %d samples (%.2f s simulated, %.2f s wall), stopped by %s; final error %.1f mm / %.2f deg",
+                 len(rows), demo.t[-1], wall, stopped, 1e3 * p_err[-1], np.degrees(a_err[-1]))
+        if html is not None:
+            from ..station.visualization import save_recording
+
+            save_recording(self.meshcat, html)
+        if path is not None:
+            result.save(path)
+            log.info("teleop: wrote %s", path)
+        return result
+
+    def _sample(self) -> tuple:
+        X_WE, X_target = self.endpoint(), self.target()
+        self.meshcat.SetTransform("teleop/target", X_target)
+        status = np.array(self._eval(f"baxter.{self.config.side}.ik_status"), dtype=float)
+        return X_WE.GetAsMatrix4(), X_target.GetAsMatrix4(), self.gripper_width(), status
+
+    def _log_progress(self, t: float, row: tuple, wall0: float) -> None:
+        err = np.linalg.norm(row[0][:3, 3] - row[1][:3, 3])
+        wall = time.perf_counter() - wall0
+        log.info("teleop t=%5.1f s  p_WE=(%.3f, %.3f, %.3f) m  target error %.1f mm  gripper %.3f m%s  rt %.2f",
+                 t, *row[0][:3, 3], 1e3 * err, row[2], "  UNREACHABLE" if row[3][0] > 0.5 else "",
+                 t / wall if wall > 0 else float("inf"))
+
+    def close(self) -> None:
+        """Remove the sliders, buttons and target marker from Meshcat (the scene stays)."""
+        self.sliders.Delete()
+        self.meshcat.DeleteSlider(self.gripper_slider)
+        self.meshcat.DeleteButton(self.toggle_button)
+        self.meshcat.DeleteButton(self.stop_button)
+        self.meshcat.Delete("teleop")
+
+
+def main(argv=None) -> int:
+    """``python -m drake_dmp.tasks.teleop --out demo.csv``: record one demonstration by hand."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default="one_cube", help="scenario name or YAML file")
+    parser.add_argument("--side", default="left", choices=("left", "right"))
+    parser.add_argument("--out", required=True, help="demonstration file (.csv or .npz)")
+    parser.add_argument("--duration", type=float, default=None, help="simulated seconds (default: until stop)")
+    parser.add_argument("--html", default=None, help="also write a Meshcat HTML replay")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    recorder = TeleopRecorder(args.scenario, TeleopConfig(side=args.side))
+    print(f"open {recorder.meshcat.web_url()} ; press Escape or 'Stop recording' to finish", flush=True)
+    result = recorder.record(args.duration, path=args.out, html=args.html)
+    print(f"wrote {args.out}: {len(result.demo.t)} samples, {result.demo.t[-1]:.2f} s", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
