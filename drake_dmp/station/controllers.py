@@ -74,12 +74,13 @@ def initial_gripper_width(scenario: Scenario, baxter: BaxterInstance, side: str)
 
 
 def full_positions(ctrl_baxter: BaxterInstance, arms: dict[str, np.ndarray], widths: dict[str, float]) -> np.ndarray:
-    """Baxter's full position vector (controller-plant order) from arm angles and jaw gaps."""
+    """Baxter's full position vector (controller-plant order) from arm angles and jaw gaps (clipped)."""
     plant = ctrl_baxter.plant
     context = plant.CreateDefaultContext()
     for side in SIDES:
         ctrl_baxter.set_arm_positions(context, side, arms[side])
-        q_f = ctrl_baxter.finger_position_for_gap(side, widths[side])
+        closed, opened = ctrl_baxter.jaw_gap_range(side)  # clipped, like the gripper_width input
+        q_f = ctrl_baxter.finger_position_for_gap(side, float(np.clip(widths[side], closed, opened)))
         lf, rf = ctrl_baxter.finger_joint_names[side]
         ctrl_baxter.joint(lf).set_translation(context, q_f)
         ctrl_baxter.joint(rf).set_translation(context, -q_f)

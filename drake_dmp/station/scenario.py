@@ -44,7 +44,7 @@ class PlantConfig:
     table (box-on-box point contact rocks between corners) and keeps the box for the fingers.
     """
 
-    time_step: float = 0.002
+    time_step: float = 0.01
     discrete_contact_approximation: str = "lagged"
     contact_model: str = "hydroelastic"
     #: Hydroelastic modulus of cubes and finger pads [Pa] (hard plastic / rubber-like pads).

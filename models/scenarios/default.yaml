@@ -2,7 +2,7 @@
 # front of it, the thesis's two cubes (4.5 x 2.8 x 4.5 cm) and a target area, both arms active.
 # Every key is optional; see drake_dmp/station/scenario.py for the meaning and defaults.
 plant:
-  time_step: 0.005
+  time_step: 0.01
   discrete_contact_approximation: lagged
   contact_model: hydroelastic
 table:

@@ -1,6 +1,6 @@
 # One thesis cube in front of the left arm and a target area to its right (push-one, pick-place).
 plant:
-  time_step: 0.005
+  time_step: 0.01
   discrete_contact_approximation: lagged
   contact_model: hydroelastic
 table:

@@ -5,30 +5,15 @@ import logging
 import numpy as np
 from pydrake.math import RigidTransform
 
+from drake_dmp.station import checks
 from drake_dmp.station.run import StationRun
 
 
 def test_diff_ik_tracks_a_moving_target_within_2_mm():
-    run = StationRun.make("default")
-    X0 = run.station.initial_endpoint_pose("left")
-    w = 2 * np.pi / 4.0  # circle of radius 5 cm, period 4 s: 7.9 cm/s
-
-    def target(t):
-        return RigidTransform(X0.rotation(), X0.translation() + [0.05 * np.sin(w * t), -0.05 * (1 - np.cos(w * t)), 0])
-
-    errors, t = [], 0.0
-    while t < 4.0 - 1e-9:
-        run.fix("baxter.left.X_WE_desired", target(t))
-        t += 0.02
-        run.advance(t)
-        if t > 1.5:  # steady state
-            X = run.out("baxter.left.X_WE")
-            errors.append(np.linalg.norm(X.translation() - target(t - 0.02).translation()))
-            assert run.out("baxter.left.ik_status")[0] == 0.0
-    assert max(errors) < 2e-3
-    # the other arm was held still
-    X_right = run.out("baxter.right.X_WE")
-    assert np.linalg.norm(X_right.translation() - run.station.initial_endpoint_pose("right").translation()) < 1e-3
+    r = checks.tracking("default", duration=4.0, settle=1.5)   # 5 cm circle at 7.9 cm/s
+    assert r.max_error_mm < 2.0
+    assert not r.flagged
+    assert r.right_arm_drift_mm < 1.0   # the other arm was held still
 
 
 def test_unreachable_target_stays_within_limits_and_is_reported(caplog):

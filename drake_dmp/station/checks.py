@@ -1,0 +1,152 @@
+"""Measured behaviour of the station: settling drift, tracking error, grasp and push results.
+
+Each function builds a fresh station from a scenario, runs one short simulation and returns plain
+numbers, so the tests assert thresholds on them and the benchmark prints them per contact option.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import time
+
+import numpy as np
+from pydrake.math import RigidTransform
+
+from .ik import solve_arm_ik
+from .run import R_WE_DOWN, StationRun
+from .scenario import Scenario, load_scenario
+
+
+def angle_deg(Xa: RigidTransform, Xb: RigidTransform) -> float:
+    """Angle of the relative rotation between two poses [deg]."""
+    return float(np.degrees(Xa.rotation().InvertAndCompose(Xb.rotation()).ToAngleAxis().angle()))
+
+
+def tilt_deg(X: RigidTransform) -> float:
+    """Angle between a body's z axis and world z [deg] (0 = upright)."""
+    return float(np.degrees(np.arccos(np.clip(X.rotation().matrix()[2, 2], -1.0, 1.0))))
+
+
+@dc.dataclass
+class Settling:
+    drift_mm: float       # largest cube displacement between t=0.5 s and the end
+    rotation_deg: float   # largest cube rotation over the same interval
+    height_error_mm: float  # largest |z - resting height| at the end
+    wall_s: float
+
+
+def settling(scenario: Scenario | str = "default", duration: float = 10.0) -> Settling:
+    """Cubes left alone on the table (Baxter holding still) for ``duration`` seconds after 0.5 s."""
+    s = load_scenario(scenario)
+    run = StationRun.make(s)
+    run.advance(0.5)
+    start = {c.name: run.out(f"cube.{c.name}.X_WC") for c in s.cubes}
+    t0 = time.perf_counter()
+    run.advance(0.5 + duration)
+    wall = time.perf_counter() - t0
+    drift = rot = height = 0.0
+    for c in s.cubes:
+        X = run.out(f"cube.{c.name}.X_WC")
+        drift = max(drift, 1e3 * float(np.linalg.norm(X.translation() - start[c.name].translation())))
+        rot = max(rot, angle_deg(start[c.name], X))
+        height = max(height, 1e3 * abs(float(X.translation()[2]) - s.cube_center_z(c)))
+    return Settling(drift, rot, height, wall)
+
+
+def circle_target(X0: RigidTransform, t: float, radius: float = 0.05, period: float = 4.0) -> RigidTransform:
+    """A circle in the horizontal plane through X0, towards the robot's centre line (-y for the left arm)."""
+    w = 2 * np.pi / period
+    return RigidTransform(X0.rotation(), X0.translation() + [radius * np.sin(w * t), -radius * (1 - np.cos(w * t)), 0])
+
+
+@dc.dataclass
+class Tracking:
+    max_error_mm: float    # measured endpoint vs target, after the transient
+    mean_error_mm: float
+    flagged: bool          # ik_status ever reported unreachable
+    right_arm_drift_mm: float  # the other (held) arm
+    wall_s: float
+
+
+def tracking(scenario: Scenario | str = "default", duration: float = 4.0, settle: float = 1.5,
+             step: float = 0.02) -> Tracking:
+    """The left endpoint follows :func:`circle_target` (5 cm radius, 7.9 cm/s)."""
+    run = StationRun.make(scenario)
+    X0 = run.station.initial_endpoint_pose("left")
+    errors, flagged, t = [], False, 0.0
+    t0 = time.perf_counter()
+    while t < duration - 1e-9:
+        run.fix("baxter.left.X_WE_desired", circle_target(X0, t))
+        t += step
+        run.advance(t)
+        if t > settle:
+            X = run.out("baxter.left.X_WE")
+            errors.append(float(np.linalg.norm(X.translation() - circle_target(X0, t - step).translation())))
+            flagged |= bool(run.out("baxter.left.ik_status")[0])
+    wall = time.perf_counter() - t0
+    X_r = run.out("baxter.right.X_WE")
+    drift_r = float(np.linalg.norm(X_r.translation() - run.station.initial_endpoint_pose("right").translation()))
+    return Tracking(1e3 * max(errors), 1e3 * float(np.mean(errors)), flagged, 1e3 * drift_r, wall)
+
+
+def _start_at(scenario: Scenario, p_WE: np.ndarray, gripper_width: float | None) -> StationRun:
+    probe = StationRun.make(scenario)
+    q = solve_arm_ik(probe.station, "left", RigidTransform(R_WE_DOWN, p_WE))
+    widths = None if gripper_width is None else {"left": gripper_width}
+    return StationRun.make(scenario, arm_q={"left": q}, gripper_widths=widths)
+
+
+@dc.dataclass
+class Grasp:
+    lift_mm: float         # how far the cube rose
+    slip_mm: float         # change of the cube's position in the endpoint frame during the lift
+    rotation_deg: float    # cube rotation during the lift
+    wall_s: float
+
+
+def grasp(scenario: Scenario | str = "one_cube", lift: float = 0.06) -> Grasp:
+    """Open gripper around the first cube (pads 1.8 cm above the table), close, lift ``lift`` in 0.5 s."""
+    s = load_scenario(scenario)
+    cube = s.cubes[0]
+    p = np.array([cube.xy[0], cube.xy[1], s.table.height + 0.018])
+    run = _start_at(s, p, None)
+    t0 = time.perf_counter()
+    run.fix("baxter.left.X_WE_desired", RigidTransform(R_WE_DOWN, p))
+    run.fix("baxter.left.gripper_width", [0.0])
+    run.advance(0.5)
+    X_C0, X_E0 = run.out(f"cube.{cube.name}.X_WC"), run.out("baxter.left.X_WE")
+    for k in range(1, 11):
+        run.fix("baxter.left.X_WE_desired", RigidTransform(R_WE_DOWN, p + [0, 0, lift * k / 10]))
+        run.advance(0.5 + 0.05 * k)
+    run.advance(1.5)
+    X_C1, X_E1 = run.out(f"cube.{cube.name}.X_WC"), run.out("baxter.left.X_WE")
+    slip = np.linalg.norm((X_E1.inverse() @ X_C1).translation() - (X_E0.inverse() @ X_C0).translation())
+    return Grasp(1e3 * float(X_C1.translation()[2] - X_C0.translation()[2]), 1e3 * float(slip),
+                 angle_deg(X_C0, X_C1), time.perf_counter() - t0)
+
+
+@dc.dataclass
+class Push:
+    pushed_mm: float       # cube displacement along the push (+x)
+    sideways_mm: float
+    lift_mm: float         # |dz| of the cube (0 = stayed on the table)
+    tilt_deg: float
+    wall_s: float
+
+
+def push(scenario: Scenario | str = "one_cube", distance: float = 0.15, duration: float = 1.5) -> Push:
+    """Closed fingers 2.5 cm behind the first cube push it ``distance`` forward (+x) in ``duration``."""
+    s = load_scenario(scenario)
+    cube = s.cubes[0]
+    start = np.array([cube.xy[0] - 0.5 * cube.size[0] - 0.025, cube.xy[1], s.table.height + 0.02])
+    run = _start_at(s, start, 0.0)
+    X_C0 = run.out(f"cube.{cube.name}.X_WC")
+    t0, n = time.perf_counter(), 30
+    for k in range(1, n + 1):
+        run.fix("baxter.left.X_WE_desired", RigidTransform(R_WE_DOWN, start + [distance * k / n, 0, 0]))
+        run.advance(duration * k / n)
+    run.advance(duration + 0.5)
+    X_C1 = run.out(f"cube.{cube.name}.X_WC")
+    d = X_C1.translation() - X_C0.translation()
+    return Push(1e3 * float(d[0]), 1e3 * abs(float(d[1])), 1e3 * abs(float(d[2])), tilt_deg(X_C1),
+                time.perf_counter() - t0)
