@@ -66,35 +66,25 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
         time_step = dt if integrator == THESIS else None
         diagram = build_dmp_diagram(model, duration=duration, time_step=time_step, **build_options)
 
-    builder = DiagramBuilder()
-    builder.AddSystem(diagram)
     names = ["dmp.phase"]
     if diagram.position_columns:
         names += ["dmp.position", "dmp.velocity", "dmp.acceleration"]
     if model.orientation is not None:
         names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
-    sinks = {n: LogVectorOutput(diagram.GetOutputPort(n), builder, dt) for n in names}
-    for sink_name, sink in sinks.items():
-        sink.set_name(f"log[{sink_name}]")
-    root = builder.Build()
-    root.set_name("simulate_dmp")
-
-    simulator = Simulator(root)
+    # A Diagram can belong to one parent only: a caller's DmpDiagram is sampled by stepping so
+    # that it stays free to be wired into a station afterwards; our own one gets log sinks.
+    logged = None if diagram is model_or_diagram else _logged_root(diagram, names, dt)
+    simulator = Simulator(diagram if logged is None else logged[0])
     if integrator != THESIS:
         ApplySimulatorConfig(SimulatorConfig(integration_scheme=integrator, accuracy=accuracy,
                                              max_step_size=max_step_size, use_error_control=True,
                                              target_realtime_rate=0.0), simulator)
     start = time.perf_counter()
     simulator.Initialize()
-    simulator.AdvanceTo(duration)
-    context = simulator.get_context()
-    logs = {}
-    for name, sink in sinks.items():
-        sink_log = sink.FindLog(context)
-        if sink_log.num_samples() < samples:  # the last publish time rounded past `duration`
-            sink.ForcedPublish(sink.GetMyContextFromRoot(context))
-        logs[name] = sink_log.data().T[:samples]
-        t = sink_log.sample_times()[:samples]
+    if logged is None:
+        t, logs = _sample_by_stepping(simulator, diagram, names, duration, samples)
+    else:
+        t, logs = _read_logs(simulator, logged[1], duration, samples)
     wall = time.perf_counter() - start
     if stats is not None:
         integ = simulator.get_integrator()
@@ -111,3 +101,41 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
         traj.angular_velocities = logs["dmp.angular_velocity"]
     traj.phase = logs["dmp.phase"][:, 0]
     return traj
+
+
+def _logged_root(diagram, names, dt):
+    """``(root, sinks)``: ``diagram`` inside a root Diagram with a ``VectorLogSink`` per output."""
+    builder = DiagramBuilder()
+    builder.AddSystem(diagram)
+    sinks = {n: LogVectorOutput(diagram.GetOutputPort(n), builder, dt) for n in names}
+    for name, sink in sinks.items():
+        sink.set_name(f"log[{name}]")
+    root = builder.Build()
+    root.set_name("simulate_dmp")
+    return root, sinks
+
+
+def _read_logs(simulator, sinks, duration, samples):
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    logs, t = {}, None
+    for name, sink in sinks.items():
+        sink_log = sink.FindLog(context)
+        if sink_log.num_samples() < samples:  # the last publish time rounded past `duration`
+            sink.ForcedPublish(sink.GetMyContextFromRoot(context))
+        logs[name] = sink_log.data().T[:samples]
+        t = sink_log.sample_times()[:samples]
+    return np.asarray(t), logs
+
+
+def _sample_by_stepping(simulator, diagram, names, duration, samples):
+    """Advance to each sample time and evaluate the outputs (same values as the log sinks)."""
+    t = np.linspace(0.0, duration, samples)
+    context = simulator.get_context()  # the simulator's root is `diagram` itself
+    logs = {n: np.empty((samples, diagram.GetOutputPort(n).size())) for n in names}
+    for k, t_k in enumerate(t):
+        if k:
+            simulator.AdvanceTo(t_k)
+        for name in names:
+            logs[name][k] = diagram.GetOutputPort(name).Eval(context)
+    return t, logs

@@ -158,3 +158,20 @@ def test_simulate_rejects_bad_arguments(fitted):
         simulate_dmp(model, duration=-1.0)
     with pytest.raises(ParameterError, match="integrator"):
         simulate_dmp(build_dmp_diagram(model), integrator="thesis")
+
+
+def test_a_callers_diagram_can_be_simulated_twice_and_still_wired(fitted):
+    """simulate_dmp samples a given DmpDiagram by stepping, leaving it free to get a parent."""
+    from pydrake.systems.framework import DiagramBuilder
+
+    model = fitted("quaternion", "thesis")
+    diagram = build_dmp_diagram(model, time_step=model.duration / 99)
+    first = simulate_dmp(diagram, samples=100, integrator="thesis")
+    second = simulate_dmp(diagram, samples=100, integrator="thesis")
+    ref = model.rollout(samples=100, method="thesis")
+    assert max(max_errors(first, ref).values()) < 1e-11
+    assert max(max_errors(second, ref).values()) < 1e-11
+    builder = DiagramBuilder()
+    builder.AddSystem(diagram)
+    builder.ExportOutput(diagram.GetOutputPort("dmp.pose"), "pose")
+    assert builder.Build().num_output_ports() == 1
