@@ -66,7 +66,7 @@ class TeleopConfig:
     angle_range: float = np.pi              # rad, slider half-range around the initial RPY
     position_step: float = 0.002            # m per key press (and slider resolution)
     angle_step: float = 0.01                # rad per key press
-    gripper_step: float = 0.002             # m per key press
+    gripper_step: float = 0.001             # m per key press
     gamepad_speed: float = 0.10             # m/s at full stick
     gamepad_angular_speed: float = 0.5      # rad/s at full stick
     gamepad_deadzone: float = 0.15
@@ -93,15 +93,18 @@ class TeleopConfig:
 
 
 class GripperSlider(LeafSystem):
-    """Outputs the value of one Meshcat slider as the 1-vector ``gripper_width`` (metres)."""
+    """Outputs one Meshcat slider's value, clipped to ``[lo, hi]``, as the 1-vector ``gripper_width`` [m].
 
-    def __init__(self, meshcat, name: str):
+    (The slider rounds to multiples of its step, which may fall just outside the hand's range.)
+    """
+
+    def __init__(self, meshcat, name: str, lo: float, hi: float):
         super().__init__()
-        self._meshcat, self._name = meshcat, name
+        self._meshcat, self._name, self._range = meshcat, name, (float(lo), float(hi))
         self.DeclareVectorOutputPort("gripper_width", 1, self._calc, {self.time_ticket()})
 
     def _calc(self, context, output):
-        output.SetAtIndex(0, self._meshcat.GetSliderValue(self._name))
+        output.SetAtIndex(0, np.clip(self._meshcat.GetSliderValue(self._name), *self._range))
 
 
 @dc.dataclass
@@ -164,7 +167,7 @@ class TeleopRecorder:
         self.gap_range = self.station.controller_baxter.jaw_gap_range(side)
         self.gripper_slider = f"{side} gripper width [m]"
         meshcat.AddSlider(self.gripper_slider, *self.gap_range, c.gripper_step, self.gap_range[1], *GRIPPER_KEYS)
-        gripper = builder.AddNamedSystem(f"teleop.{side}.gripper_slider", GripperSlider(meshcat, self.gripper_slider))
+        gripper = builder.AddNamedSystem(f"teleop.{side}.gripper_slider", GripperSlider(meshcat, self.gripper_slider, *self.gap_range))
         builder.Connect(gripper.get_output_port(), self.station.input_port(f"baxter.{side}.gripper_width"))
         self.toggle_button, self.stop_button = f"{side} toggle gripper", "Stop recording"
         meshcat.AddButton(self.toggle_button, TOGGLE_KEY)
@@ -199,7 +202,8 @@ class TeleopRecorder:
         return RigidTransform(self._eval(f"baxter.{self.config.side}.X_WE"))
 
     def gripper_width(self) -> float:
-        return float(self.meshcat.GetSliderValue(self.gripper_slider))
+        """The commanded jaw gap [m] (the slider, clipped to the hand's range)."""
+        return float(np.clip(self.meshcat.GetSliderValue(self.gripper_slider), *self.gap_range))
 
     def set_target(self, X_WE: RigidTransform) -> None:
         """Move the sliders to ``X_WE`` (rounded to the slider steps), as a person dragging them would."""
