@@ -81,3 +81,79 @@ def normalized_activations(x, c: np.ndarray, h: np.ndarray) -> np.ndarray:
     np.exp(psi, out=psi)
     psi /= psi.sum(axis=-1, keepdims=True)
     return psi
+
+
+# ---- banded evaluation ----------------------------------------------------------------------
+# A Gaussian at more than REACH standard deviations from its centre is below exp(-50) of its
+# peak.  Every basis within REACH sigma of x lies within W centres of the centre nearest to x
+# (W from the widths, below), so large evaluations only visit a band of 2 W + 2 basis
+# functions per sample instead of all N: the result is the dense one to rounding.
+REACH = 10.0
+_DENSE_BELOW = 20_000  # x.size * N under which the dense formula is used
+
+
+def _band(c: np.ndarray, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    order = np.argsort(c, kind="stable")
+    cs = c[order]
+    reach = 2.0 * REACH / np.sqrt(2.0 * h[order])
+    idx = np.arange(cs.size)
+    lo = np.searchsorted(cs, cs - reach, "left")
+    hi = np.searchsorted(cs, cs + reach, "right")
+    w = int(max((idx - lo).max(), (hi - 1 - idx).max()))
+    return order, cs, min(cs.size, 2 * w + 2)
+
+
+def _banded_log(x: np.ndarray, c: np.ndarray, h: np.ndarray):
+    """``(k, log psi)`` of shape ``(M, L)`` for flat ``x``, or ``None`` when the band is not narrow."""
+    if x.size * c.size < _DENSE_BELOW:
+        return None
+    order, cs, width = _band(c, h)
+    if 2 * width > c.size:
+        return None
+    start = np.clip(np.searchsorted(cs, x) - width // 2, 0, c.size - width)
+    k = order[start[:, None] + np.arange(width)]
+    d = x[:, None] - c[k]
+    np.multiply(d, d, out=d)
+    np.multiply(d, -h[k], out=d)
+    return k, d
+
+
+def weighted_mean(x, c: np.ndarray, h: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """``phi(x) = sum_k psi_k w_k / sum_k psi_k`` (2.4), shape ``x.shape + (D,)``.
+
+    Banded for large inputs; a sample whose largest activation in the band is far below 1
+    (outside the basis, ``max log psi < 36 - REACH^2 / 2``) falls back to the dense formula, so
+    what is dropped is below ``exp(-36)`` of what is kept.
+    """
+    x = np.asarray(x, dtype=float)
+    flat = x.reshape(-1)
+    band = _banded_log(flat, c, h)
+    if band is None:
+        return normalized_activations(x, c, h) @ weights
+    k, lp = band
+    top = lp.max(axis=1)
+    lp -= top[:, None]
+    np.exp(lp, out=lp)
+    lp /= lp.sum(axis=1, keepdims=True)
+    out = np.einsum("ml,mld->md", lp, weights[k])
+    far = top < 36.0 - REACH**2 / 2
+    if far.any():
+        out[far] = normalized_activations(flat[far], c, h) @ weights
+    return out.reshape(x.shape + (weights.shape[1],))
+
+
+def activation_sums(x, c: np.ndarray, h: np.ndarray, columns: np.ndarray) -> np.ndarray:
+    """``sum_i psi_k(x_i) columns[i]`` for every basis ``k``: ``(M,)``, ``(M, C)`` -> ``(N, C)``.
+
+    The sums of LWR (2.28).  Banded for large inputs (terms below ``exp(-50)`` dropped).
+    """
+    x = np.asarray(x, dtype=float).reshape(-1)
+    columns = np.asarray(columns, dtype=float)
+    band = _banded_log(x, c, h)
+    if band is None:
+        return (columns.T @ activations(x, c, h)).T
+    k, lp = band
+    np.exp(lp, out=lp)
+    flat_k = k.reshape(-1)
+    return np.stack([np.bincount(flat_k, weights=(lp * columns[:, j, None]).reshape(-1), minlength=c.size)
+                     for j in range(columns.shape[1])], axis=1)

@@ -33,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError, field_error
-from .basis import normalized_activations
+from .basis import weighted_mean
 
 SCALINGS = ("per_axis", "goal_shift", "rotodilation")
 
@@ -42,7 +42,7 @@ def forcing(x, weights: np.ndarray, c: np.ndarray, h: np.ndarray, scale: np.ndar
             offset: np.ndarray | None = None) -> np.ndarray:
     """``F(x) = x (S phi(x) + b)``; ``x`` scalar or ``(T,)``, ``weights (N, D)`` -> ``(..., D)``."""
     x = np.asarray(x, dtype=float)
-    phi = normalized_activations(x, c, h) @ weights
+    phi = weighted_mean(x, c, h, weights)
     out = phi @ np.asarray(scale).T
     if offset is not None:
         out = out + offset

@@ -11,7 +11,7 @@ residual target ``r = f - x b``.  ``S`` (diagonal while learning) and ``b`` come
 ``b = 0``, which is 2.9 verbatim.  Rows from several demonstrations are simply stacked (the
 ``t^p`` of 2.9/2.10), each with its own ``x``, ``S`` and ``b``.
 
-The sums for all ``k`` and ``d`` are two matrix products.  A basis function that sees no data
+The sums for all ``k`` and ``d`` are one call of :func:`.basis.activation_sums` (banded).  A basis function that sees no data
 (its activations underflow) has a zero denominator: a tiny ridge relative to the largest
 denominator keeps the weight finite (it becomes ~0), never NaN or inf.
 """
@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .basis import activations
+from .basis import activation_sums
 
 RIDGE = 1e-12
 
@@ -35,9 +35,8 @@ def lwr_weights(x, targets, scale_diag, offset, centers, widths, ridge: float = 
     f = np.asarray(targets, dtype=float)
     s = x[:, None] * np.broadcast_to(np.asarray(scale_diag, float), f.shape)
     r = f - x[:, None] * np.broadcast_to(np.asarray(offset, float), f.shape)
-    psi = activations(x, centers, widths)  # (M, N)
     d = f.shape[1]
-    sums = np.concatenate([s * r, s * s], axis=1).T @ psi  # one product: (2D, N)
-    num, den = sums[:d].T, sums[d:].T
+    sums = activation_sums(x, centers, widths, np.concatenate([s * r, s * s], axis=1))  # (N, 2D)
+    num, den = sums[:, :d], sums[:, d:]
     eps = ridge * max(float(den.max(initial=0.0)), 1e-300) + 1e-300
     return num / (den + eps)

@@ -54,7 +54,7 @@ from .phase import phase, tau_for
 TRANSLATION_METHODS = ("exact", "thesis", "rk")
 ORIENTATION_METHODS = ("rk4", "thesis", "rk")
 DEFAULT_SUBSTEPS = {"exact": 1}
-RK4_STEP = 0.2  # default RK4 substeps keep h * (fastest rate of the linear part) below this
+RK4_STEP = 0.25  # default RK4 substeps keep h * (fastest rate of the linear part) below this
 
 
 def rollout(model, start=None, goal=None, start_orientation=None, goal_orientation=None,

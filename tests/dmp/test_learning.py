@@ -154,3 +154,18 @@ def test_bad_rollout_arguments_and_duck_typed_demos():
     with pytest.raises(DemonstrationError, match="t"):
         fit(Bare())
     assert set(PRESETS) == {"thesis", "default"} and all(p.doc for p in PRESETS.values())
+
+
+def test_banded_basis_evaluation_equals_the_dense_formula():
+    from drake_dmp.dmp import basis
+
+    rng = np.random.default_rng(3)
+    for placement, n, horizon, overlap in (("even", 800, 5.0, 0.7), ("even", 300, 1.0, 0.15), ("thesis", 800, 1.0, 0.7)):
+        c, h = basis.centers_and_widths(n, 1.0, horizon, placement, overlap)
+        x = np.concatenate([np.exp(-rng.uniform(-0.2, 1.3 * horizon, 600)), [0.0, 1.0]])  # inside and outside
+        w = rng.normal(size=(n, 3)) * 50
+        np.testing.assert_allclose(basis.weighted_mean(x, c, h, w), basis.normalized_activations(x, c, h) @ w,
+                                   rtol=0, atol=1e-12)
+        cols = rng.normal(size=(x.size, 2))
+        dense = (cols.T @ basis.activations(x, c, h)).T
+        np.testing.assert_allclose(basis.activation_sums(x, c, h, cols), dense, rtol=0, atol=1e-12 * np.abs(dense).max())
