@@ -16,6 +16,7 @@ the demonstration.  We use ``D`` in both, as Ude et al. 2014 do.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -28,6 +29,7 @@ from .model import ORIENTATION_KINDS, Basis, DmpModel, Gains, OrientationDmp, Tr
 from .phase import phase, tau_for
 
 EULER_COLUMNS = ("alpha", "beta", "gamma")
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -229,4 +231,8 @@ def fit(demo_or_demos, n_basis=None, rotation_basis=None, orientation: str = "ma
         else:
             model.orientation = _fit_rotation(series, orientation, _count(rotation_basis, "rotation_basis",
                                                                            cfg.rotation_basis), cfg, horizon, smooth)
+    log.info("fit (%s preset, H=%.3g): %d demonstration(s), T=%.3g s, %d samples; translation %s, orientation %s",
+             preset, horizon, len(demos), duration, times[0].size,
+             "none" if model.translation is None else f"{model.translation.dim}-D N={n_basis}",
+             "none" if model.orientation is None else model.orientation.kind)
     return model
