@@ -72,8 +72,9 @@ def translation(repeats: int, basis_counts=(100, 800)) -> list[dict]:
         rows.append(_measure("translation", "pydmps", "0.2 euler", n,
                              lambda n=n: peers.pydmps_fit(t, y, n),
                              lambda m: peers.pydmps_rollout(m, T), err_pair, repeats))
-        for step in peers.MP_STEPS:
-            first = step == peers.MP_STEPS[0]  # fit timed once; it does not depend on the integrator
+        steps = peers.mp_steps()
+        for step in steps:
+            first = step == steps[0]  # fit timed once; it does not depend on the integrator
             rows.append(_measure("translation", "movement_primitives", step, n,
                                  lambda n=n: peers.mp_fit(t, y, n),
                                  lambda m, s=step: peers.mp_rollout(m, s), err_pair, repeats,
@@ -110,7 +111,7 @@ def pose(repeats: int, basis_counts=(100, 800)) -> list[dict]:
             rows[-1]["integrator_stats"] = {k: v for k, v in stats.items() if k != "wall_seconds"}
         else:
             rows.append(_row("pose", "drake-dmp", "diagram", n, error=diag_why))
-        rows.append(_measure("pose", "movement_primitives", "CartesianDMP rk4-cython+cython", n,
+        rows.append(_measure("pose", "movement_primitives", "CartesianDMP (its defaults)", n,
                              lambda n=n: peers.mp_cartesian_fit(t, y, q, n),
                              peers.mp_cartesian_rollout, err_mp, repeats))
     return rows

@@ -98,8 +98,17 @@ def mp_cartesian_fit(t, y, q, n_basis: int, n_samples: int = N_SAMPLES):
 
 
 def mp_cartesian_rollout(dmp, n_samples: int = N_SAMPLES):
-    t, y = dmp.open_loop()
+    t, y = dmp.open_loop()  # its defaults: rk4(-cython) for position, cython quaternion step
     return t[:n_samples], y[:n_samples, :3], y[:n_samples, 3:]
 
 
-MP_STEPS = ("rk4-cython", "euler-cython", "euler")
+def mp_steps() -> tuple[str, ...]:
+    """movement_primitives' integrators to measure: its default first, then its Euler variants.
+
+    The ``*-cython`` ones exist only when its Cython extension was built at install time; without
+    them its default is the Python ``rk4``.
+    """
+    from movement_primitives.dmp._dmp import DEFAULT_DMP_STEP_FUNCTION, DMP_STEP_FUNCTIONS
+
+    euler = [s for s in ("euler-cython", "euler") if s in DMP_STEP_FUNCTIONS]
+    return (DEFAULT_DMP_STEP_FUNCTION, *euler)

@@ -1,8 +1,14 @@
-"""Real-time factor of the default station (Baxter, 2 cubes, diff IK on both arms) per contact option.
+"""Station benchmark: speed and contact quality of the default scene for each contact option.
 
-Run on demand (not collected by pytest):  ``python tests/benchmarks/bench_station.py [--repeats 3]``.
-Each run simulates ``--duration`` seconds of the left endpoint tracing a 5 cm circle (8 cm/s) with
-the cubes resting on the table, and reports the median real-time factor (simulated / wall time).
+Run on demand (not collected by pytest), from the repository root::
+
+    PYTHONPATH=. python tests/benchmarks/bench_station.py [--repeats 3] [--no-quality]
+
+Speed: the default scene (Baxter, 2 cubes, diff IK on both arms) while the left endpoint traces a
+5 cm circle (7.9 cm/s); the median real-time factor over ``--repeats`` runs, by wall clock and by
+this process's CPU time (the machine is shared, so the CPU figure is the steadier one).
+Quality (``drake_dmp.station.checks``): cube drift over 10 s at rest, tracking error, grasp lift
+and slip, push distance and tilt.  ``main(argv)`` prints the table and returns the rows.
 """
 
 from __future__ import annotations
@@ -12,49 +18,63 @@ import itertools
 import statistics
 import time
 
-import numpy as np
-from pydrake.math import RigidTransform
-
-from drake_dmp.station import load_scenario
+from drake_dmp.station import checks, load_scenario
 from drake_dmp.station.run import StationRun
 
-OPTIONS = {
-    "hydroelastic": {"contact_model": "hydroelastic"},
-    "point (corner spheres)": {"contact_model": "point"},
-}
+CONTACT = {"hydroelastic": "hydroelastic", "point (corner spheres)": "point"}
 
 
-def one_run(contact: dict, time_step: float, approximation: str, ik_period: float, duration: float) -> float:
-    s = load_scenario("default")
-    for k, v in contact.items():
-        setattr(s.plant, k, v)
-    s.plant.time_step, s.plant.discrete_contact_approximation = time_step, approximation
-    s.control.diff_ik_period = ik_period
-    run = StationRun.make(s)
+def scenario_for(name: str, contact: str, time_step: float, approximation: str, ik_period: float):
+    s = load_scenario(name)
+    s.plant.contact_model, s.plant.time_step = contact, time_step
+    s.plant.discrete_contact_approximation = approximation
+    s.control.diff_ik_period = max(ik_period, time_step)
+    return s
+
+
+def real_time_factor(scenario, duration: float) -> tuple[float, float]:
+    run = StationRun.make(scenario)
     X0 = run.station.initial_endpoint_pose("left")
-    w, t, dt = 2 * np.pi / 4.0, 0.0, 0.05
-    start = time.perf_counter()
+    t, dt = 0.0, 0.05
+    wall, cpu = time.perf_counter(), time.process_time()
     while t < duration - 1e-9:
-        p = X0.translation() + [0.05 * np.sin(w * t), -0.05 * (1 - np.cos(w * t)), 0.0]
-        run.fix("baxter.left.X_WE_desired", RigidTransform(X0.rotation(), p))
+        run.fix("baxter.left.X_WE_desired", checks.circle_target(X0, t))
         t += dt
         run.advance(t)
-    return duration / (time.perf_counter() - start)
+    return duration / (time.perf_counter() - wall), duration / (time.process_time() - cpu)
 
 
-def main(argv=None) -> None:
+def main(argv=None) -> list[dict]:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--duration", type=float, default=4.0)
-    ap.add_argument("--time-steps", type=float, nargs="+", default=[0.002, 0.005])
+    ap.add_argument("--duration", type=float, default=4.0, help="simulated seconds per speed run")
+    ap.add_argument("--time-steps", type=float, nargs="+", default=[0.005, 0.01])
     ap.add_argument("--approximations", nargs="+", default=["lagged", "sap"])
     ap.add_argument("--ik-period", type=float, default=0.01)
+    ap.add_argument("--no-quality", action="store_true", help="speed only")
     args = ap.parse_args(argv)
-    print(f"{'contact':<24}{'dt [ms]':>8}{'approx':>8}  median RTF  (runs)")
-    for (name, contact), dt, approx in itertools.product(OPTIONS.items(), args.time_steps, args.approximations):
-        rtfs = [one_run(contact, dt, approx, args.ik_period, args.duration) for _ in range(args.repeats)]
-        print(f"{name:<24}{1e3 * dt:>8.1f}{approx:>8}  {statistics.median(rtfs):>10.2f}  "
-              f"({', '.join(f'{r:.2f}' for r in rtfs)})", flush=True)
+    head = f"{'contact':<23}{'dt ms':>6}{'approx':>7}{'RTF wall':>9}{'RTF cpu':>8}"
+    if not args.no_quality:
+        head += f"{'drift mm':>9}{'rot deg':>8}{'track mm':>9}{'lift mm':>8}{'slip mm':>8}{'push mm':>8}{'tilt deg':>9}"
+    print(head, flush=True)
+    rows = []
+    for (label, contact), dt, approx in itertools.product(CONTACT.items(), args.time_steps, args.approximations):
+        default = scenario_for("default", contact, dt, approx, args.ik_period)
+        speeds = [real_time_factor(default, args.duration) for _ in range(args.repeats)]
+        row = {"contact": label, "time_step": dt, "approximation": approx,
+               "rtf_wall": statistics.median(s[0] for s in speeds), "rtf_cpu": statistics.median(s[1] for s in speeds)}
+        line = f"{label:<23}{1e3 * dt:>6.1f}{approx:>7}{row['rtf_wall']:>9.2f}{row['rtf_cpu']:>8.2f}"
+        if not args.no_quality:
+            one = scenario_for("one_cube", contact, dt, approx, args.ik_period)
+            st, tr = checks.settling(default), checks.tracking(default)
+            gr, pu = checks.grasp(one), checks.push(one)
+            row.update(drift_mm=st.drift_mm, rotation_deg=st.rotation_deg, tracking_mm=tr.max_error_mm,
+                       lift_mm=gr.lift_mm, slip_mm=gr.slip_mm, push_mm=pu.pushed_mm, tilt_deg=pu.tilt_deg)
+            line += (f"{st.drift_mm:>9.4f}{st.rotation_deg:>8.4f}{tr.max_error_mm:>9.3f}{gr.lift_mm:>8.1f}"
+                     f"{gr.slip_mm:>8.2f}{pu.pushed_mm:>8.1f}{pu.tilt_deg:>9.2f}")
+        print(line, flush=True)
+        rows.append(row)
+    return rows
 
 
 if __name__ == "__main__":
