@@ -165,9 +165,13 @@ class DmpDiagram(Diagram):
         rg = dmp.goal if goal is None else as_rotation(goal, "goal_orientation")
         if dmp.kind == "axes":
             return self._add_axes(dmp, r0, rg, start_angular_velocity, goal_port)
+        q_goal = so3.matrix_to_quat(rg)
+
+        def scaling(q):  # the given goal matrix itself, not its round trip through a quaternion
+            return dmp.scaling_terms(r0, rg if np.array_equal(q, q_goal) else so3.quat_to_matrix(q))
+
         forcing = self._add("orientation.forcing", ForcingTerm(
-            dmp.weights, dmp.basis.centers, dmp.basis.widths,
-            lambda q: dmp.scaling_terms(r0, so3.quat_to_matrix(q)), so3.matrix_to_quat(rg)))
+            dmp.weights, dmp.basis.centers, dmp.basis.widths, scaling, q_goal))
         error = "quaternion" if dmp.kind == "quaternion" else "matrix"
         rot = self._add("orientation.transformation", RotationalTransformationSystem(
             r0, rg, dmp.gains.alpha_y_dot, dmp.gains.alpha_y, self.tau, start_angular_velocity,
