@@ -65,3 +65,36 @@ def test_rotodilation_rotates_and_dilates_the_whole_path():
     new_goal = y0 + 1.7 * rot @ (g - y0)
     traj = model.rollout(goal=new_goal)
     np.testing.assert_allclose(traj.positions, y0 + 1.7 * (base.positions - y0) @ rot.T, atol=1e-8)
+
+
+_EULER = thesis_demo("euler_nonlinear", 100)
+_MATRIX = fit(_EULER, rotation_basis=40, orientation="matrix")
+_QUAT = fit(_EULER, rotation_basis=40, orientation="quaternion")
+
+
+@given(arrays(float, 3, elements=st.floats(-1.4, 1.4)), arrays(float, 3, elements=st.floats(-1.4, 1.4)))
+def test_quaternion_and_matrix_dmps_agree_for_any_start_and_goal(start, goal):
+    from drake_dmp.dmp import so3
+
+    r0, rg = so3.euler_zyx_to_matrix(start), so3.euler_zyx_to_matrix(goal)
+    if np.linalg.norm(so3.rotation_error(rg, r0)) > 3.0:  # near pi the two errors may pick other ways round
+        return
+    a = _MATRIX.rollout(start_orientation=r0, goal_orientation=rg)
+    b = _QUAT.rollout(start_orientation=so3.matrix_to_quat(r0), goal_orientation=so3.matrix_to_quat(rg))
+    np.testing.assert_allclose(a.orientations, b.orientations, atol=1e-8)
+    assert so3.orthonormality_error(b.orientations) < 1e-9
+
+
+@given(st.lists(st.sampled_from(["move", "flat", "return"]), min_size=1, max_size=3),
+       st.sampled_from(["per_axis", "goal_shift", "rotodilation"]), st.sampled_from(["default", "thesis"]))
+def test_no_nan_when_g_equals_y0(kinds, scaling, preset):
+    from drake_dmp.demonstrations.types import Demonstration
+
+    t = np.linspace(0, 1, 60)
+    shapes = {"move": t**2, "flat": np.full_like(t, 0.3), "return": np.sin(np.pi * t)}
+    pos = np.stack([shapes[k] for k in kinds], -1)
+    model = fit(Demonstration(t, pos), n_basis=15, scaling=scaling, preset=preset)
+    assert np.all(np.isfinite(model.translation.weights))
+    for goal in (pos[-1], pos[-1] + 0.5, pos[0]):
+        traj = model.rollout(goal=goal)
+        assert np.all(np.isfinite(traj.positions)) and np.all(np.isfinite(traj.accelerations))
