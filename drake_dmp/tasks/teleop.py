@@ -11,8 +11,9 @@ Controls (all in the Meshcat page's control panel; keys work while the 3-D view 
 
 * sliders ``<side> x, y, z`` (world metres, +-``position_range`` around the start) and
   ``<side> roll, pitch, yaw`` (rad, the RollPitchYaw of ``R_WE``); ``<side> gripper width [m]``;
-* keys, one slider step per press (held keys repeat): W/S +-x, A/D +-y, E/Q +-z, L/J roll,
-  I/K pitch, O/U yaw, X/Z open/close the gripper a step; G toggles open/closed; Escape stops;
+* keys, one slider step per press (held keys repeat): W/S or Up/Down +-x, A/D or Left/Right +-y,
+  E/Q or PageUp/PageDown +-z, L/J roll, I/K pitch, O/U yaw, X/Z open/close the gripper a step;
+  G toggles open/closed; Escape stops (the arrow and page keys are buttons, polled every sample);
 * a gamepad (when the browser reports one; otherwise nothing happens): left stick = x/y velocity,
   right stick = z velocity (vertical) and yaw rate (horizontal), button 0 toggles the gripper,
   button 9 (start) stops.  Speeds are ``gamepad_speed`` / ``gamepad_angular_speed`` at full tilt.
@@ -49,6 +50,9 @@ log = logging.getLogger(__name__)
 POSE_AXES = ("roll", "pitch", "yaw", "x", "y", "z")
 POSE_KEYS = {"roll": ("KeyJ", "KeyL"), "pitch": ("KeyK", "KeyI"), "yaw": ("KeyU", "KeyO"),
              "x": ("KeyS", "KeyW"), "y": ("KeyD", "KeyA"), "z": ("KeyQ", "KeyE")}
+#: Second key set for translation: buttons (keycode -> slider, direction), polled every sample.
+NUDGE_KEYS = {"ArrowUp": ("x", 1.0), "ArrowDown": ("x", -1.0), "ArrowLeft": ("y", 1.0),
+              "ArrowRight": ("y", -1.0), "PageUp": ("z", 1.0), "PageDown": ("z", -1.0)}
 GRIPPER_KEYS = ("KeyZ", "KeyX")
 TOGGLE_KEY, STOP_KEY = "KeyG", "Escape"
 #: Standard-mapping gamepad: (axis index, sign) per slider coordinate; stick up/left reads negative.
@@ -172,6 +176,11 @@ class TeleopRecorder:
         self.toggle_button, self.stop_button = f"{side} toggle gripper", "Stop recording"
         meshcat.AddButton(self.toggle_button, TOGGLE_KEY)
         meshcat.AddButton(self.stop_button, STOP_KEY)
+        self.nudge_buttons = {f"{side} {'+' if d > 0 else '-'}{axis} ({key})": (axis, d)
+                              for key, (axis, d) in NUDGE_KEYS.items()}
+        for name, key in zip(self.nudge_buttons, NUDGE_KEYS):
+            meshcat.AddButton(name, key)
+        self._clicks_seen = dict.fromkeys(self.nudge_buttons, 0)
         meshcat.SetObject("teleop/target", Sphere(0.012), Rgba(1.0, 0.8, 0.1, 0.6))
 
         self.diagram = builder.Build()
@@ -250,6 +259,11 @@ class TeleopRecorder:
         for _ in range(clicks - self._toggles_seen):
             self.toggle_gripper()
         self._toggles_seen = clicks
+        for name, (axis, sign) in self.nudge_buttons.items():
+            clicks = self.meshcat.GetButtonClicks(name)
+            if clicks > self._clicks_seen[name]:
+                self._nudge(axis, sign * (clicks - self._clicks_seen[name]) * self.config.position_step)
+            self._clicks_seen[name] = clicks
         if self._poll_gamepad(dt):
             return "gamepad"
         if self.meshcat.GetButtonClicks(self.stop_button) > 0:
@@ -339,6 +353,8 @@ class TeleopRecorder:
         self.meshcat.DeleteSlider(self.gripper_slider)
         self.meshcat.DeleteButton(self.toggle_button)
         self.meshcat.DeleteButton(self.stop_button)
+        for name in self.nudge_buttons:
+            self.meshcat.DeleteButton(name)
         self.meshcat.Delete("teleop")
 
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 import msgpack
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from pydrake.geometry import StartMeshcat
 from pydrake.math import RigidTransform, RollPitchYaw
 
@@ -71,11 +73,21 @@ def test_recording_follows_the_sliders_and_is_a_demonstration(recorder, tmp_path
     np.testing.assert_allclose(traj.positions[-1], demo.positions[-1], atol=5e-3)
 
 
-def test_gamepad_drives_velocity_and_buttons_stop(recorder):
+def test_keys_gamepad_and_buttons(recorder):
     m = recorder.meshcat
     # No gamepad connected: a short recording holds the target still.
     still = recorder.record(duration=0.5)
     np.testing.assert_allclose(still.targets, still.targets[:1].repeat(len(still.targets), 0), atol=0)
+    # Arrow/page keys are buttons: three presses of Up (+x), two of PageDown (-z), one poll.
+    start = recorder.target().translation()
+    buttons = {axis_dir: name for name, axis_dir in recorder.nudge_buttons.items()}
+    for _ in range(3):
+        click(m, buttons[("x", 1.0)])
+    for _ in range(2):
+        click(m, buttons[("z", -1.0)])
+    recorder.record(duration=0.1)
+    np.testing.assert_allclose(recorder.target().translation() - start,
+                               [3 * FAST.position_step, 0.0, -2 * FAST.position_step], atol=1e-9)
     start = recorder.target().translation()
 
     def press(rec, k):
@@ -99,6 +111,18 @@ def test_gamepad_drives_velocity_and_buttons_stop(recorder):
     assert stopped.stopped_by == "gamepad" and len(stopped.demo.t) == 5
 
 
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(deltas=st.lists(st.floats(-0.004, 0.004), min_size=1, max_size=40))
+def test_nudges_add_up_despite_slider_rounding(recorder, deltas):
+    """Sub-step gamepad increments are carried over: the slider ends within one step of the sum."""
+    name = recorder.slider_names["z"]
+    z0 = recorder.meshcat.SetSliderValue(name, 0.9)
+    recorder._residual["z"] = 0.0
+    for d in deltas:
+        recorder._nudge("z", d)
+    assert abs(recorder.meshcat.GetSliderValue(name) - (z0 + sum(deltas))) <= FAST.position_step / 2 + 1e-12
+
+
 def test_errors_name_field_and_value(recorder):
     with pytest.raises(ParameterError, match="side='right'"):
         TeleopRecorder("one_cube", TeleopConfig(side="right"), meshcat=recorder.meshcat)
@@ -106,3 +130,14 @@ def test_errors_name_field_and_value(recorder):
         TeleopRecorder("one_cube", TeleopConfig(sample_period=0.0123), meshcat=recorder.meshcat)
     with pytest.raises(ParameterError, match="duration=0.05"):
         recorder.record(duration=0.05)
+
+
+def test_command_line_entry_records_a_file(tmp_path, capsys):
+    from drake_dmp.tasks.teleop import main
+
+    out = tmp_path / "teleop.npz"
+    assert main(["--out", str(out), "--duration", "0.5", "--html", str(tmp_path / "teleop.html")]) == 0
+    demo = load_demonstration(out)
+    assert len(demo.t) == 11 and demo.orientations.shape == (11, 3, 3)
+    assert (tmp_path / "teleop.html").stat().st_size > 10_000
+    assert "wrote" in capsys.readouterr().out
