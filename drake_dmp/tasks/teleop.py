@@ -41,6 +41,7 @@ from pydrake.visualization import MeshcatPoseSliders
 
 from ..errors import ParameterError, field_error
 from ..station.builder import add_station
+from ..station.controllers import initial_gripper_width
 from ..station.scenario import Scenario, load_scenario
 from .operator import THESIS_STEP
 
@@ -170,8 +171,10 @@ class TeleopRecorder:
 
         self.gap_range = self.station.controller_baxter.jaw_gap_range(side)
         self.gripper_slider = f"{side} gripper width [m]"
-        meshcat.AddSlider(self.gripper_slider, *self.gap_range, c.gripper_step, self.gap_range[1], *GRIPPER_KEYS)
-        gripper = builder.AddNamedSystem(f"teleop.{side}.gripper_slider", GripperSlider(meshcat, self.gripper_slider, *self.gap_range))
+        width0 = initial_gripper_width(self.scenario, self.station.controller_baxter, side)
+        meshcat.AddSlider(self.gripper_slider, *self.gap_range, c.gripper_step, width0, *GRIPPER_KEYS)
+        gripper = builder.AddNamedSystem(f"teleop.{side}.gripper_slider",
+                                         GripperSlider(meshcat, self.gripper_slider, *self.gap_range))
         builder.Connect(gripper.get_output_port(), self.station.input_port(f"baxter.{side}.gripper_width"))
         self.toggle_button, self.stop_button = f"{side} toggle gripper", "Stop recording"
         meshcat.AddButton(self.toggle_button, TOGGLE_KEY)

@@ -73,6 +73,25 @@ def test_recording_follows_the_sliders_and_is_a_demonstration(recorder, tmp_path
     np.testing.assert_allclose(traj.positions[-1], demo.positions[-1], atol=5e-3)
 
 
+def test_sliders_start_at_the_measured_endpoint_and_take_a_pose():
+    q = np.array([0.3, -0.3, 0.1, 1.0, 0.0, 0.9, 0.2])
+    rec = TeleopRecorder("one_cube", FAST, meshcat=StartMeshcat(), arm_q={"left": q})
+    try:
+        scenario_start = rec.station.initial_endpoint_pose("left").translation()
+        assert np.linalg.norm(rec.endpoint().translation() - scenario_start) > 0.05  # arm_q is elsewhere
+        held = rec.record(duration=0.5)
+        p_err, a_err = held.tracking_error()
+        assert np.max(p_err) < 2e-3 and np.max(a_err) < 0.01  # only the slider rounding: no jump
+        X = RigidTransform(RollPitchYaw(np.pi, 0.2, -2.0), held.demo.positions[-1] + [0.0, -0.05, -0.05])
+        rec.set_target(X)
+        moved = rec.record(duration=2.0)
+        p_err, a_err = moved.tracking_error()
+        assert np.linalg.norm(moved.targets[-1][:3, 3] - X.translation()) <= 1e-3
+        assert p_err[-1] < 1e-3 and a_err[-1] < 1e-3
+    finally:
+        rec.close()
+
+
 def test_keys_gamepad_and_buttons(recorder):
     m = recorder.meshcat
     # No gamepad connected: a short recording holds the target still.
