@@ -1,16 +1,22 @@
 """Sections ``translation`` and ``pose``: fit and 500-sample rollout, ours against the peers.
 
 Each row: library, variant (integrator/path), ``n`` basis functions, median fit time, median
-rollout time, RMS and end error.  Diagram rows time the Diagram build alone (``build_s``) and
-``simulate_dmp(model)`` as a whole (``rollout_s``, which builds its own Diagram: a Drake Diagram
-can be added to one parent only, so ``simulate_dmp`` cannot be handed the same Diagram twice) (see :mod:`bench_common` for how errors are measured).  A row
-whose library is missing or raises is kept, with the error text, so a table never silently
-drops a contender.
+rollout time, RMS and end error (see :mod:`bench_common` for how errors are measured).
+
+Side by side: all contenders of one section and basis count are timed *round-robin* (repeat 1
+of every contender, then repeat 2 ...), so a burst of load from other jobs on the shared machine
+hits all of them alike instead of spoiling one contender's whole series.
+
+Diagram rows time the Diagram build alone (``build_s``) and ``simulate_dmp(model)`` as a whole
+(``rollout_s``; it builds its own Diagram, because a Drake Diagram can be added to one parent
+only, so ``simulate_dmp`` cannot be handed the same Diagram twice).  A contender whose library
+is missing or raises keeps its row, with the error text: a table never silently drops one.
 """
 
 from __future__ import annotations
 
 import logging
+from dataclasses import dataclass, field
 
 import bench_common as bc
 import bench_ours as ours
@@ -19,66 +25,114 @@ import bench_peers as peers
 log = logging.getLogger("drake_dmp.bench")
 
 
-def _row(section, library, variant, n, **kw):
-    return {"section": section, "library": library, "variant": variant, "n": n, **kw}
+@dataclass
+class Contender:
+    section: str
+    library: str
+    variant: str
+    n: int
+    fit: object            # () -> model (or Diagram)
+    roll: object           # (model) -> output
+    errors: object         # (output) -> dict of errors
+    time_fit: bool = True
+    fit_key: str = "fit_s"
+    stats: dict | None = None
+    row: dict = field(default_factory=dict)
+    model: object = None
+    fit_t: bc.Timing = field(default_factory=bc.Timing)
+    roll_t: bc.Timing = field(default_factory=bc.Timing)
+
+    def __post_init__(self):
+        self.row = {"section": self.section, "library": self.library, "variant": self.variant, "n": self.n}
+
+    def fail(self, exc):
+        log.warning("%s %s %s n=%d failed: %s", self.section, self.library, self.variant, self.n, exc)
+        self.row["error"] = f"{type(exc).__name__}: {exc}"
 
 
-def _measure(section, library, variant, n, fit_fn, roll_fn, err_fn, repeats, time_fit=True,
-             fit_key="fit_s"):
-    """Time ``fit_fn()`` (if ``time_fit``) and ``roll_fn(model)``; ``err_fn(result)`` gives the errors."""
-    row = _row(section, library, variant, n)
+def _timed(c: Contender, fn, timing: bc.Timing):
     try:
-        if time_fit:
-            fit_t, model = bc.time_calls(fit_fn, repeats)
-            row[fit_key] = fit_t.median
-            row[fit_key.replace("_s", "_iqr")] = fit_t.spread
-        else:
-            model = fit_fn()
-        roll_t, out = bc.time_calls(lambda: roll_fn(model), repeats)
-        row["rollout_s"] = roll_t.median
-        row["rollout_iqr"] = roll_t.spread
-        row.update(err_fn(out))
+        t, out = bc.time_calls(fn, 1, warmup=0)
+        timing.times += t.times
+        return out
     except Exception as exc:  # noqa: BLE001 - a failing contender is reported, not hidden
-        log.warning("%s %s %s n=%d failed: %s", section, library, variant, n, exc)
-        row["error"] = f"{type(exc).__name__}: {exc}"
-    log.info("%s", {k: v for k, v in row.items() if not k.endswith("iqr")})
-    return row
+        c.fail(exc)
+        return None
+
+
+def run_round_robin(contenders: list[Contender], repeats: int) -> list[dict]:
+    """Warm up each contender, then time fits and rollouts round-robin; return the rows."""
+    live = []
+    for c in contenders:
+        try:
+            c.model = c.fit()  # warm-up (and the model the rollouts use)
+            out = c.roll(c.model)
+            c.row.update(c.errors(out))
+            live.append(c)
+        except Exception as exc:  # noqa: BLE001
+            c.fail(exc)
+    for _ in range(repeats):
+        for c in [c for c in live if c.time_fit and "error" not in c.row]:
+            _timed(c, c.fit, c.fit_t)
+    for _ in range(repeats):
+        for c in [c for c in live if "error" not in c.row]:
+            _timed(c, lambda c=c: c.roll(c.model), c.roll_t)
+    for c in live:
+        if "error" in c.row:
+            continue
+        if c.time_fit:
+            c.row[c.fit_key], c.row[c.fit_key.replace("_s", "_iqr")] = c.fit_t.median, c.fit_t.spread
+        c.row["rollout_s"], c.row["rollout_iqr"] = c.roll_t.median, c.roll_t.spread
+        if c.stats is not None:
+            c.row["integrator_stats"] = {k: v for k, v in c.stats.items() if k != "wall_time"}
+        log.info("%s", {k: v for k, v in c.row.items() if not k.endswith("iqr")})
+    return [c.row for c in contenders]
+
+
+def _err_traj(tr):
+    return bc.translation_errors(*ours.traj_positions(tr))
+
+
+def _err_pair(ty):
+    return bc.translation_errors(*ty)
+
+
+def _diagram_contenders(section, n, model, integrators, err_fn):
+    why = ours.diagram_available()
+    if why is not None:
+        c = Contender(section, "drake-dmp", "diagram", n, None, None, None)
+        c.row["error"] = why
+        return [c]
+    out = []
+    for integ in integrators:
+        stats: dict = {}
+        out.append(Contender(section, "drake-dmp", "diagram " + (integ or "default"), n,
+                             lambda m=model, i=integ: ours.build_diagram(m, i),
+                             lambda _d, m=model, i=integ, s=stats: ours.simulate(m, integrator=i, stats=s),
+                             err_fn, fit_key="build_s", stats=stats))
+    return out
 
 
 def translation(repeats: int, basis_counts=(100, 800)) -> list[dict]:
     demo = bc.translation_demo()
     t, y = demo.t, demo.positions
-    T = float(t[-1])
     rows = []
-    err_traj = lambda tr: bc.translation_errors(*ours.traj_positions(tr))
-    err_pair = lambda ty: bc.translation_errors(*ty)
-    diag_why = ours.diagram_available()
     for n in basis_counts:
-        rows.append(_measure("translation", "drake-dmp", "api", n,
-                             lambda n=n: ours.fit(t, y, n), lambda m: ours.rollout(m), err_traj, repeats))
-        if diag_why is None:
-            model = ours.fit(t, y, n)
-            for integ in (None, "thesis"):
-                stats: dict = {}
-                rows.append(_measure(
-                    "translation", "drake-dmp", "diagram " + (integ or "default"), n,
-                    lambda m=model, i=integ: ours.build_diagram(m, i),
-                    lambda _d, m=model, i=integ, s=stats: ours.simulate(m, integrator=i, stats=s),
-                    err_traj, repeats,
-                    fit_key="build_s"))
-                rows[-1]["integrator_stats"] = {k: v for k, v in stats.items() if k != "wall_seconds"}
-        else:
-            rows.append(_row("translation", "drake-dmp", "diagram", n, error=diag_why))
-        rows.append(_measure("translation", "pydmps", "0.2 euler", n,
-                             lambda n=n: peers.pydmps_fit(t, y, n),
-                             lambda m: peers.pydmps_rollout(m, T), err_pair, repeats))
+        group = [Contender("translation", "drake-dmp", "api", n, lambda n=n: ours.fit(t, y, n), ours.rollout,
+                           _err_traj)]
+        try:
+            group += _diagram_contenders("translation", n, ours.fit(t, y, n), (None, "thesis"), _err_traj)
+        except Exception as exc:  # noqa: BLE001 - our fit failing is shown in the api row already
+            log.warning("no Diagram rows: %s", exc)
+        group.append(Contender("translation", "pydmps", "0.2 euler", n, lambda n=n: peers.pydmps_fit(t, y, n),
+                               lambda m: peers.pydmps_rollout(m, float(t[-1])), _err_pair))
         steps = peers.mp_steps()
-        for step in steps:
-            first = step == steps[0]  # fit timed once; it does not depend on the integrator
-            rows.append(_measure("translation", "movement_primitives", step, n,
-                                 lambda n=n: peers.mp_fit(t, y, n),
-                                 lambda m, s=step: peers.mp_rollout(m, s), err_pair, repeats,
-                                 time_fit=first))
+        for step in steps:  # the fit does not depend on the integrator: timed once
+            group.append(Contender("translation", "movement_primitives", step, n,
+                                   lambda n=n: peers.mp_fit(t, y, n),
+                                   lambda m, s=step: peers.mp_rollout(m, s), _err_pair,
+                                   time_fit=step == steps[0]))
+        rows += run_round_robin(group, repeats)
     return rows
 
 
@@ -95,23 +149,16 @@ def pose(repeats: int, basis_counts=(100, 800)) -> list[dict]:
         return {**bc.translation_errors(tt, p), **bc.rotation_errors(tt, bc.quats_to_matrices(qq))}
 
     rows = []
-    diag_why = ours.diagram_available()
     for n in basis_counts:
-        for kind in ("quaternion", "matrix"):
-            rows.append(_measure("pose", "drake-dmp", f"api {kind}", n,
-                                 lambda k=kind, n=n: ours.fit(t, y, n, r, orientation=k),
-                                 lambda m: ours.rollout(m), err_ours, repeats))
-        if diag_why is None:
-            model = ours.fit(t, y, n, r, orientation="quaternion")
-            stats = {}
-            rows.append(_measure("pose", "drake-dmp", "diagram default", n,
-                                 lambda m=model: ours.build_diagram(m),
-                                 lambda _d, m=model, s=stats: ours.simulate(m, stats=s), err_ours, repeats,
-                                 fit_key="build_s"))
-            rows[-1]["integrator_stats"] = {k: v for k, v in stats.items() if k != "wall_seconds"}
-        else:
-            rows.append(_row("pose", "drake-dmp", "diagram", n, error=diag_why))
-        rows.append(_measure("pose", "movement_primitives", "CartesianDMP (its defaults)", n,
-                             lambda n=n: peers.mp_cartesian_fit(t, y, q, n),
-                             peers.mp_cartesian_rollout, err_mp, repeats))
+        group = [Contender("pose", "drake-dmp", f"api {kind}", n,
+                           lambda k=kind, n=n: ours.fit(t, y, n, r, orientation=k), ours.rollout, err_ours)
+                 for kind in ("quaternion", "matrix")]
+        try:
+            group += _diagram_contenders("pose", n, ours.fit(t, y, n, r, orientation="quaternion"), (None,),
+                                         err_ours)
+        except Exception as exc:  # noqa: BLE001
+            log.warning("no Diagram rows: %s", exc)
+        group.append(Contender("pose", "movement_primitives", "CartesianDMP (its defaults)", n,
+                               lambda n=n: peers.mp_cartesian_fit(t, y, q, n), peers.mp_cartesian_rollout, err_mp))
+        rows += run_round_robin(group, repeats)
     return rows
