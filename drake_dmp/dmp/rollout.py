@@ -301,6 +301,8 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
         q = so3.matrix_to_quat(r0)
         qg = so3.matrix_to_quat(rg)
         qg = qg if qg @ q >= 0 else -qg
+        quats = np.empty((len(t), 4))
+        quats[0] = q
         for i in range(1, len(t)):
             if wrap:
                 err = so3.rotation_error(rg, r[i - 1])
@@ -313,7 +315,9 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
             else:
                 q = so3.quat_multiply(so3.quat_exp(dt * omega[i]), q)
                 q /= np.linalg.norm(q)
-                r[i] = so3.quat_to_matrix(q)
+                quats[i] = q
+        if not wrap:
+            r[1:] = so3.quat_to_matrix(quats[1:])
         return r, omega
     if method == "rk":
         return _rk_reference(o, t, tau, r0, rg, w0, force)
