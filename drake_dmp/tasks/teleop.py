@@ -281,7 +281,8 @@ class TeleopRecorder:
         which becomes ``t = 0``.  The simulator is paced at ``config.target_realtime_rate``.
         ``path``: also save the demonstration there (``.csv``/``.npz``); ``html``: also write a
         Meshcat HTML replay; ``on_sample(recorder, k)``: called after sample ``k`` (scripting, tests).
-        Ctrl-C ends the recording like the stop button.
+        Ctrl-C ends the recording like the stop button.  Calling ``record`` again continues the same
+        simulation from where the last recording stopped (its demonstration starts at ``t = 0`` again).
         """
         from ..demonstrations.types import Demonstration
 
