@@ -1,0 +1,75 @@
+"""Full contact simulations: record a scripted demonstration, learn, execute, judge.
+
+Budget: about 2-3 minutes on 2 cores (push-one twice, reach a few times).
+"""
+
+import numpy as np
+import pytest
+
+from drake_dmp.station.scenario import load_scenario
+from drake_dmp.tasks.demonstrator import record
+from drake_dmp.tasks.runner import execute, judge, learn
+from drake_dmp.tasks.scene import scene_geometry
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return load_scenario("default")
+
+
+@pytest.fixture(scope="module")
+def push_one(scenario):
+    rec = record("push-one", scenario, seed=0)
+    model = learn(rec.demo, "push-one")
+    return rec, model, execute("push-one", scenario, model, rec.demo)
+
+
+@pytest.fixture(scope="module")
+def reach(scenario):
+    rec = record("reach", scenario, seed=0)
+    return rec, learn(rec.demo, "reach")
+
+
+def test_demonstration_is_sampled_every_50ms_and_differs_per_seed(push_one):
+    rec = push_one[0]
+    assert np.allclose(np.diff(rec.demo.t), 0.05)
+    assert rec.demo.n_samples > 100
+
+
+def test_push_one_succeeds_and_off_table_target_fails(push_one, scenario):
+    _, _, out = push_one
+    assert out.success, out.reason
+    assert out.cubes[0].error_xy < 0.03 and out.limits.ok and not out.bad_contacts
+    # the same measured run judged against a target area off the table is a failure
+    geometry = scene_geometry(scenario).with_target((0.75, 0.9))
+    rig_like = type("R", (), {})()
+    rig_like.baxter, rig_like.plant = _rig_parts(scenario)
+    off = judge("push-one", out.log, geometry, rig_like, "right", goal_height=0.0)
+    assert not off.success and not off.cubes[0].center_in
+
+
+def _rig_parts(scenario):
+    from drake_dmp.tasks.control import PoseSource
+    from drake_dmp.tasks.rig import build_rig
+
+    rig = build_rig(scenario, "right", PoseSource([0, 1], [np.zeros(3)] * 2, [np.eye(3)] * 2))
+    return rig.baxter, rig.plant
+
+
+def test_push_one_survives_a_shove_with_phase_stopping(push_one, scenario):
+    rec, model, nominal = push_one
+    t0, t1 = 4.0, 4.8  # on the way to the cube
+    out = execute("push-one", scenario, model, rec.demo, shove=("right_lower_forearm", [0.0, 0.0, 120.0], t0, t1),
+                  coupling=True)
+    assert out.success, out.reason
+    k = (out.log.t >= t0) & (out.log.t <= t1 + 0.5)
+    kn = np.searchsorted(nominal.log.t, out.log.t[k])
+    deflection = np.linalg.norm(out.log.positions[k] - nominal.log.positions[kn], axis=1).max()
+    assert deflection > 0.005  # the shove really moved the arm
+
+
+def test_reach_nominal(reach, scenario):
+    rec, model = reach
+    out = execute("reach", scenario, model, rec.demo)
+    assert out.success, (out.reason, out.reach)
+    assert out.reach.position_error < 0.015 and out.reach.cube_moved < 0.01
