@@ -104,6 +104,14 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--out", default="validation", metavar="DIR")
     v.set_defaults(handler="drake_dmp.tasks.commands:validate_command")
 
+    t = sub.add_parser("teleop", help="record a demonstration by driving the endpoint in Meshcat (sliders, keys, gamepad)")
+    t.add_argument("--out", required=True, metavar="FILE", help="demonstration file (.csv or .npz)")
+    t.add_argument("--scenario", default="one_cube", help="scenario name or YAML file")
+    t.add_argument("--side", default="left", choices=("left", "right"))
+    t.add_argument("--duration", type=float, default=None, help="simulated seconds (default: until stopped)")
+    t.add_argument("--html", default=None, metavar="FILE", help="also write a Meshcat HTML replay")
+    t.set_defaults(handler="drake_dmp.tasks.teleop:teleop_command")
+
     # --- artefacts -----------------------------------------------------------------------------
     g = sub.add_parser("diagrams", help="regenerate the block diagrams in diagrams/")
     g.add_argument("--out", default="diagrams", metavar="DIR")

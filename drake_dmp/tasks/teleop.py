@@ -362,23 +362,20 @@ class TeleopRecorder:
         self.meshcat.Delete("teleop")
 
 
-def main(argv=None) -> int:
-    """``python -m drake_dmp.tasks.teleop --out demo.csv``: record one demonstration by hand."""
-    import argparse
-
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenario", default="one_cube", help="scenario name or YAML file")
-    parser.add_argument("--side", default="left", choices=("left", "right"))
-    parser.add_argument("--out", required=True, help="demonstration file (.csv or .npz)")
-    parser.add_argument("--duration", type=float, default=None, help="simulated seconds (default: until stop)")
-    parser.add_argument("--html", default=None, help="also write a Meshcat HTML replay")
-    args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.INFO, format="%(message)s")
+def teleop_command(args) -> int:
+    """Handler of ``drake-dmp teleop --out FILE``: record one demonstration by hand in Meshcat."""
     recorder = TeleopRecorder(args.scenario, TeleopConfig(side=args.side))
     print(f"open {recorder.meshcat.web_url()} ; press Escape or 'Stop recording' to finish", flush=True)
     result = recorder.record(args.duration, path=args.out, html=args.html)
     print(f"wrote {args.out}: {len(result.demo.t)} samples, {result.demo.t[-1]:.2f} s", flush=True)
     return 0
+
+
+def main(argv=None) -> int:
+    """``python -m drake_dmp.tasks.teleop --out demo.csv`` (same as ``drake-dmp teleop``)."""
+    from ..cli import main as cli_main
+
+    return cli_main(["-v", "teleop", *(argv if argv is not None else __import__("sys").argv[1:])])
 
 
 if __name__ == "__main__":
