@@ -135,7 +135,8 @@ def weighted_mean(x, c: np.ndarray, h: np.ndarray, weights: np.ndarray) -> np.nd
     lp -= top[:, None]
     np.exp(lp, out=lp)
     lp /= lp.sum(axis=1, keepdims=True)
-    out = np.einsum("ml,mld->md", lp, weights[k])
+    weights = np.asarray(weights, dtype=float)
+    out = np.stack([np.einsum("ml,ml->m", lp, np.take(weights[:, j], k)) for j in range(weights.shape[1])], axis=1)
     far = top < 36.0 - REACH**2 / 2
     if far.any():
         out[far] = normalized_activations(flat[far], c, h) @ weights
