@@ -15,6 +15,19 @@ Ports (dotted names; inputs exist for every *active* arm, ``gripper_width`` for 
 ``contact_results``             out    the plant's ContactResults
 ``query_object``                out    SceneGraph's QueryObject
 =============================== ====== ==============================================================
+
+Wiring a pose source (e.g. a DMP diagram) into the station::
+
+    builder = DiagramBuilder()
+    station = add_station(builder, "one_cube")                 # Scenario, shipped name or YAML path
+    dmp = builder.AddSystem(my_pose_source)                    # outputs an AbstractValue RigidTransform
+    builder.Connect(dmp.GetOutputPort("dmp.pose"), station.input_port("baxter.left.X_WE_desired"))
+    logger = add_station_logger(builder, station)              # drake_dmp.station.logs
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    station.set_initial_conditions(simulator.get_mutable_context(), arm_q={"left": q_start})
+    simulator.AdvanceTo(5.0)
+    # Eval() of an abstract output returns a live reference: copy it (RigidTransform(X)) to keep it.
 """
 
 from __future__ import annotations

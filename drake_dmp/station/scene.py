@@ -13,6 +13,31 @@ Contact (``PlantConfig.contact_model``):
   other cubes.
 
 Static geometry (table, target area) is registered on the world body, so it costs no DOFs.
+
+Measured (``tests/benchmarks/bench_station.py``, default scene, 2-core shared machine, Drake 1.51):
+
+============================ ===== ======== ======== ========= ======== ======= ======= ========
+contact / approximation      dt ms RTF wall RTF cpu  drift mm  track mm lift mm push mm tilt deg
+============================ ===== ======== ======== ========= ======== ======= ======= ========
+hydroelastic / lagged        5     1.55     3.20     0.0000    0.79     60.0    147.7   0.00
+hydroelastic / lagged        10    4.91     5.81     0.0000    0.98     59.7    147.1   0.00
+hydroelastic / sap           10    5.10     5.47     0.0166    0.98     57.9    44.7    45.7
+point spheres / lagged       5     2.93     5.79     0.0000    0.79     59.9    148.5   0.00
+point spheres / lagged       10    4.83     7.98     0.0000    0.98     59.9    148.2   0.00
+point spheres / sap          10    2.82     7.30     0.0621    0.98     59.3    150.9   0.07
+============================ ===== ======== ======== ========= ======== ======= ======= ========
+
+(drift: largest cube motion over 10 s at rest; track: endpoint error on a 7.9 cm/s circle; lift:
+cube rise when the hand lifts 6 cm; push: cube travel for a 15 cm push; tilt: cube tilt after it.)
+With the plain "sap" approximation the compliant cube tips over when pushed (the pad-cube-table
+patches are stiffer in its convex model); "lagged" (SAP's lagged Hunt-Crossley model) is stable, so
+the shipped scenarios use hydroelastic + lagged at 10 ms; point contact with corner spheres is the
+cheaper alternative with the same results.
+
+Reachability (IK with the gripper within 3 deg of vertical, ``solve_arm_ik``-style, grid of 10 cm):
+for table tops at 0.70, 0.78 and 0.85 m either arm reaches every point x in [0.45, 0.75] m,
+|y| <= 0.6 m at cube-grasp height (+2.25 cm) and 12 cm above, most of x = 0.85 m, none of x >= 0.95
+m; hence the table top at 0.78 m (15 cm below the base) spanning x 0.40 ... 1.00 m.
 """
 
 from __future__ import annotations

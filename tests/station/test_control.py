@@ -36,3 +36,52 @@ def test_unreachable_target_stays_within_limits_and_is_reported(caplog):
     run.fix("baxter.left.X_WE_desired", X0)
     run.advance(6.0)
     assert run.out("baxter.left.ik_status")[0] == 0.0
+
+
+def test_long_feasible_move_is_not_flagged():
+    """A 25 cm jump across the table: velocity-limited, takes a while, but makes progress."""
+    run = StationRun.make("default")
+    X0 = run.station.initial_endpoint_pose("left")
+    target = RigidTransform(X0.rotation(), X0.translation() + [0.0, -0.25, -0.05])
+    run.fix("baxter.left.X_WE_desired", target)
+    flagged, t = False, 0.0
+    while t < 3.0 - 1e-9:
+        t += 0.1
+        run.advance(t)
+        flagged |= bool(run.out("baxter.left.ik_status")[0])
+    assert not flagged
+    assert np.linalg.norm(run.out("baxter.left.X_WE").translation() - target.translation()) < 2e-3
+
+
+def test_shipped_cubes_and_targets_are_reachable_with_the_gripper_down():
+    from drake_dmp.errors import UnreachableGoalError
+    from drake_dmp.station import load_scenario
+    from drake_dmp.station.ik import solve_arm_ik
+    from drake_dmp.station.run import R_WE_DOWN
+
+    for name in ("default", "one_cube"):
+        s = load_scenario(name)
+        probe = StationRun.make(s)
+        points = [(c.xy[0], c.xy[1], s.cube_center_z(c)) for c in s.cubes]
+        points.append((*s.target_area.xy, s.table.height + 0.1))
+        for p in points:  # by the arm on the same side, or by either arm for points in the middle
+            sides = ("left", "right") if abs(p[1]) < 0.2 else (("left",) if p[1] > 0 else ("right",))
+            reached = []
+            for side in sides:
+                try:
+                    reached.append(solve_arm_ik(probe.station, side, RigidTransform(R_WE_DOWN, list(p))).shape)
+                except UnreachableGoalError:
+                    pass
+            assert (7,) in reached, (name, p)
+
+
+def test_unreachable_ik_goal_is_a_typed_error():
+    import pytest
+
+    from drake_dmp.errors import UnreachableGoalError
+    from drake_dmp.station.ik import solve_arm_ik
+    from drake_dmp.station.run import R_WE_DOWN
+
+    probe = StationRun.make("one_cube")
+    with pytest.raises(UnreachableGoalError, match="X_WE="):
+        solve_arm_ik(probe.station, "left", RigidTransform(R_WE_DOWN, [1.8, 0.0, 0.8]))
