@@ -52,7 +52,9 @@ PRESETS: dict[str, Preset] = {
     "thesis": Preset(
         placement="thesis", phase_horizon=None,
         doc="The thesis verbatim: gains 25/4/1, centres 2.6 and widths 2.7 (DeWolf's pydmps), "
-            "x = exp(-t) with t in seconds (H = T), per-axis scaling (g - y0, 2.4/2.15)."),
+            "x = exp(-t) with t in seconds (H = T), per-axis scaling (g - y0, 2.4/2.15). It keeps the "
+            "unit-axis guard: 2.9 verbatim divides by zero on a flat axis (pass unit_tol=0 to "
+            "guard exact zeros only)."),
     "default": Preset(
         placement="even", phase_horizon=5.0,
         doc="Same gains; H = 5 whatever T is, so the forcing has decayed to 0.7 % at the end of "

@@ -188,12 +188,16 @@ def quat_log(q, shortest: bool = True) -> np.ndarray:
 
 
 def quat_continuous(q) -> np.ndarray:
-    """Flip signs along a sequence ``(T, 4)`` so that consecutive quaternions have ``q_i . q_{i-1} >= 0``."""
+    """Flip signs along a sequence ``(T, 4)`` so that consecutive quaternions have ``q_i . q_{i-1} >= 0``.
+
+    Vectorised: the sign of sample ``i`` is the running product of the signs of the raw
+    consecutive dot products (what a loop flipping one sample after the other computes).
+    """
     q = np.array(q, dtype=float)
-    for i in range(1, len(q)):
-        if q[i] @ q[i - 1] < 0:
-            q[i] = -q[i]
-    return q
+    if len(q) < 2:
+        return q
+    step = np.where(np.sum(q[1:] * q[:-1], axis=-1) < 0, -1.0, 1.0)
+    return q * np.concatenate([[1.0], np.cumprod(step)])[:, None]
 
 
 def orthonormality_error(r) -> float:
