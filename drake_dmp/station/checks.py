@@ -150,3 +150,36 @@ def push(scenario: Scenario | str = "one_cube", distance: float = 0.15, duration
     d = X_C1.translation() - X_C0.translation()
     return Push(1e3 * float(d[0]), 1e3 * abs(float(d[1])), 1e3 * abs(float(d[2])), tilt_deg(X_C1),
                 time.perf_counter() - t0)
+
+
+def contact_forces(run: StationRun) -> dict[tuple[str, str], float]:
+    """|force| [N] of every touching body pair now, by body names (hydroelastic and point contact)."""
+    plant, inspector = run.station.plant, run.station.scene_graph.model_inspector()
+    results = run.diagram.GetOutputPort("contact_results").Eval(run.context)
+
+    def body(gid):
+        return plant.GetBodyFromFrameId(inspector.GetFrameId(gid)).name()
+
+    forces: dict[tuple[str, str], float] = {}
+    for i in range(results.num_hydroelastic_contacts()):
+        info = results.hydroelastic_contact_info(i)
+        key = tuple(sorted((body(info.contact_surface().id_M()), body(info.contact_surface().id_N()))))
+        forces[key] = forces.get(key, 0.0) + float(np.linalg.norm(info.F_Ac_W().translational()))
+    for i in range(results.num_point_pair_contacts()):
+        info = results.point_pair_contact_info(i)
+        key = tuple(sorted((plant.get_body(info.bodyA_index()).name(), plant.get_body(info.bodyB_index()).name())))
+        forces[key] = forces.get(key, 0.0) + float(np.linalg.norm(info.contact_force()))
+    return forces
+
+
+def grip_forces(scenario: Scenario | str = "one_cube", hold: float = 1.0) -> tuple[float, float]:
+    """Squeezing force [N] of the left hand's two pads on the first cube, closed for ``hold`` s."""
+    s = load_scenario(scenario)
+    cube = s.cubes[0]
+    p = np.array([cube.xy[0], cube.xy[1], s.table.height + 0.018])
+    run = _start_at(s, p, None)
+    run.fix("baxter.left.X_WE_desired", RigidTransform(R_WE_DOWN, p))
+    run.fix("baxter.left.gripper_width", [0.0])
+    run.advance(hold)
+    forces = contact_forces(run)
+    return tuple(forces.get(tuple(sorted((f"l_gripper_{f}_finger_tip", "cube"))), 0.0) for f in ("l", "r"))

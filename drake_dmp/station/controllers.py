@@ -18,8 +18,9 @@ Data path of one arm (``side``)::
   state.  Gravity compensation is exact and free: ``plant.set_gravity_enabled(baxter, False)`` turns
   gravity off for Baxter's bodies only (cubes keep it); Baxter's real arms are gravity-compensated
   by their controller too.  The actuator effort limits of the model still clamp the PD output.
-* The gripper command is the inner jaw gap in metres, clipped to the hand's range; the finger
-  actuator's effort limit is the squeezing force limit ``control.gripper_force_limit``.
+* The gripper command is the inner jaw gap in metres, clipped to the hand's range.  Each pad's
+  squeezing force is limited to ``control.gripper_force_limit`` (the finger actuator's effort limit
+  is twice that, as the coupler shares the actuator force between the two fingers).
 * An unreachable target: diff IK respects the position limits, so the joints stop at the limits;
   :class:`ReachabilityMonitor` compares the commanded endpoint (FK of the IK command) with the
   target and raises ``unreachable`` (and logs a warning) when the error stays above tolerance.
@@ -271,7 +272,9 @@ def configure_actuators(plant: MultibodyPlant, baxter: BaxterInstance, control: 
             continue
         if actuator.joint().name() in finger_joints:
             actuator.set_controller_gains(PdControllerGains(p=control.gripper_kp, d=control.gripper_kd))
-            actuator.set_effort_limit(control.gripper_force_limit)
+            # One actuated finger drives the other through the coupler, so each pad presses with
+            # half the actuator force: the limit is twice the per-pad squeezing force.
+            actuator.set_effort_limit(2.0 * control.gripper_force_limit)
         else:
             actuator.set_controller_gains(PdControllerGains(p=control.arm_kp, d=control.arm_kd))
     plant.set_gravity_enabled(baxter.model_instance, False)

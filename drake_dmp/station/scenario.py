@@ -123,7 +123,7 @@ class ControlConfig:
     arm_kd: float = 80.0
     gripper_kp: float = 2000.0
     gripper_kd: float = 40.0
-    #: Maximum squeezing force of each finger [N] (the sheet's 20 N effort).
+    #: Maximum squeezing force of each finger pad [N] (the sheet's 20 N finger effort).
     gripper_force_limit: float = 20.0
     #: An endpoint error larger than these for ``unreachable_after`` seconds flags the target unreachable.
     unreachable_position_tol: float = 0.005

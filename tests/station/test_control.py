@@ -85,3 +85,12 @@ def test_unreachable_ik_goal_is_a_typed_error():
     probe = StationRun.make("one_cube")
     with pytest.raises(UnreachableGoalError, match="X_WE="):
         solve_arm_ik(probe.station, "left", RigidTransform(R_WE_DOWN, [1.8, 0.0, 0.8]))
+
+
+def test_gripper_squeeze_is_force_limited():
+    from drake_dmp.station import load_scenario
+
+    s = load_scenario("one_cube")
+    s.control.gripper_force_limit = 4.0   # the PD (2000 N/m x 6 mm) asks for more: saturates
+    for force in checks.grip_forces(s):
+        assert 0.8 * 4.0 < force < 1.05 * 4.0
