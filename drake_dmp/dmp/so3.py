@@ -42,6 +42,8 @@ def vee(m) -> np.ndarray:
 def exp_so3(w) -> np.ndarray:
     """Rodrigues' formula (A.15): rotation vector -> rotation matrix."""
     w = np.asarray(w, dtype=float)
+    if w.shape == (3,):
+        return _exp_so3_single(w)
     theta = np.linalg.norm(w, axis=-1)
     small = theta < 1e-4
     t = np.where(small, 1.0, theta)
@@ -49,6 +51,20 @@ def exp_so3(w) -> np.ndarray:
     b = np.where(small, 0.5 - theta**2 / 24.0, (1.0 - np.cos(t)) / t**2)
     k = hat(w)
     return np.eye(3) + a[..., None, None] * k + b[..., None, None] * (k @ k)
+
+
+def _exp_so3_single(w: np.ndarray) -> np.ndarray:
+    """:func:`exp_so3` of one vector in scalar arithmetic (same formula and series switch)."""
+    x, y, z = float(w[0]), float(w[1]), float(w[2])
+    th2 = x * x + y * y + z * z
+    theta = math.sqrt(th2)
+    if theta < 1e-4:
+        a, b = 1.0 - th2 / 6.0, 0.5 - th2 / 24.0
+    else:
+        a, b = math.sin(theta) / theta, (1.0 - math.cos(theta)) / th2
+    return np.array([[1.0 - b * (y * y + z * z), b * x * y - a * z, b * x * z + a * y],
+                     [b * x * y + a * z, 1.0 - b * (x * x + z * z), b * y * z - a * x],
+                     [b * x * z - a * y, b * y * z + a * x, 1.0 - b * (x * x + y * y)]])
 
 
 def log_so3(r) -> np.ndarray:

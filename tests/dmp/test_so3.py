@@ -66,3 +66,11 @@ def test_hat_is_cross_product_and_quaternion_continuity():
     flipped = np.where((np.arange(50) % 3 == 0)[:, None], -q, q)
     cont = so3.quat_continuous(flipped)
     assert np.all(np.sum(cont[1:] * cont[:-1], axis=1) > 0)
+
+
+@given(unit, angle_near_pi | st.floats(2.5, 3.0))
+def test_single_matrix_fast_paths_equal_the_vectorised_formulas(n, theta):
+    w = theta * n
+    batch = so3.exp_so3(w[None])[0]
+    np.testing.assert_allclose(so3.exp_so3(w), batch, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(so3.log_so3(batch), so3.log_so3(batch[None])[0], rtol=0, atol=1e-12)
