@@ -129,6 +129,10 @@ class Station:
 def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None, meshcat=None) -> Station:
     """Add the plant (Baxter, table, cubes), SceneGraph and Baxter's controllers to ``builder``."""
     scenario = load_scenario(scenario)
+    if meshcat is None and scenario.visualization.enabled:
+        from .visualization import start_meshcat
+
+        meshcat = start_meshcat()
     plant, scene_graph = AddMultibodyPlant(scene.plant_config(scenario), builder)
     plant.set_name("plant")
     scene_graph.set_name("scene_graph")

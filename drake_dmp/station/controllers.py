@@ -94,7 +94,11 @@ def diff_ik_parameters(ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side:
     """Diff IK parameters for one arm, with explicit position and velocity limits."""
     nq, nv = ctrl_plant.num_positions(), ctrl_plant.num_velocities()
     params = DifferentialInverseKinematicsParameters(nq, nv)
-    params.set_nominal_joint_position(q0)
+    nominal = np.array(q0, dtype=float)
+    posture = getattr(control, f"{side}_posture")
+    if posture is not None:  # the null-space target of joint centering
+        nominal[baxter.arm_position_indices(side)] = posture
+    params.set_nominal_joint_position(nominal)
     lower, upper = ctrl_plant.GetPositionLowerLimits(), ctrl_plant.GetPositionUpperLimits()
     # Joints other than this arm's are held: zero velocity, limits widened to include q0.
     v_max = np.zeros(nv)
@@ -109,8 +113,10 @@ def diff_ik_parameters(ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side:
     v = control.max_endpoint_speed
     params.set_end_effector_translational_velocity_limits([-v, -v, -v], [v, v, v])
     params.set_end_effector_angular_speed_limit(control.max_endpoint_angular_speed)
-    if control.joint_centering_gain > 0:
-        params.set_joint_centering_gain(control.joint_centering_gain * np.eye(nv))
+    if control.joint_centering_gain > 0:  # only this arm's joints are pulled to the posture
+        K = np.zeros((nv, nv))
+        K[arm_v, arm_v] = control.joint_centering_gain
+        params.set_joint_centering_gain(K)
     return params
 
 

@@ -20,6 +20,17 @@ from .scenario import Scenario, load_scenario
 R_WE_DOWN = RotationMatrix.MakeYRotation(np.pi)
 
 
+def make_simulator(diagram, scenario: Scenario) -> Simulator:
+    """A Simulator with the scenario's ``simulator`` settings applied (Drake's SimulatorConfig)."""
+    from pydrake.systems.analysis import ApplySimulatorConfig, SimulatorConfig
+
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(SimulatorConfig(target_realtime_rate=scenario.simulator.target_realtime_rate,
+                                         publish_every_time_step=scenario.simulator.publish_every_time_step),
+                         simulator)
+    return simulator
+
+
 @dc.dataclass
 class StationRun:
     """A built station diagram, its Station handle and a Simulator."""
@@ -33,7 +44,7 @@ class StationRun:
              cube_poses=None, meshcat=None) -> StationRun:
         scenario = load_scenario(scenario)
         diagram, station = build_station_with_handle(scenario, meshcat)
-        simulator = Simulator(diagram)
+        simulator = make_simulator(diagram, scenario)
         station.set_initial_conditions(simulator.get_mutable_context(), arm_q=arm_q,
                                        gripper_widths=gripper_widths, cube_poses=cube_poses)
         simulator.Initialize()

@@ -117,7 +117,11 @@ class ControlConfig:
     #: Endpoint speed limits of diff IK [m/s] and [rad/s].
     max_endpoint_speed: float = 0.6
     max_endpoint_angular_speed: float = 1.5
+    #: Null-space gain of diff IK pulling each arm towards its posture (0 = off) [1/s].
     joint_centering_gain: float = 0.0
+    #: Null-space postures (s0 ... w2) per arm; ``None`` = the initial angles.
+    left_posture: list[float] | None = None
+    right_posture: list[float] | None = None
     #: PD gains of the arm joint actuators (SAP implicit PD), per joint: kp [Nm/rad], kd [Nms/rad].
     arm_kp: float = 1500.0
     arm_kd: float = 80.0
@@ -380,6 +384,10 @@ def validate_scenario(s: Scenario) -> Scenario:
         raise field_error(ScenarioError, "control.velocity_limit_scale", k.velocity_limit_scale, "must be in (0, 1]")
     if k.joint_centering_gain < 0:
         raise field_error(ScenarioError, "control.joint_centering_gain", k.joint_centering_gain, "must be >= 0")
+    for side in SIDES:
+        posture = getattr(k, f"{side}_posture")
+        if posture is not None:
+            _vector(f"control.{side}_posture", posture, 7)
     if k.diff_ik_period < p.time_step:
         raise field_error(ScenarioError, "control.diff_ik_period", k.diff_ik_period,
                           f"must be >= plant.time_step={p.time_step}")

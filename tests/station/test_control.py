@@ -94,3 +94,18 @@ def test_gripper_squeeze_is_force_limited():
     s.control.gripper_force_limit = 4.0   # the PD (2000 N/m x 6 mm) asks for more: saturates
     for force in checks.grip_forces(s):
         assert 0.8 * 4.0 < force < 1.05 * 4.0
+
+
+def test_joint_centering_moves_the_elbow_in_the_null_space_only():
+    from drake_dmp.station import load_scenario
+
+    s = load_scenario("default")
+    s.control.joint_centering_gain = 2.0
+    s.control.left_posture = [0.0, -0.55, 0.4, 0.75, 0.0, 1.26, 0.0]   # neutral with e0 turned 0.4 rad
+    run = StationRun.make(s)
+    X0 = run.station.initial_endpoint_pose("left")
+    run.fix("baxter.left.X_WE_desired", X0)
+    run.advance(3.0)
+    e0 = run.station.controller_baxter.joint("left_e0").position_start()
+    assert run.out("baxter.state")[e0] > 0.1                            # the elbow turned towards 0.4
+    assert np.linalg.norm(run.out("baxter.left.X_WE").translation() - X0.translation()) < 2e-3
