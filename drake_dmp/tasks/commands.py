@@ -133,6 +133,8 @@ def validate_command(args) -> int:
     triples = plan(args.tasks, args.sets, args.seeds)
     scenario = load_scenario("default")
     paths = {}
+    (out / "demos").mkdir(parents=True, exist_ok=True)
+    (out / "models").mkdir(parents=True, exist_ok=True)
     for task in sorted({t for t, _, _ in triples}):
         _say(f"recording and learning the {task} demonstration ...")
         rec = record(task, scenario, 0)
