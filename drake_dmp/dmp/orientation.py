@@ -1,0 +1,220 @@
+"""Orientation rollout integrators (thesis 2.20-2.23, Ude et al. 2014); see :mod:`.rollout`.
+
+"rk4" integrates in exponential coordinates centred on the goal (``gamma = log(R_g R^T)`` and
+``omega``) with ``gamma' = -J_r(gamma)^{-1} omega``; "thesis" is the update 2.21/2.23; "rk" is
+``solve_ivp`` on ``(R, omega)`` or ``(q, omega)`` directly.  The per-axis Euler kind rolls its
+three 1-D DMPs out with :func:`.translation.translation_rollout`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..errors import ParameterError, field_error
+from . import dynamics, so3
+from .phase import phase
+from .translation import _grid, _linear_coefficients, translation_rollout
+
+ORIENTATION_METHODS = ("rk4", "thesis", "rk")
+RK4_STEP = 0.25  # default RK4 substeps keep h * (fastest rate of the linear part) below this
+
+
+def _initial_error(o, r0, rg) -> np.ndarray:
+    if o.kind == "quaternion":
+        q0 = so3.matrix_to_quat(r0)
+        qg = so3.matrix_to_quat(rg)
+        qg = qg if qg @ q0 >= 0 else -qg
+        return so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q0)), shortest=False)
+    return so3.rotation_error(rg, r0)
+
+
+def _rk4_substeps(dt: float, kk: float, dd: float) -> int:
+    """Substeps so that ``h * lambda_max <= RK4_STEP`` (RK4 is stable below 2.78, accurate well below)."""
+    disc = dd * dd - 4.0 * kk
+    rate = 0.5 * (dd + math.sqrt(disc)) if disc >= 0 else math.sqrt(kk)
+    return max(1, math.ceil(dt * rate / RK4_STEP))
+
+
+def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
+    """``(R (T,3,3), omega (T,3))`` of a matrix or quaternion :class:`OrientationDmp`."""
+    gains = o.gains
+    d = gains.alpha_y_dot
+    S, b = o.scaling_terms(r0, rg)
+
+    def force(times):
+        return dynamics.forcing(phase(times, tau, gains.alpha_x), o.weights, o.basis.centers,
+                                o.basis.widths, S, b)
+
+    wrap = o.kind == "matrix"
+    if method == "rk4":
+        kk, dd, uu = _linear_coefficients(tau, gains)  # omega' = kk gamma - dd omega + uu F
+        n_sub = substeps or _rk4_substeps(t[1] - t[0], kk, dd)
+        tf = _grid(t, n_sub)
+        step = tf[1] - tf[0]
+        u = (uu * force(np.linspace(tf[0], tf[-1], 2 * len(tf) - 1))).tolist()  # steps and midpoints
+        gam = _rk4_gamma(_initial_error(o, r0, rg).tolist(), list(map(float, w0)), u, step, kk, dd,
+                         wrap)[::n_sub]
+        gamma, omega = gam[:, :3], gam[:, 3:]
+        r = so3.exp_so3(-gamma) @ rg
+        return r, omega
+    if method == "thesis":
+        dt = t[1] - t[0]
+        f = force(t)
+        r = np.empty((len(t), 3, 3))
+        omega = np.empty((len(t), 3))
+        r[0], omega[0] = r0, w0
+        q = so3.matrix_to_quat(r0)
+        qg = so3.matrix_to_quat(rg)
+        qg = qg if qg @ q >= 0 else -qg
+        quats = np.empty((len(t), 4))
+        quats[0] = q
+        for i in range(1, len(t)):
+            if wrap:
+                err = so3.rotation_error(rg, r[i - 1])
+            else:
+                err = so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q)), shortest=False)
+            acc = dynamics.transformation_acceleration(err, omega[i - 1], f[i - 1], tau, d, gains.alpha_y)
+            omega[i] = omega[i - 1] + acc * dt
+            if wrap:
+                r[i] = so3.exp_so3(dt * omega[i]) @ r[i - 1]
+            else:
+                q = so3.quat_multiply(so3.quat_exp(dt * omega[i]), q)
+                q /= np.linalg.norm(q)
+                quats[i] = q
+        if not wrap:
+            r[1:] = so3.quat_to_matrix(quats[1:])
+        return r, omega
+    if method == "rk":
+        return _rk_reference(o, t, tau, r0, rg, w0, force)
+    raise field_error(ParameterError, "method", method, f"orientation methods are {ORIENTATION_METHODS}")
+
+
+def _rk4_gamma(gamma, omega, u, h, kk, dd, wrap):
+    """Fixed-step RK4 on ``(gamma, omega)`` in plain floats (see the module doc).
+
+    ``u`` holds the forcing's acceleration at every step and midpoint (``2 n + 1`` rows).  Per
+    stage: ``gamma' = -(w + gamma x w / 2 + c(|gamma|) gamma x (gamma x w))`` with
+    ``c = (1 - (th/2) cot(th/2)) / th^2`` (series near 0, finite up to 2 pi) and
+    ``omega' = kk gamma - dd omega + u``.  Written out in scalars: a numpy call on a 3-vector
+    costs more than the arithmetic.
+    """
+    sqrt, cos, sin, pi = math.sqrt, math.cos, math.sin, math.pi
+
+    def rhs(g0, g1, g2, w0, w1, w2, f):
+        th2 = g0 * g0 + g1 * g1 + g2 * g2
+        if th2 < 1e-6:
+            c = 1.0 / 12.0 + th2 / 720.0
+        else:
+            half = 0.5 * sqrt(th2)
+            c = (1.0 - half * cos(half) / sin(half)) / th2
+        x0, x1, x2 = g1 * w2 - g2 * w1, g2 * w0 - g0 * w2, g0 * w1 - g1 * w0
+        return (-(w0 + 0.5 * x0 + c * (g1 * x2 - g2 * x1)),
+                -(w1 + 0.5 * x1 + c * (g2 * x0 - g0 * x2)),
+                -(w2 + 0.5 * x2 + c * (g0 * x1 - g1 * x0)),
+                kk * g0 - dd * w0 + f[0], kk * g1 - dd * w1 + f[1], kk * g2 - dd * w2 + f[2])
+
+    n = (len(u) - 1) // 2
+    out = [None] * (n + 1)
+    s0, s1, s2, s3, s4, s5 = tuple(gamma) + tuple(omega)
+    out[0] = (s0, s1, s2, s3, s4, s5)
+    h2, h6 = 0.5 * h, h / 6.0
+    for i in range(n):
+        fm = u[2 * i + 1]
+        a0, a1, a2, a3, a4, a5 = rhs(s0, s1, s2, s3, s4, s5, u[2 * i])
+        b0, b1, b2, b3, b4, b5 = rhs(s0 + h2 * a0, s1 + h2 * a1, s2 + h2 * a2, s3 + h2 * a3, s4 + h2 * a4,
+                                     s5 + h2 * a5, fm)
+        c0, c1, c2, c3, c4, c5 = rhs(s0 + h2 * b0, s1 + h2 * b1, s2 + h2 * b2, s3 + h2 * b3, s4 + h2 * b4,
+                                     s5 + h2 * b5, fm)
+        d0, d1, d2, d3, d4, d5 = rhs(s0 + h * c0, s1 + h * c1, s2 + h * c2, s3 + h * c3, s4 + h * c4,
+                                     s5 + h * c5, u[2 * i + 2])
+        s0 += h6 * (a0 + 2.0 * (b0 + c0) + d0)
+        s1 += h6 * (a1 + 2.0 * (b1 + c1) + d1)
+        s2 += h6 * (a2 + 2.0 * (b2 + c2) + d2)
+        s3 += h6 * (a3 + 2.0 * (b3 + c3) + d3)
+        s4 += h6 * (a4 + 2.0 * (b4 + c4) + d4)
+        s5 += h6 * (a5 + 2.0 * (b5 + c5) + d5)
+        if wrap:
+            th = sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+            if th > pi:  # the matrix log jumps to the antipode: same rotation, angle th - 2 pi
+                k = 1.0 - 2.0 * pi / th
+                s0, s1, s2 = s0 * k, s1 * k, s2 * k
+        out[i + 1] = (s0, s1, s2, s3, s4, s5)
+    return np.array(out, dtype=float)
+
+
+def _rk_reference(o, t, tau, r0, rg, w0, force):
+    gains = o.gains
+    quat = o.kind == "quaternion"
+    qg = so3.matrix_to_quat(rg)
+    q0 = so3.matrix_to_quat(r0)
+    qg = qg if qg @ q0 >= 0 else -qg
+
+    def rhs(time, s):
+        f = force(np.array([time]))[0]
+        w = s[-3:]
+        if quat:
+            q = s[:4] / np.linalg.norm(s[:4])
+            err = so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q)), shortest=False)
+            dq = 0.5 * so3.quat_multiply(np.concatenate([[0.0], w]), q)
+            head = dq
+        else:
+            r = s[:9].reshape(3, 3)
+            err = so3.rotation_error(rg, r)
+            head = (so3.hat(w) @ r).reshape(-1)
+        acc = dynamics.transformation_acceleration(err, w, f, tau, gains.alpha_y_dot, gains.alpha_y)
+        return np.concatenate([head, acc])
+
+    s0 = np.concatenate([q0 if quat else r0.reshape(-1), w0])
+    sol = solve_ivp(rhs, (t[0], t[-1]), s0, method="DOP853", t_eval=t, rtol=1e-11, atol=1e-12)
+    if quat:
+        r = so3.quat_to_matrix(sol.y[:4].T)
+    else:
+        u, _, vt = np.linalg.svd(sol.y[:9].T.reshape(-1, 3, 3))
+        r = u @ vt  # nearest rotation (the ODE drifts off SO(3) by ~rtol)
+    return r, sol.y[-3:].T
+
+
+def _near(angle: float, ref: float) -> float:
+    """``angle + 2 pi n`` closest to ``ref``."""
+    return angle + 2.0 * math.pi * round((ref - angle) / (2.0 * math.pi))
+
+
+def axes_rollout(o, t, tau, r0, rg, w0, method, substeps):
+    tmethod = "exact" if method == "rk4" else method
+    e0 = so3.matrix_to_euler_zyx(r0)
+    eg = so3.matrix_to_euler_zyx(rg)
+    rates0 = euler_rates_from_omega(e0, w0)
+    angles, rates = [], []
+    for j, axis in enumerate(o.axes):
+        a0 = _near(float(e0[j]), float(axis.start[0]))
+        ag = _near(float(eg[j]), a0 + float(axis.goal[0] - axis.start[0]))
+        S, b = axis.scaling_terms([a0], [ag])
+        y, v, _ = translation_rollout(axis, t, tau, np.array([a0]), np.array([ag]), np.array([rates0[j]]),
+                                      S, b, tmethod, substeps)
+        angles.append(y[:, 0])
+        rates.append(v[:, 0])
+    angles, rates = np.stack(angles, -1), np.stack(rates, -1)
+    return so3.euler_zyx_to_matrix(angles), omega_from_euler_rates(angles, rates)
+
+
+def omega_from_euler_rates(angles, rates) -> np.ndarray:
+    """World-frame ``omega`` of ``R = Rz(a) Ry(b) Rx(c)``: ``a' z + b' Rz y + c' Rz Ry x``."""
+    a, b = angles[..., 0], angles[..., 1]
+    da, db, dc = rates[..., 0], rates[..., 1], rates[..., 2]
+    return np.stack([-np.sin(a) * db + np.cos(a) * np.cos(b) * dc,
+                     np.cos(a) * db + np.sin(a) * np.cos(b) * dc,
+                     da - np.sin(b) * dc], -1)
+
+
+def euler_rates_from_omega(angles, omega) -> np.ndarray:
+    """Inverse of :func:`omega_from_euler_rates` (singular in gimbal lock: rates 0 there)."""
+    a, b = float(angles[0]), float(angles[1])
+    m = np.array([[0.0, -math.sin(a), math.cos(a) * math.cos(b)],
+                  [0.0, math.cos(a), math.sin(a) * math.cos(b)],
+                  [1.0, 0.0, -math.sin(b)]])
+    if abs(math.cos(b)) < 1e-9:
+        return np.zeros(3)
+    return np.linalg.solve(m, np.asarray(omega, float))

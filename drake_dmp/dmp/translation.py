@@ -1,0 +1,124 @@
+"""Translational rollout integrators (thesis 2.12/2.13); see :mod:`.rollout` for the methods.
+
+The transformation system is linear and time-invariant in ``z = (y - g, v)`` per dimension, with
+a forcing that is a known function of time, so the "exact" and "thesis" updates are both linear
+recursions ``z_{k+1} = Phi z_k + drive_k`` run by :func:`linear_recursion`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.signal import lfilter
+
+from ..errors import ParameterError, field_error
+from . import dynamics
+from .phase import phase
+
+TRANSLATION_METHODS = ("exact", "thesis", "rk")
+DEFAULT_SUBSTEPS = {"exact": 1}
+
+
+def _grid(t: np.ndarray, substeps: int) -> np.ndarray:
+    m = (len(t) - 1) * substeps
+    return np.linspace(t[0], t[-1], m + 1)
+
+
+def _linear_coefficients(tau, gains) -> tuple[float, float, float]:
+    """``a = -k (y - g) - d v + u F``: the coefficients of :func:`.dynamics.transformation_acceleration`.
+
+    The transformation system is affine in ``(g - y, v, F)``; probing the one formula with unit
+    inputs gives the matrix of the linear system without writing the formula a second time.
+    """
+    def acc(e, v, f):
+        return float(dynamics.transformation_acceleration(e, v, f, tau, gains.alpha_y_dot, gains.alpha_y))
+
+    return acc(1.0, 0.0, 0.0), -acc(0.0, 1.0, 0.0), acc(0.0, 0.0, 1.0)
+
+
+def _expm(m: np.ndarray) -> np.ndarray:
+    """Matrix exponential of a small matrix: scaling and squaring of an 18-term Taylor series."""
+    norm = float(np.abs(m).sum(axis=1).max())
+    squarings = max(0, int(np.ceil(np.log2(norm / 0.25))) if norm > 0.25 else 0)
+    a = m / 2.0**squarings
+    term = np.eye(len(m))
+    out = term.copy()
+    for i in range(1, 18):
+        term = term @ a / i
+        out += term
+    for _ in range(squarings):
+        out = out @ out
+    return out
+
+
+def linear_recursion(phi: np.ndarray, z0: np.ndarray, drive: np.ndarray) -> np.ndarray:
+    """``z_{k+1} = phi z_k + drive_k`` for a 2x2 ``phi``, vectorised: ``z0 (2, D)``, ``drive (M, 2, D)``.
+
+    The recursion is a second-order IIR filter per state component (``(qI - phi)^-1`` by its
+    adjugate over ``det(qI - phi)``), run by :func:`scipy.signal.lfilter` with ``z0`` injected
+    as the first input sample.  Returns ``(M + 1, 2, D)``.
+    """
+    m = drive.shape[0]
+    c = np.zeros((m + 2,) + drive.shape[1:])
+    c[0], c[1:m + 1] = z0, drive
+    a = [1.0, -(phi[0, 0] + phi[1, 1]), phi[0, 0] * phi[1, 1] - phi[0, 1] * phi[1, 0]]
+    z = np.empty((m + 2,) + drive.shape[1:])
+    z[:, 0] = lfilter([0.0, 1.0, -phi[1, 1]], a, c[:, 0], axis=0) + lfilter([0.0, 0.0, phi[0, 1]], a, c[:, 1], axis=0)
+    z[:, 1] = lfilter([0.0, 0.0, phi[1, 0]], a, c[:, 0], axis=0) + lfilter([0.0, 1.0, -phi[0, 0]], a, c[:, 1], axis=0)
+    return z[1:]
+
+
+def translation_rollout(p, t, tau, y0, g, v0, S, b, method="exact", substeps=None):
+    """``(y, v, a)`` of a :class:`TranslationDmp` on times ``t`` (uniform)."""
+    gains = p.gains
+    c, h = p.basis.centers, p.basis.widths
+
+    def force(times):
+        return dynamics.forcing(phase(times, tau, gains.alpha_x), p.weights, c, h, S, b)
+
+    z0 = np.stack([y0 - g, v0])
+    kk, dd, uu = _linear_coefficients(tau, gains)
+    if method == "exact":
+        n_sub = substeps or DEFAULT_SUBSTEPS["exact"]
+        tf = _grid(t, n_sub)
+        step = tf[1] - tf[0]
+        # the forcing's contribution to the acceleration at the steps and their midpoints
+        u = uu * force(np.linspace(tf[0], tf[-1], 2 * len(tf) - 1))
+        u0, um, u1 = u[:-2:2], u[1::2], u[2::2]
+        # piecewise-quadratic hold through the three values: u(s) = u0 + b1 s + b2 s^2
+        b1 = (4.0 * um - 3.0 * u0 - u1) / step
+        b2 = 2.0 * (u0 - 2.0 * um + u1) / step**2
+        aug = np.zeros((5, 5))  # state (y - g, v, u, du, ddu), the hold's third derivative is 0
+        aug[:2, :2] = [[0.0, 1.0], [-kk, -dd]]
+        aug[1, 2] = aug[2, 3] = aug[3, 4] = 1.0
+        e = _expm(aug * step)
+        phi, gu = e[:2, :2], e[:2, 2:]
+        drive = (gu[None, :, 0, None] * u0[:, None] + gu[None, :, 1, None] * b1[:, None]
+                 + gu[None, :, 2, None] * (2.0 * b2[:, None]))
+        z = linear_recursion(phi, z0, drive)[::n_sub]
+        y, v = z[:, 0] + g, z[:, 1]
+    elif method == "thesis":
+        # 2.12/2.13 (semi-implicit Euler), a linear map of (y - g, v) per step:
+        # v_i = v + dt a(y, v, F),  y_i = y + dt v_i
+        dt = t[1] - t[0]
+        u = uu * force(t)
+        phi = np.array([[1.0 - kk * dt * dt, dt * (1.0 - dd * dt)], [-kk * dt, 1.0 - dd * dt]])
+        drive = np.stack([dt * dt * u[:-1], dt * u[:-1]], 1)
+        z = linear_recursion(phi, z0, drive)
+        y, v = z[:, 0] + g, z[:, 1]
+    elif method == "rk":
+        dim = p.dim
+
+        def rhs(time, s):
+            f = force(np.array([time]))[0]
+            acc = dynamics.transformation_acceleration(g - s[:dim], s[dim:], f, tau, gains.alpha_y_dot,
+                                                       gains.alpha_y)
+            return np.concatenate([s[dim:], acc])
+
+        sol = solve_ivp(rhs, (t[0], t[-1]), np.concatenate([y0, v0]), method="DOP853", t_eval=t,
+                        rtol=1e-11, atol=1e-12)
+        y, v = sol.y[:dim].T, sol.y[dim:].T
+    else:
+        raise field_error(ParameterError, "method", method, f"translation methods are {TRANSLATION_METHODS}")
+    acc = dynamics.transformation_acceleration(g - y, v, force(t), tau, gains.alpha_y_dot, gains.alpha_y)
+    return y, v, acc
