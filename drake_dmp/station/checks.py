@@ -65,6 +65,7 @@ class Tracking:
     mean_error_mm: float
     flagged: bool          # ik_status ever reported unreachable
     right_arm_drift_mm: float  # the other (held) arm
+    head_drift_rad: float      # the head pan (held)
     wall_s: float
 
 
@@ -86,7 +87,9 @@ def tracking(scenario: Scenario | str = "default", duration: float = 4.0, settle
     wall = time.perf_counter() - t0
     X_r = run.out("baxter.right.X_WE")
     drift_r = float(np.linalg.norm(X_r.translation() - run.station.initial_endpoint_pose("right").translation()))
-    return Tracking(1e3 * max(errors), 1e3 * float(np.mean(errors)), flagged, 1e3 * drift_r, wall)
+    head = run.station.controller_baxter.joint("head_pan").position_start()
+    head_drift = abs(float(run.out("baxter.state")[head] - run.station.q0[head]))
+    return Tracking(1e3 * max(errors), 1e3 * float(np.mean(errors)), flagged, 1e3 * drift_r, head_drift, wall)
 
 
 def _start_at(scenario: Scenario, p_WE: np.ndarray, gripper_width: float | None) -> StationRun:

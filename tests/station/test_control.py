@@ -14,6 +14,7 @@ def test_diff_ik_tracks_a_moving_target_within_2_mm():
     assert r.max_error_mm < 2.0
     assert not r.flagged
     assert r.right_arm_drift_mm < 1.0   # the other arm was held still
+    assert r.head_drift_rad < 1e-3      # and the head
 
 
 def test_unreachable_target_stays_within_limits_and_is_reported(caplog):
