@@ -169,3 +169,26 @@ def test_banded_basis_evaluation_equals_the_dense_formula():
         cols = rng.normal(size=(x.size, 2))
         dense = (cols.T @ basis.activations(x, c, h)).T
         np.testing.assert_allclose(basis.activation_sums(x, c, h, cols), dense, rtol=0, atol=1e-12 * np.abs(dense).max())
+
+
+def test_thesis_preset_is_2_6_2_7_and_2_9_verbatim():
+    demo = thesis_demo("nonlinear", 120)
+    n = 12
+    model = fit(demo, n_basis=n, preset="thesis")
+    p = model.translation
+    horizon = demo.t[-1]
+    k = np.arange(1, n + 1)
+    np.testing.assert_allclose(p.basis.centers, np.exp(-k / n * horizon))  # 2.6, x = exp(-t)
+    np.testing.assert_allclose(p.basis.widths, n**1.5 / p.basis.centers)  # 2.7
+    assert model.phase_horizon == horizon and model.tau() == 1.0
+    # 2.8 and 2.9/2.10 written out, one basis and one axis at a time
+    y, t = demo.positions, demo.t
+    v, a = time_derivatives(t, y)
+    g, y0 = y[-1], y[0]
+    x = np.exp(-t)
+    for d in range(3):
+        f_in = a[:, d] - 25.0 * (4.0 * (g[d] - y[:, d]) - v[:, d])
+        s = x * (g[d] - y0[d])
+        for j in range(n):
+            psi = np.exp(-p.basis.widths[j] * (x - p.basis.centers[j]) ** 2)
+            assert p.weights[j, d] == pytest.approx((s * psi) @ f_in / ((s * psi) @ s), rel=1e-9)
