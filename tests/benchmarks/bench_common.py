@@ -28,7 +28,7 @@ import numpy as np
 log = logging.getLogger("drake_dmp.bench")
 
 N_SAMPLES = 500
-DURATION = 1.0
+DURATION = 1.0  # s; the span of thesis_demo; run.py --duration changes it for a whole run
 GAINS = {"alpha_y_dot": 25.0, "alpha_y": 4.0}  # thesis chapter 3 (Schaal 2003; Ude 2014)
 
 
@@ -57,16 +57,20 @@ class DemoArrays:
     quaternions: np.ndarray | None = None  # (w, x, y, z), continuous signs
 
 
-def translation_demo(n_samples: int = N_SAMPLES, duration: float = DURATION) -> DemoArrays:
-    t = np.linspace(0.0, duration, n_samples)
+def _duration(duration: float | None) -> float:
+    return DURATION if duration is None else float(duration)
+
+
+def translation_demo(n_samples: int = N_SAMPLES, duration: float | None = None) -> DemoArrays:
+    t = np.linspace(0.0, _duration(duration), n_samples)
     return DemoArrays(t, thesis_positions(t))
 
 
-def pose_demo(n_samples: int = N_SAMPLES, duration: float = DURATION) -> DemoArrays:
+def pose_demo(n_samples: int = N_SAMPLES, duration: float | None = None) -> DemoArrays:
     """Positions of the nonlinear function with the Euler-nonlinear orientation, as quaternions too."""
     from drake_dmp.dmp.so3 import matrix_to_quat, quat_continuous
 
-    t = np.linspace(0.0, duration, n_samples)
+    t = np.linspace(0.0, _duration(duration), n_samples)
     r = thesis_rotations(t)
     return DemoArrays(t, thesis_positions(t), r, quat_continuous(matrix_to_quat(r)))
 
@@ -112,12 +116,12 @@ def time_calls(fn, repeats: int, warmup: int = 1):
     return timing, result
 
 
-def translation_errors(t_out, p_out, duration: float = DURATION) -> dict:
+def translation_errors(t_out, p_out, duration: float | None = None) -> dict:
     """RMS and end error of positions ``p_out`` sampled at times ``t_out`` against the demo."""
     t_out = np.asarray(t_out, dtype=float)
     p_out = np.asarray(p_out, dtype=float)
     dist = np.linalg.norm(p_out - thesis_positions(t_out), axis=1)
-    end = np.linalg.norm(p_out[-1] - thesis_positions(np.array([duration]))[0])
+    end = np.linalg.norm(p_out[-1] - thesis_positions(np.array([_duration(duration)]))[0])
     return {"rms": float(np.sqrt(np.mean(dist**2))), "end": float(end),
             "samples": len(t_out), "t_first": float(t_out[0]), "t_last": float(t_out[-1])}
 
@@ -128,10 +132,10 @@ def rotation_angles(r_ref, r) -> np.ndarray:
     return 2.0 * np.arcsin(np.clip(d / (2.0 * np.sqrt(2.0)), 0.0, 1.0))
 
 
-def rotation_errors(t_out, r_out, duration: float = DURATION) -> dict:
+def rotation_errors(t_out, r_out, duration: float | None = None) -> dict:
     t_out = np.asarray(t_out, dtype=float)
     ang = rotation_angles(thesis_rotations(t_out), r_out)
-    end = rotation_angles(thesis_rotations(np.array([duration])), np.asarray(r_out)[-1:])[0]
+    end = rotation_angles(thesis_rotations(np.array([_duration(duration)])), np.asarray(r_out)[-1:])[0]
     return {"rot_rms": float(np.sqrt(np.mean(ang**2))), "rot_end": float(end)}
 
 

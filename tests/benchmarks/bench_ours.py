@@ -12,8 +12,9 @@ validation and derivatives), since the peers also start from raw arrays.
 
 from __future__ import annotations
 
+import bench_common
 import numpy as np
-from bench_common import DURATION, N_SAMPLES
+from bench_common import N_SAMPLES
 
 
 def demonstration(t, positions, rotations=None):
@@ -53,7 +54,7 @@ def build_diagram(model, integrator: str | None = None, n_samples: int = N_SAMPL
     return build_dmp_diagram(model)
 
 
-def simulate(model_or_diagram, n_samples: int = N_SAMPLES, duration: float = DURATION,
+def simulate(model_or_diagram, n_samples: int = N_SAMPLES, duration: float | None = None,
              integrator: str | None = None, stats: dict | None = None):
     """``simulate_dmp`` in Drake's Simulator; ``stats`` receives its integrator counts."""
     from drake_dmp.systems.simulate import simulate_dmp
@@ -61,6 +62,7 @@ def simulate(model_or_diagram, n_samples: int = N_SAMPLES, duration: float = DUR
     kw = {"stats": stats} if stats is not None else {}
     if integrator is not None:
         kw["integrator"] = integrator
+    duration = bench_common.DURATION if duration is None else duration
     return simulate_dmp(model_or_diagram, duration, n_samples, **kw)
 
 

@@ -39,6 +39,8 @@ def _parser():
     p.add_argument("--only", nargs="+", default=None, choices=SECTIONS, metavar="SECTION",
                    help=f"sections to run, of {', '.join(SECTIONS)}")
     p.add_argument("--repeats", type=int, default=None, help="repeats per measurement (default 20, quick 3)")
+    p.add_argument("--duration", type=float, default=1.0, metavar="SECONDS",
+                   help="time span of the thesis demonstrations (default 1 s, as thesis_demo)")
     p.add_argument("--blas-threads", type=int, default=1, metavar="N",
                    help="BLAS/OpenMP threads for every library (default 1; 0 keeps the environment's)")
     p.add_argument("-v", "--verbose", action="store_true")
@@ -86,6 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     import bench_common as bc
     import bench_peers as peers
 
+    bc.DURATION = args.duration
     shim = peers.numpy_compat()
     missing = {k: v for k, v in peers.available().items() if v}
     sections = args.only or list(SECTIONS)
@@ -98,7 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     repeats = args.repeats or (3 if args.quick else 20)
     import drake_dmp
 
-    results: dict = {"machine": bc.machine_info(), "repeats": repeats, "numpy_shim": shim, "blas_threads": blas,
+    results: dict = {"machine": bc.machine_info(), "repeats": repeats, "numpy_shim": shim,
+                     "blas_threads": blas, "duration": bc.DURATION,
                      "drake_dmp_path": str(Path(drake_dmp.__file__).parent),
                      "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
 
@@ -147,7 +151,8 @@ def _print(results, rep):
           f"{m['movement-primitives']}, drake {m['drake']}, numpy {m['numpy']})")
     rows = results.get("translation", []) + results.get("pose", [])
     if rows:
-        print("\nDMP fit and 500-sample rollout (thesis nonlinear demo, 500 samples, t in [0, 1] s):")
+        print("\nDMP fit and 500-sample rollout (thesis nonlinear demo, 500 samples, "
+              f"t in [0, {results['duration']:g}] s):")
         print(rep.dmp_table(rows))
     if "scaling" in results:
         print("\nScaling (ours):")
