@@ -10,11 +10,15 @@ assumes roughly uniform sampling (resample first otherwise).
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 from scipy.signal import savgol_filter
 
 from ..errors import ParameterError, field_error
 from . import so3
+
+log = logging.getLogger(__name__)
 
 
 def _window(t: np.ndarray, smooth: float | None) -> int | None:
@@ -25,7 +29,10 @@ def _window(t: np.ndarray, smooth: float | None) -> int | None:
     dt = float(np.median(np.diff(t)))
     n = round(smooth / dt) | 1  # odd
     n = min(n, len(t) if len(t) % 2 else len(t) - 1)
-    return n if n >= 5 else None
+    if n < 5:
+        log.warning("smooth=%s s spans fewer than 5 samples (dt=%.3g s): derivatives are not smoothed", smooth, dt)
+        return None
+    return n
 
 
 def _smooth(y: np.ndarray, window: int | None) -> np.ndarray:

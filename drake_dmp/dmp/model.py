@@ -41,7 +41,7 @@ class Gains:
         return self.alpha_y_dot * self.alpha_y
 
 
-@dataclass
+@dataclass(eq=False)  # holds arrays: compare with to_dict() or numpy
 class Basis:
     """Gaussian basis in phase: centres ``c_k`` and width coefficients ``h_k`` (2.4, 2.6, 2.7)."""
 
@@ -61,7 +61,7 @@ class Basis:
         return int(np.size(self.centers))
 
 
-@dataclass
+@dataclass(eq=False)  # holds arrays: compare with to_dict() or numpy
 class TranslationDmp:
     """A translational DMP over ``len(columns)`` dimensions (2.3, 2.4, 2.11, 2.12)."""
 
@@ -84,7 +84,7 @@ class TranslationDmp:
                                       self.unit_axes, self.gains.stiffness)
 
 
-@dataclass
+@dataclass(eq=False)  # holds arrays: compare with to_dict() or numpy
 class OrientationDmp:
     """An orientation DMP (2.14-2.23).
 
@@ -120,7 +120,7 @@ class OrientationDmp:
                                       self.gains.stiffness)
 
 
-@dataclass
+@dataclass(eq=False)  # holds arrays: compare with to_dict() or numpy
 class Trajectory:
     """A sampled motion: positions/velocities/accelerations and/or orientations."""
 
@@ -148,7 +148,7 @@ class Trajectory:
 
 
 # --------------------------------------------------------------------------------------------
-@dataclass
+@dataclass(eq=False)  # holds arrays: compare with to_dict() or numpy
 class DmpModel:
     """A learned DMP: translation and/or orientation parts sharing one time base.
 
