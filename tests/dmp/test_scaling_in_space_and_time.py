@@ -86,3 +86,17 @@ def test_short_and_long_demos_converge_by_the_end(duration, n):
     assert np.linalg.norm(so3.rotation_error(rg, traj.orientations[-1])) < 1e-2
     err = np.abs(model.rollout().positions - pos).max()
     assert err < 0.05 * np.ptp(pos, axis=0).max()
+
+
+@pytest.mark.parametrize("scaling", ["goal_shift", "rotodilation"])
+@pytest.mark.parametrize("kind", ["matrix", "quaternion", "axes"])
+def test_orientation_scalings_reach_new_goals(scaling, kind):
+    demo = thesis_demo("euler_nonlinear")
+    model = fit(demo, rotation_basis=50, orientation=kind, scaling=scaling)
+    same = model.rollout()
+    err = np.linalg.norm(so3.log_so3(same.orientations @ np.swapaxes(demo.orientations, -1, -2)), axis=-1)
+    assert np.degrees(err.max()) < 2.0  # the demonstrated movement is reproduced by every scaling
+    rg = so3.euler_zyx_to_matrix([0.2, -0.4, 0.9])
+    traj = model.rollout(start_orientation=np.eye(3), goal_orientation=rg)
+    assert np.degrees(np.linalg.norm(so3.rotation_error(rg, traj.orientations[-1]))) < 1.0
+    assert so3.orthonormality_error(traj.orientations) < 1e-9
