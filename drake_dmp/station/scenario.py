@@ -49,6 +49,8 @@ class PlantConfig:
     contact_model: str = "hydroelastic"
     #: Hydroelastic modulus of cubes and finger pads [Pa] (hard plastic / rubber-like pads).
     hydroelastic_modulus: float = 5.0e6
+    #: Hydroelastic option: a rigid table top (compliant cubes and pads press into it) or a compliant one.
+    rigid_table: bool = True
     #: Hunt-Crossley dissipation [s/m] of all station contact.
     hunt_crossley_dissipation: float = 5.0
     #: Point-contact stiffness [N/m] of the corner spheres.

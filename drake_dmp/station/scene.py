@@ -2,9 +2,10 @@
 
 Contact (``PlantConfig.contact_model``):
 
-* ``"hydroelastic"`` - cubes and the table top are *compliant* hydroelastic boxes (modulus
-  ``hydroelastic_modulus``), pairs without hydroelastic properties (Baxter's links) fall back to
-  point contact (``hydroelastic_with_fallback``).  A face-on-face contact then has a pressure
+* ``"hydroelastic"`` - cubes and finger pads are *compliant* hydroelastic (modulus
+  ``hydroelastic_modulus``), the table top is rigid hydroelastic (``plant.rigid_table``, default;
+  or compliant); pairs without hydroelastic properties (Baxter's links) fall back to point contact
+  (``hydroelastic_with_fallback``).  A face-on-face contact then has a pressure
   field over the whole face, which is what keeps a resting box still; Drake's hydroelastic
   documentation recommends compliant-compliant or compliant-rigid pairs for exactly this.
 * ``"point"`` - point contact.  Box-on-box point contact only ever finds one deepest point, so a
@@ -27,7 +28,9 @@ point spheres / lagged       10    4.83     7.98     0.0000    0.98     59.9    
 point spheres / sap          10    2.82     7.30     0.0621    0.98     59.3    150.9   0.07
 ============================ ===== ======== ======== ========= ======== ======= ======= ========
 
-(drift: largest cube motion over 10 s at rest; track: endpoint error on a 7.9 cm/s circle; lift:
+(measured with a compliant table; the rigid table, now the default, gives the same results - drift
+1e-12 mm, push 146 mm, grasp slip 0.07 mm - at a similar or slightly better CPU real-time factor.
+drift: largest cube motion over 10 s at rest; track: endpoint error on a 7.9 cm/s circle; lift:
 cube rise when the hand lifts 6 cm; push: cube travel for a 15 cm push; tilt: cube tilt after it.)
 With the plain "sap" approximation the compliant cube tips over when pushed (the pad-cube-table
 patches are stiffer in its convex model); "lagged" (SAP's lagged Hunt-Crossley model) is stable, so
@@ -49,6 +52,7 @@ import numpy as np
 from pydrake.geometry import (
     AddCompliantHydroelasticProperties,
     AddContactMaterial,
+    AddRigidHydroelasticProperties,
     Box,
     CollisionFilterDeclaration,
     GeometrySet,
@@ -69,8 +73,9 @@ TARGET_GREEN = np.array([0.20, 0.75, 0.25, 1.0])
 TARGET_THICKNESS = 0.001
 
 
-def proximity(plant_cfg: PlantConfig, friction: float, compliant: bool, size: float) -> ProximityProperties:
-    """Contact properties of one station geometry.
+def proximity(plant_cfg: PlantConfig, friction: float, compliant: bool, size: float,
+              rigid: bool = False) -> ProximityProperties:
+    """Contact properties of one station geometry (``rigid``: rigid hydroelastic instead of compliant).
 
     ``size`` is the geometry's smallest dimension; it sets the hydroelastic resolution hint (used by
     meshed shapes; boxes have a fixed mesh) so the pressure field has a few elements across it.
@@ -79,7 +84,9 @@ def proximity(plant_cfg: PlantConfig, friction: float, compliant: bool, size: fl
     AddContactMaterial(dissipation=plant_cfg.hunt_crossley_dissipation,
                        point_stiffness=plant_cfg.point_stiffness,
                        friction=CoulombFriction(friction, friction), properties=props)
-    if compliant and plant_cfg.contact_model == "hydroelastic":
+    if rigid and plant_cfg.contact_model == "hydroelastic":
+        AddRigidHydroelasticProperties(resolution_hint=0.5 * size, properties=props)
+    elif compliant and plant_cfg.contact_model == "hydroelastic":
         AddCompliantHydroelasticProperties(resolution_hint=0.25 * size,
                                            hydroelastic_modulus=plant_cfg.hydroelastic_modulus,
                                            properties=props)
@@ -116,7 +123,8 @@ def add_table(plant: MultibodyPlant, scenario: Scenario):
     top = Box(t.size[0], t.size[1], t.thickness)
     X_WTop = RigidTransform([t.xy[0], t.xy[1], t.height - 0.5 * t.thickness])
     gid = plant.RegisterCollisionGeometry(world, X_WTop, top, "table_top",
-                                          proximity(scenario.plant, t.friction, True, t.thickness))
+                                          proximity(scenario.plant, t.friction, True, t.thickness,
+                                                    rigid=scenario.plant.rigid_table))
     plant.RegisterVisualGeometry(world, X_WTop, top, "table_top_visual", WOOD)
     leg_h, leg_w = t.height - t.thickness, 0.05
     for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
