@@ -139,9 +139,24 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         path = Path(args.json)
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(results, indent=1, default=str))
+        path.write_text(json.dumps(_plain(results), indent=1, default=str, allow_nan=False))
         print(f"\nwrote {path}")
     return 0
+
+
+def _plain(value):
+    """JSON-safe copy: NaN/inf become null (strict JSON has no NaN), numpy scalars plain numbers."""
+    import math
+
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, set)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "item") and not hasattr(value, "__len__"):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
 
 
 def _print(results, rep):
