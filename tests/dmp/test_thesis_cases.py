@@ -63,12 +63,18 @@ def test_rotation_case(name, preset, record_property):
 def test_default_preset_imitates_the_end_as_well_as_the_middle():
     demo = thesis_demo("nonlinear")
     n = demo.n_samples
-    for preset, end_over_middle in (("default", 1.5), ("thesis", None)):
-        err = translation_error(fit(demo, n_basis=100, preset=preset).rollout(), demo)
-        middle, end = err[n // 5: -n // 5].max(), err[-n // 10:].max()
-        print(f"\n{preset}: middle {middle:.3f} %, end {end:.3f} %")
-        if end_over_middle:
-            assert end <= end_over_middle * middle
+
+    def middle_and_end(**kwargs):
+        err = translation_error(fit(demo, n_basis=100, **kwargs).rollout(), demo)
+        return err[n // 5: -n // 5].max(), err[-n // 10:].max()
+
+    middle, end = middle_and_end(preset="default")
+    print(f"\ndefault: middle {middle:.3f} %, end {end:.3f} %")
+    assert end <= 1.5 * middle
+    # the width rule 2.7 with a phase that decays to exp(-5): late bases too wide, end imitated badly
+    middle_27, end_27 = middle_and_end(preset="default", placement="thesis")
+    print(f"2.7 widths, H = 5: middle {middle_27:.3f} %, end {end_27:.3f} %")
+    assert end_27 > 3 * middle_27 and end_27 > 10 * end
 
 
 def test_start_velocity_removes_the_start_transient():
