@@ -68,3 +68,36 @@ def test_meshcat_replay_and_csv_logs(tmp_path):
     data = np.loadtxt(path, delimiter=",", skiprows=1)
     assert data.shape == (len(log.t), len(header))
     assert np.allclose(data[:, header.index("cube_red_z")], scenario.cube_center_z(scenario.cubes[0]), atol=1e-3)
+
+
+def test_diff_ik_limits_are_explicit_and_hold_the_other_joints():
+    from drake_dmp.station import controllers as ctl
+
+    s = load_scenario("default")
+    plant, baxter = ctl.make_controller_plant(s)
+    q0 = ctl.full_positions(baxter, ctl.initial_arm_positions(s, baxter), {"left": 0.05, "right": 0.05})
+    params = ctl.diff_ik_parameters(plant, baxter, "left", s.control, q0)
+    lower, upper = params.get_joint_position_limits()
+    v_lo, v_hi = params.get_joint_velocity_limits()
+    arm = baxter.arm_position_indices("left")
+    sheet_lo, sheet_hi = baxter.position_limits("left")
+    assert np.allclose(lower[arm], sheet_lo) and np.allclose(upper[arm], sheet_hi)
+    assert np.allclose(v_hi[arm], s.control.velocity_limit_scale * baxter.velocity_limits("left"))
+    others = np.setdiff1d(np.arange(plant.num_velocities()), baxter.arm_velocity_indices("left"))
+    assert np.all(v_lo[others] == 0) and np.all(v_hi[others] == 0)
+
+
+def test_desired_state_reaches_every_actuator_in_its_order():
+    from drake_dmp.station import controllers as ctl
+
+    _, st = build_station_with_handle("default")
+    S = ctl.desired_state_selector(st.plant, st.baxter, st.controller_plant)
+    rng = np.random.default_rng(0)
+    x = rng.normal(size=S.shape[1])
+    xd = S @ x
+    nq = st.controller_plant.num_positions()
+    actuators = [st.plant.get_joint_actuator(i) for i in st.plant.GetJointActuatorIndices(st.baxter.model_instance)]
+    for k, a in enumerate(actuators):
+        j = st.controller_plant.GetJointByName(a.joint().name())
+        assert xd[k] == x[j.position_start()] and xd[len(actuators) + k] == x[nq + j.velocity_start()]
+    assert len(actuators) == 17   # 14 arm joints, head pan, one finger per hand
