@@ -155,6 +155,10 @@ def _fit_rotation(series, kind, n_basis, cfg: Preset, horizon, smooth) -> Orient
     basis = Basis.make(n_basis, g_.alpha_x, horizon, cfg.placement, cfg.overlap)
     errors = [(_quat_error_series(r) if kind == "quaternion" else so3.rotation_error(r[-1], r)) for _, r in series]
     size = float(np.linalg.norm(errors[0], axis=-1).max())
+    if kind == "matrix" and size > 0.9 * np.pi:
+        log.warning("the demonstration comes within %.0f deg of a half turn from its goal: the matrix "
+                    "log wraps at pi there (use orientation='quaternion' for Ude's continuous error)",
+                    np.degrees(np.pi - size))
     unit = np.abs(errors[0][0]) <= cfg.unit_tol * size
     rows = []
     for (t, r), e in zip(series, errors):
