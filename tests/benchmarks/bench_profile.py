@@ -29,8 +29,12 @@ def profile(calls: int = 20, lines: int = 12, n_basis: int = 800) -> dict:
     pose = bc.pose_demo()
     model = ours.fit(demo.t, demo.positions, n_basis)
     pmodel = ours.fit(pose.t, pose.positions, n_basis, pose.rotations)
-    return {
+    out = {
         f"fit n={n_basis} x{calls}": _top(lambda: ours.fit(demo.t, demo.positions, n_basis), calls, lines),
         f"rollout n={n_basis} x{calls}": _top(lambda: ours.rollout(model), calls, lines),
         f"pose rollout n={n_basis} x{calls}": _top(lambda: ours.rollout(pmodel), calls, lines),
     }
+    if ours.diagram_available() is None:  # the Drake path: where a Python LeafSystem's time goes
+        pquat = ours.fit(pose.t, pose.positions, 100, pose.rotations)
+        out["diagram pose rollout n=100 (RK3) x2"] = _top(lambda: ours.simulate(pquat), 2, lines)
+    return out
