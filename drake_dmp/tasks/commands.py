@@ -22,20 +22,20 @@ def _say(msg: str) -> None:
 
 
 def _source(args, scenario, task):
-    """(model, demonstration-like) from --model / --demo, or a freshly recorded scripted demo."""
+    """(model, demonstration-like, segments) from --model / --demo, or a recorded scripted demo."""
     from ..demonstrations.io import load_demonstration
     from ..dmp.model import load
-    from .demonstrator import record
+    from .demonstrator import load_segments, record
     from .runner import learn
 
     if args.model:
         model = load(args.model)
-        return model, model.rollout()
+        return model, model.rollout(), None
     if args.demo:
         demo = load_demonstration(args.demo)
-        return learn(demo, task), demo
+        return learn(demo, task), demo, load_segments(args.demo + ".segments.json")
     rec = record(task, scenario, args.seed)
-    return learn(rec.demo, task), rec.demo
+    return learn(rec.demo, task), rec.demo, rec.segments
 
 
 def simulate_command(args) -> int:
@@ -45,7 +45,7 @@ def simulate_command(args) -> int:
 
     t0 = time.perf_counter()
     scenario = load_scenario(args.scenario)
-    model, demo = _source(args, scenario, args.task)
+    model, demo, segments = _source(args, scenario, args.task)
     pert = Perturbation("cli", args.seed, start_offset=tuple(args.start_offset or (0.0,) * 6),
                         cubes_xy=tuple(tuple(c) for c in (args.cube_xy or ())),
                         target_xy=tuple(args.target_xy) if args.target_xy else None)
@@ -54,7 +54,7 @@ def simulate_command(args) -> int:
         from ..reports.replay import new_meshcat
 
         meshcat = new_meshcat()
-    out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html)
+    out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments)
     if args.html:
         from ..reports.replay import write_html
 
@@ -125,7 +125,7 @@ def demo_command(args) -> int:
 def validate_command(args) -> int:
     from ..demonstrations.io import save_demonstration
     from ..station.scenario import load_scenario
-    from .demonstrator import record
+    from .demonstrator import record, save_segments
     from .runner import learn
     from .validate import Case, markdown, plan, run_cases, summarize, write_tables
 
@@ -139,6 +139,7 @@ def validate_command(args) -> int:
         _say(f"recording and learning the {task} demonstration ...")
         rec = record(task, scenario, 0)
         demo = save_demonstration(rec.demo, out / "demos" / f"{task}.npz")
+        save_segments(rec.segments, f"{demo}.segments.json")
         model = learn(rec.demo, task).save(out / "models" / f"{task}.json")
         paths[task] = (str(model), str(demo))
     cases = [Case(t, s, seed, *paths[t]) for t, s, seed in triples]

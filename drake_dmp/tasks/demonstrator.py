@@ -9,11 +9,11 @@ data from the simulator's monitor.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
-from ..station.baxter import named_pose
 from .control import PoseSource
 from .geometry import SceneGeometry
 from .operator import THESIS_STEP, OperatorConfig, OperatorSignal, drive
@@ -28,6 +28,15 @@ SETTLE = 1.0  # s simulated after the operator lets go
 PUSHER_HALF = {"left": 0.021, "right": 0.008}
 
 
+@dataclass(frozen=True)
+class Segment:
+    """One waypoint's stretch of a demonstration: it ends at ``t_end`` (s, demonstration time)."""
+
+    t_end: float
+    label: str
+    gripper: float | None = None
+
+
 @dataclass
 class Recording:
     demo: object            # Demonstration
@@ -35,6 +44,32 @@ class Recording:
     log: RunLog             # what the station executed
     geometry: SceneGeometry
     side: str
+    segments: list[Segment]
+
+
+def task_tool(side: str, X0) -> Tool:
+    """The tool description for arm ``side`` starting at endpoint pose ``X0``."""
+    R0 = X0.rotation().matrix()
+    return replace(Tool(), preferred_yaw=float(np.arctan2(R0[1, 0], R0[0, 0])), pusher_half=PUSHER_HALF[side])
+
+
+def segments_of(signal: OperatorSignal, waypoints) -> list[Segment]:
+    """Where the operator moved on from each waypoint (after its pause), in signal time."""
+    ends = [float(signal.t[i]) for i in np.flatnonzero(np.diff(signal.waypoint) != 0)] + [float(signal.t[-1])]
+    return [Segment(t, wp.label, wp.gripper) for t, wp in zip(ends, waypoints)]
+
+
+def save_segments(segments: list[Segment], path) -> None:
+    import json
+
+    Path(path).write_text(json.dumps([asdict(s) for s in segments]))
+
+
+def load_segments(path) -> list[Segment] | None:
+    import json
+
+    p = Path(path)
+    return [Segment(**d) for d in json.loads(p.read_text())] if p.exists() else None
 
 
 def arm_side(geometry: SceneGeometry) -> str:
@@ -49,12 +84,9 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
 
     geometry = scene_geometry(scenario)
     side = arm_side(geometry)
-    q0 = named_pose(scenario.baxter.initial_pose)[side]
-    probe = build_rig(scenario, side, PoseSource([0.0, 1.0], [np.zeros(3)] * 2, [np.eye(3)] * 2))
-    X0 = probe.endpoint_pose(q0)
-    R0 = X0.rotation().matrix()
-    tool = tool or replace(Tool(), preferred_yaw=float(np.arctan2(R0[1, 0], R0[0, 0])),
-                           pusher_half=PUSHER_HALF[side])
+    probe = build_rig(scenario, side)
+    X0 = probe.endpoint_pose()
+    tool = tool or task_tool(side, X0)
     waypoints = task_waypoints(task, geometry, tool)
     signal = drive(X0.translation(), X0.rotation().matrix(), waypoints, seed, config)
     gripper = open_gripper(probe, side) if task == "reach" else None
@@ -68,7 +100,7 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
                   record=_recorder(meshcat) if recording else None)
     t, p, R = run.resampled(THESIS_STEP)
     demo = Demonstration(t, positions=p, orientations=R, name=f"{task} seed {seed}")
-    return Recording(demo, signal, run, geometry, side)
+    return Recording(demo, signal, run, geometry, side, segments_of(signal, waypoints))
 
 
 def open_gripper(rig, side: str):

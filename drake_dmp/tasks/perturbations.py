@@ -52,10 +52,16 @@ class Perturbation:
         return bool(self.cubes_xy) or self.target_xy is not None
 
 
+#: Farthest x (m, world) at which the arm still reaches the table gripper-down: at x = 0.87 the
+#: station's diff IK reports the target unreachable (measured), at 0.80 the push demo works.
+REACH_X = 0.78
+
+
 def workspace(geometry: SceneGeometry, margin: float = 0.08) -> Rect:
-    """The part of the table the tasks use: the table top less ``margin`` at every edge."""
-    hx, hy = geometry.table.half_xy
-    return Rect(geometry.table.center_xy, (hx - margin, hy - margin))
+    """The part of the table the tasks use: the table top less ``margin``, within the arm's reach."""
+    (cx, cy), (hx, hy) = geometry.table.center_xy, geometry.table.half_xy
+    x0, x1 = cx - hx + margin, min(cx + hx - margin, REACH_X)
+    return Rect((0.5 * (x0 + x1), cy), (0.5 * (x1 - x0), hy - margin))
 
 
 def corners(geometry: SceneGeometry, side: float = 1.0, inset: float = 0.05) -> list[tuple[float, float]]:

@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
-from ..station.baxter import named_pose
 from . import success
 from .control import PoseSource
 from .demonstrator import arm_side, open_gripper
@@ -92,8 +91,13 @@ def offset_pose(X: RigidTransform, offset) -> RigidTransform:
 
 
 def execute(task: str, scenario, model, demo, perturbation: Perturbation | None = None,
-            shove=None, coupling: bool = False, meshcat=None, html=None) -> Outcome:
-    """Run ``model`` (learned on ``demo``, recorded on ``scenario``) under ``perturbation``."""
+            shove=None, coupling: bool = False, meshcat=None, html=None, segments=None) -> Outcome:
+    """Run ``model`` (learned on ``demo``, recorded on ``scenario``) under ``perturbation``.
+
+    With the demonstration's ``segments`` and a moved scene (or for pick-place, whose gripper acts
+    between segments) the motion is the sequence of re-targeted segment DMPs of ``sequence.py``;
+    otherwise the whole-demonstration DMP's Diagram, as the thesis does.
+    """
     from ..systems.builder import build_dmp_diagram
 
     pert = perturbation or Perturbation()
@@ -107,20 +111,32 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     if task == "reach" and pert.cubes_xy:
         k = task_cubes(task, geometry0)[0]
         goal = goal + (geometry.cube_p(k) - geometry0.cube_p(k))
-    q0 = named_pose(scenario.baxter.initial_pose)[side]
-    probe = build_rig(run_scenario, side, PoseSource([0.0, 1.0], [np.zeros(3)] * 2, [np.eye(3)] * 2))
-    X0 = probe.endpoint_pose(q0)
+    probe = build_rig(run_scenario, side)
+    q0 = probe.initial_arm()
+    X0 = probe.endpoint_pose()
     q_start = None
     if any(pert.start_offset):
         X0 = offset_pose(X0, pert.start_offset)
         q_start = probe.solve_ik(X0, q0)
         X0 = probe.endpoint_pose(q_start)
-    dmp = build_dmp_diagram(model, start=X0.translation(), goal=goal, start_orientation=X0.rotation().matrix(),
-                            goal_orientation=R_goal, phase_stop_gain=PHASE_STOP_GAIN if coupling else 0.0)
     gripper = open_gripper(probe, side) if task == "reach" else None
-    rig = build_rig(run_scenario, side, dmp, gripper=gripper, shove=shove, meshcat=meshcat, q_initial=q_start,
-                    coupling=coupling)
-    duration = model.duration + SETTLE + (3.0 if coupling else 0.0)
+    if segments and (pert.moves_scene or task == "pick-place"):
+        from .demonstrator import task_tool
+        from .sequence import plan_sequence
+
+        t, p, R, (gt, gw) = plan_sequence(task, demo, segments, geometry, task_tool(side, probe.endpoint_pose()), X0)
+        command = PoseSource(t, p, R)
+        if len(gt):
+            closed = probe.baxter.jaw_gap_range(side)[0]
+            gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
+        motion_time = float(t[-1])
+    else:
+        command = build_dmp_diagram(model, start=X0.translation(), goal=goal,
+                                    start_orientation=X0.rotation().matrix(), goal_orientation=R_goal,
+                                    phase_stop_gain=PHASE_STOP_GAIN if coupling else 0.0)
+        motion_time = model.duration
+    rig = build_rig(run_scenario, side, command, gripper=gripper, shove=shove, meshcat=meshcat, coupling=coupling)
+    duration = motion_time + SETTLE + (3.0 if coupling else 0.0)
     wall = time.perf_counter()
     recording = meshcat is not None and html is not None
     if recording:
@@ -188,6 +204,7 @@ def run_case(case) -> dict:
     from ..demonstrations.io import load_demonstration
     from ..dmp.model import load
     from ..station.scenario import load_scenario
+    from .demonstrator import load_segments
     from .perturbations import draw
 
     scenario = load_scenario(case.scenario)
@@ -196,7 +213,7 @@ def run_case(case) -> dict:
     euler = np.degrees(np.ptp(np.unwrap(demo.euler_zyx, axis=0), axis=0))[::-1]  # roll, pitch, yaw
     side = 1.0 if arm_side(scene_geometry(scenario)) == "left" else -1.0
     pert = draw(case.set, case.task, case.seed, scene_geometry(scenario), euler_range_deg=euler, side=side)
-    out = execute(case.task, scenario, model, demo, pert)
+    out = execute(case.task, scenario, model, demo, pert, segments=load_segments(case.demo + ".segments.json"))
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)
     return row

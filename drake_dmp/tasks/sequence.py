@@ -1,0 +1,77 @@
+"""Sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012; issue 4, item 3).
+
+The thesis learns a complex motion as *one* DMP, which only generalises to a changed start: its
+goal is the demonstration's end, wherever the cube now is.  To place cubes and targets where the
+demonstration never put them, the demonstration is cut at the operator's waypoints (the segment
+boundaries the scripted demonstrator knows), one DMP is learned per segment, and each segment is
+re-targeted: its goal is the *same waypoint, recomputed relative to the new cube and target*
+(``specs.task_waypoints`` of the new scene), its start the previous segment's end (so the joins
+are continuous in pose; every segment starts and ends at rest, as the operator pauses at each
+waypoint).  The segments use roto-dilation scaling (Ginesi et al. 2019), so a push demonstrated
+along +x turns into the same push along the new direction instead of being stretched per axis.
+Gripper commands happen at the segment ends where the demonstration had them.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from ..errors import ParameterError, field_error
+from .operator import THESIS_STEP
+from .specs import task_waypoints
+
+log = logging.getLogger(__name__)
+BASIS_PER_SECOND = 10.0
+MIN_BASIS = 10
+
+
+def split(demo, segments):
+    """The demonstration cut at the segment ends: a list of Demonstrations, each from t = 0."""
+    from ..demonstrations.types import Demonstration
+
+    out, t0 = [], float(demo.t[0])
+    for seg in segments:
+        k = (demo.t >= t0 - 1e-9) & (demo.t <= seg.t_end + 1e-9)
+        if k.sum() < 3:
+            raise field_error(ParameterError, "segments", seg.label, "segment has fewer than 3 samples")
+        t = demo.t[k]
+        out.append(Demonstration(t - t[0], positions=demo.positions[k], orientations=demo.orientations[k],
+                                 name=seg.label))
+        t0 = float(t[-1])
+    return out
+
+
+def plan_sequence(task: str, demo, segments, geometry, tool, X0, scaling: str = "rotodilation"):
+    """Commanded ``(t, p, R)`` samples and the gripper schedule for the new scene ``geometry``.
+
+    ``X0`` is the robot's start (a RigidTransform).  Raises ParameterError if the new scene needs
+    a different number of waypoints than the demonstration had (e.g. a push leg vanished).
+    """
+    from ..dmp.learn import fit
+
+    waypoints = task_waypoints(task, geometry, tool)
+    if len(waypoints) != len(segments):
+        raise field_error(ParameterError, "placement", len(waypoints),
+                          f"needs {len(waypoints)} segments, the demonstration has {len(segments)}")
+    p, R = X0.translation(), X0.rotation().matrix()
+    ts, ps, rs, grip_t, grip_w = [], [], [], [], []
+    t_off = 0.0
+    for part, wp in zip(split(demo, segments), waypoints):
+        n = max(MIN_BASIS, int(np.ceil(BASIS_PER_SECOND * part.duration)))
+        model = fit(part, n_basis=n, rotation_basis=n, scaling=scaling)
+        samples = max(3, round(part.duration / THESIS_STEP) + 1)
+        traj = model.rollout(start=p, goal=np.asarray(wp.p), start_orientation=R,
+                             goal_orientation=np.asarray(wp.R), duration=part.duration, samples=samples)
+        skip = 1 if ts else 0  # the join sample is the previous segment's last one
+        ts += list(traj.t[skip:] + t_off)
+        ps += list(traj.positions[skip:])
+        rs += list(traj.orientations[skip:])
+        t_off += float(traj.t[-1])
+        p, R = traj.positions[-1], traj.orientations[-1]
+        if wp.gripper is not None:
+            grip_t.append(t_off)
+            grip_w.append(wp.gripper)
+        log.debug("segment %s: %.1f s, %d basis", wp.label, part.duration, n)
+    return np.array(ts), np.array(ps), np.array(rs), (np.array(grip_t), np.array(grip_w))
