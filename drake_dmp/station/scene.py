@@ -15,27 +15,29 @@ Contact (``PlantConfig.contact_model``):
 
 Static geometry (table, target area) is registered on the world body, so it costs no DOFs.
 
-Measured (``tests/benchmarks/bench_station.py``, default scene, 2-core shared machine, Drake 1.51):
+Measured (``tests/benchmarks/bench_station.py --repeats 3``, default scene, rigid table, 2-core
+machine shared with other jobs, Drake 1.51; RTF = simulated / wall or CPU seconds):
 
-============================ ===== ======== ======== ========= ======== ======= ======= ========
-contact / approximation      dt ms RTF wall RTF cpu  drift mm  track mm lift mm push mm tilt deg
-============================ ===== ======== ======== ========= ======== ======= ======= ========
-hydroelastic / lagged        5     1.55     3.20     0.0000    0.79     60.0    147.7   0.00
-hydroelastic / lagged        10    4.91     5.81     0.0000    0.98     59.7    147.1   0.00
-hydroelastic / sap           10    5.10     5.47     0.0166    0.98     57.9    44.7    45.7
-point spheres / lagged       5     2.93     5.79     0.0000    0.79     59.9    148.5   0.00
-point spheres / lagged       10    4.83     7.98     0.0000    0.98     59.9    148.2   0.00
-point spheres / sap          10    2.82     7.30     0.0621    0.98     59.3    150.9   0.07
-============================ ===== ======== ======== ========= ======== ======= ======= ========
+============================ ===== ======== ======= ======== ======== ======= ======= ========
+contact / approximation      dt ms RTF wall RTF cpu drift mm track mm lift mm push mm tilt deg
+============================ ===== ======== ======= ======== ======== ======= ======= ========
+hydroelastic / lagged        5     4.10     4.40    0.0000   0.79     60.0    147.2   0.11
+hydroelastic / sap           5     4.03     4.43    0.0026   0.79     59.7    148.7   0.02
+hydroelastic / lagged        10    4.99     6.21    0.0000   0.98     59.7    146.4   0.00
+hydroelastic / sap           10    3.88     5.29    0.0015   0.98     57.2    144.8   0.58
+point spheres / lagged       5     3.23     4.88    0.0000   0.79     59.9    148.5   0.00
+point spheres / sap          5     4.18     5.86    0.0084   0.79     59.9    157.6   0.02
+point spheres / lagged       10    6.71     8.99    0.0000   0.98     59.9    148.2   0.00
+point spheres / sap          10    3.72     5.86    0.0621   0.98     59.3    150.9   0.07
+============================ ===== ======== ======= ======== ======== ======= ======= ========
 
-(measured with a compliant table; the rigid table, now the default, gives the same results - drift
-1e-12 mm, push 146 mm, grasp slip 0.07 mm - at a similar or slightly better CPU real-time factor.
-drift: largest cube motion over 10 s at rest; track: endpoint error on a 7.9 cm/s circle; lift:
-cube rise when the hand lifts 6 cm; push: cube travel for a 15 cm push; tilt: cube tilt after it.)
-With the plain "sap" approximation the compliant cube tips over when pushed (the pad-cube-table
-patches are stiffer in its convex model); "lagged" (SAP's lagged Hunt-Crossley model) is stable, so
-the shipped scenarios use hydroelastic + lagged at 10 ms; point contact with corner spheres is the
-cheaper alternative with the same results.
+(drift: largest cube motion over 10 s at rest; track: endpoint error on a 7.9 cm/s circle; lift:
+cube rise when the hand lifts 6 cm (grasp slip 0.04-0.5 mm); push: cube travel for a 15 cm push;
+tilt: cube tilt after it.)  With a *compliant* table the plain "sap" approximation tipped the
+pushed cube over (45 deg at 10 ms); with the rigid table every option passes.  The shipped
+scenarios use hydroelastic + lagged (SAP's lagged Hunt-Crossley model) at 10 ms; point contact
+with corner spheres is the faster alternative with the same results.  Wall-clock figures vary
+by up to 2x with the machine's load.
 
 Reachability (IK with the gripper within 3 deg of vertical, ``solve_arm_ik``-style, grid of 10 cm):
 for table tops at 0.70, 0.78 and 0.85 m either arm reaches every point x in [0.45, 0.75] m,
