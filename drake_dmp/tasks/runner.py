@@ -124,7 +124,8 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         from .demonstrator import task_tool
         from .sequence import plan_sequence
 
-        t, p, R, (gt, gw) = plan_sequence(task, demo, segments, geometry, task_tool(side, probe.endpoint_pose()), X0)
+        t, p, R, (gt, gw) = plan_sequence(task, demo, segments, geometry, task_tool(side, probe.endpoint_pose()), X0,
+                                          cubes=task_cubes(task, geometry0))
         command = PoseSource(t, p, R)
         if len(gt):
             closed = probe.baxter.jaw_gap_range(side)[0]
@@ -146,7 +147,8 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         meshcat.StopRecording()
         meshcat.PublishRecording()
     wall = time.perf_counter() - wall
-    out = judge(task, run, geometry, rig, side, goal_height=_grasp_height(demo, geometry0, task))
+    out = judge(task, run, geometry, rig, side, goal_height=_grasp_height(demo, geometry0, task),
+                cubes=task_cubes(task, geometry0))
     out.sim_seconds, out.wall_seconds, out.log, out.diagram = float(run.t[-1]), wall, run, rig.diagram
     return out
 
@@ -166,10 +168,10 @@ def _grasp_height(demo, geometry, task) -> float:
     return float(demo.positions[-1][2] - geometry.cube_p(k)[2])
 
 
-def judge(task: str, run: RunLog, geometry, rig, side: str, goal_height: float) -> Outcome:
-    """All success checks of issue 4 item 2 on a run's log."""
+def judge(task: str, run: RunLog, geometry, rig, side: str, goal_height: float, cubes=None) -> Outcome:
+    """All success checks of issue 4 item 2 on a run's log (for the task's ``cubes``, by index)."""
+    ks = task_cubes(task, geometry) if cubes is None else list(cubes)
     cubes = []
-    ks = task_cubes(task, geometry)
     lower, upper = rig.baxter.position_limits(side)
     limits = success.check_joint_limits(run.q, lower, upper, names=rig.baxter.arm_joint_names[side])
     robot = {rig.plant.get_body(b).name() for b in rig.plant.GetBodyIndices(rig.baxter.model_instance)}

@@ -43,15 +43,15 @@ def split(demo, segments):
     return out
 
 
-def plan_sequence(task: str, demo, segments, geometry, tool, X0, scaling: str = "rotodilation"):
+def plan_sequence(task: str, demo, segments, geometry, tool, X0, scaling: str = "rotodilation", cubes=None):
     """Commanded ``(t, p, R)`` samples and the gripper schedule for the new scene ``geometry``.
 
-    ``X0`` is the robot's start (a RigidTransform).  Raises ParameterError if the new scene needs
+    ``X0`` is the robot's start (a RigidTransform); ``cubes`` the indices of the cubes to move.  Raises ParameterError if the new scene needs
     a different number of waypoints than the demonstration had (e.g. a push leg vanished).
     """
     from ..dmp.learn import fit
 
-    waypoints = task_waypoints(task, geometry, tool)
+    waypoints = task_waypoints(task, geometry, tool, cubes)
     if len(waypoints) != len(segments):
         raise field_error(ParameterError, "placement", len(waypoints),
                           f"needs {len(waypoints)} segments, the demonstration has {len(segments)}")

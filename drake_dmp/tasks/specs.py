@@ -165,9 +165,9 @@ def task_cubes(name: str, geometry: SceneGeometry) -> list[int]:
     return order[: s.n_cubes]
 
 
-def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool) -> list[Waypoint]:
-    """The operator's script for task ``name`` on ``geometry``."""
-    cubes = task_cubes(name, geometry)
+def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool, cubes: list[int] | None = None) -> list[Waypoint]:
+    """The operator's script for task ``name`` on ``geometry`` (moving ``cubes``, default :func:`task_cubes`)."""
+    cubes = task_cubes(name, geometry) if cubes is None else list(cubes)
     if name == "reach":
         return reach_waypoints(geometry, tool, cubes[0])
     slots = target_slots(geometry, len(cubes))
