@@ -9,6 +9,7 @@ pydrake until a Drake system is asked for::
     traj = model.rollout(goal=[1.0, 1.0, 1.0], duration=2.0)
     model.save("model.json"); model = drake_dmp.load("model.json")
     diagram = drake_dmp.build_dmp_diagram(model)          # a pydrake Diagram
+    station = drake_dmp.build_station(drake_dmp.load_scenario("default"))  # Baxter, table, cubes
 """
 
 from __future__ import annotations
@@ -26,6 +27,10 @@ _EXPORTS = {
     "DmpModel": "drake_dmp.dmp.model",
     "Trajectory": "drake_dmp.dmp.model",
     "build_dmp_diagram": "drake_dmp.systems.builder",
+    "simulate_dmp": "drake_dmp.systems.simulate",
+    "add_station": "drake_dmp.station.builder",
+    "build_station": "drake_dmp.station.builder",
+    "load_scenario": "drake_dmp.station.scenario",
 }
 
 __all__ = sorted(_EXPORTS)
