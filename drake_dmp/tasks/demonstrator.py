@@ -18,7 +18,7 @@ from .control import PoseSource
 from .geometry import SceneGeometry
 from .operator import THESIS_STEP, OperatorConfig, OperatorSignal, drive
 from .rig import RunLog, build_rig
-from .scene import scene_geometry
+from .scene import scene_geometry, task_scene
 from .specs import Tool, task_waypoints
 
 log = logging.getLogger(__name__)
@@ -26,6 +26,8 @@ SETTLE = 1.0  # s simulated after the operator lets go
 #: How far the finger tips reach along tool x (our model: paddle tips 42 mm long on the left hand,
 #: half-round tips of radius 8 mm on the right).
 PUSHER_HALF = {"left": 0.021, "right": 0.008}
+#: World xy of each arm's s1 axis in the neutral pose (facts sheet, FK).
+SHOULDER_XY = {"left": (0.064, 0.259), "right": (0.064, -0.259)}
 
 
 @dataclass(frozen=True)
@@ -50,7 +52,8 @@ class Recording:
 def task_tool(side: str, X0) -> Tool:
     """The tool description for arm ``side`` starting at endpoint pose ``X0``."""
     R0 = X0.rotation().matrix()
-    return replace(Tool(), preferred_yaw=float(np.arctan2(R0[1, 0], R0[0, 0])), pusher_half=PUSHER_HALF[side])
+    return replace(Tool(), preferred_yaw=float(np.arctan2(R0[1, 0], R0[0, 0])), pusher_half=PUSHER_HALF[side],
+                   shoulder_xy=SHOULDER_XY[side])
 
 
 def segments_of(signal: OperatorSignal, waypoints) -> list[Segment]:
@@ -82,6 +85,7 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
     """Record a scripted demonstration of ``task`` on ``scenario`` (different per ``seed``)."""
     from ..demonstrations.types import Demonstration
 
+    scenario = task_scene(task, scenario)
     geometry = scene_geometry(scenario)
     side = arm_side(geometry)
     probe = build_rig(scenario, side)

@@ -21,7 +21,7 @@ from .control import PoseSource
 from .demonstrator import arm_side, open_gripper
 from .perturbations import Perturbation
 from .rig import RunLog, build_rig
-from .scene import placed, scene_geometry
+from .scene import placed, scene_geometry, task_scene
 from .specs import Tool, spec, task_cubes
 
 log = logging.getLogger(__name__)
@@ -101,6 +101,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     from ..systems.builder import build_dmp_diagram
 
     pert = perturbation or Perturbation()
+    scenario = task_scene(task, scenario)
     geometry0 = scene_geometry(scenario)
     side = arm_side(geometry0)
     run_scenario = placed(scenario, cubes_xy=_full_cubes(geometry0, task, pert.cubes_xy),
@@ -209,7 +210,7 @@ def run_case(case) -> dict:
     from .demonstrator import load_segments
     from .perturbations import draw
 
-    scenario = load_scenario(case.scenario)
+    scenario = task_scene(case.task, load_scenario(case.scenario))
     demo = load_demonstration(case.demo)
     model = load(case.model)
     euler = np.degrees(np.ptp(np.unwrap(demo.euler_zyx, axis=0), axis=0))[::-1]  # roll, pitch, yaw

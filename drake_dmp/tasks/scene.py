@@ -61,3 +61,24 @@ def placed(scenario, cubes_xy=None, target_xy=None, n_cubes: int | None = None):
         s.target_area = target
         return s
     return validate_scenario(s)
+
+
+def task_scene(task: str, scenario):
+    """The scene a task is demonstrated and run in: ``scenario``, except for ``push-two``.
+
+    push-two moves both cubes with one arm, pushing each from its far side; a cube on the other
+    half of the table (the default scene's second cube, at y = +0.10 m while the target is at
+    y < 0) would need the pushing arm at y ~ +0.15 m, where the right arm cannot go gripper-down
+    (its elbow meets the torso; measured).  Such a cube is moved to 5 cm nearer the robot and
+    5 cm onto the target's side of the centre line.
+    """
+    if task != "push-two" or scenario.target_area is None:
+        return scenario
+    side = 1.0 if scenario.target_area.xy[1] >= 0 else -1.0
+    xy = [list(c.xy) for c in scenario.cubes]
+    moved = False
+    for c in xy:
+        if c[1] * side < 0:
+            c[0], c[1] = c[0] - 0.05, 0.05 * side
+            moved = True
+    return placed(scenario, cubes_xy=xy) if moved else scenario

@@ -64,6 +64,7 @@ class Tool:
     open_width: float = 0.057
     closed_width: float = 0.0
     preferred_yaw: float = 0.75 * np.pi  # heading of tool x at the start (right arm, neutral pose)
+    shoulder_xy: tuple[float, float] = (0.064, -0.259)  # the pushing arm's s1 axis (right arm)
 
 
 def tool_down(yaw: float) -> np.ndarray:
@@ -104,16 +105,19 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
     if np.linalg.norm(delta) < min_leg:
         raise field_error(ParameterError, "goal_xy", tuple(goal_xy), "coincides with the cube")
     z_push = geometry.table_top_z + tool.floor_clearance + tool.tip_depth
+    lengths = [float(delta @ axes[k]) for k in (0, 1)]
+    order = min(((0, 1), (1, 0)), key=lambda o: _farthest_behind(p_C[:2], axes, lengths, o, geometry, tool,
+                                                                clearance))
     out: list[Waypoint] = []
     xy = p_C[:2].copy()
-    for k in (0, 1):
-        length = float(delta @ axes[k])
+    for k in order:
+        length = lengths[k]
         if abs(length) < min_leg:
             continue
         d = np.sign(length) * axes[k]
         half = 0.5 * geometry.cube_size[k]
-        # the two finger tips lead along tool x (they reach +-21 mm, past the finger bars), a
-        # two-point pusher 28 mm wide: tool x = +-d, whichever turns the wrist less
+        # the two finger tips lead along tool x (they reach past the finger bars), a two-point
+        # pusher: tool x = +-d, whichever turns the wrist less
         R = tool_down(_nearest_yaw(float(np.arctan2(d[1], d[0])), tool.preferred_yaw))
         behind = xy - d * (half + tool.pusher_half + clearance)
         xy = xy + d * abs(length)
@@ -127,6 +131,24 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
             _wp([*back, z_push + lift], R, label=f"lift {k}"),
         ]
     return out
+
+
+def _farthest_behind(xy, axes, lengths, order, geometry, tool, clearance) -> float:
+    """The largest distance from the shoulder of the points the tool comes down at, for a leg order.
+
+    The legs are done in the order that keeps the arm nearest to its shoulder (the far corners
+    of the table are where Baxter's arm runs out of reach gripper-down).
+    """
+    xy = np.array(xy, dtype=float)
+    worst = 0.0
+    for k in order:
+        if abs(lengths[k]) < 1e-9:
+            continue
+        d = np.sign(lengths[k]) * axes[k]
+        behind = xy - d * (0.5 * geometry.cube_size[k] + tool.pusher_half + clearance)
+        worst = max(worst, float(np.linalg.norm(behind - np.asarray(tool.shoulder_xy))))
+        xy = xy + d * abs(lengths[k])
+    return worst
 
 
 def _nearest_yaw(yaw: float, preferred: float) -> float:
@@ -144,13 +166,15 @@ def support_half(geometry: SceneGeometry, cube: int, d) -> float:
 
 
 def target_slots(geometry: SceneGeometry, n: int) -> list[np.ndarray]:
-    """Where each of ``n`` cubes should end in the target area: side by side along its long axis."""
+    """Where each of ``n`` cubes should end in the target area: side by side along world y
+    (along x if the area is longer in x), so that the last push legs, along x, pass each other."""
     c = np.asarray(geometry.target.center_xy, dtype=float)
     if n == 1:
         return [c]
     hx, hy = geometry.target.half_xy
-    axis = np.array([1.0, 0.0]) if hx >= hy else np.array([0.0, 1.0])
-    span = (max(hx, hy)) - 0.5 * geometry.cube_size[0]
+    along_y = hy >= hx
+    axis = np.array([0.0, 1.0]) if along_y else np.array([1.0, 0.0])
+    span = (hy if along_y else hx) - 0.5 * geometry.cube_size[1 if along_y else 0]
     return [c + axis * s for s in np.linspace(-0.5 * span, 0.5 * span, n)]
 
 
