@@ -207,7 +207,8 @@ def pick_place_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy
                          lift: float = 0.10) -> list[Waypoint]:
     """Open, come down over the cube, close, lift, carry over the goal, lower, open, lift."""
     p_C = geometry.cube_p(cube)
-    R = tool_down(geometry.cubes_yaw[cube])
+    # the jaw closes (tool y) across the cube's narrow side, heading chosen to turn the wrist least
+    R = tool_down(_nearest_yaw(geometry.cubes_yaw[cube], tool.preferred_yaw))
     grasp = p_C + np.array([0, 0, tool.grasp_depth])
     place = np.array([goal_xy[0], goal_xy[1], grasp[2] + 0.002])
     up = np.array([0, 0, lift])
