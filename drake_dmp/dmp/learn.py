@@ -143,11 +143,20 @@ def _fit_linear(series, columns, n_basis, cfg: Preset, horizon, size, smooth) ->
                           g_ref.copy(), cfg.scaling, unit)
 
 
+def _continuous_quaternions(r: np.ndarray) -> np.ndarray:
+    """The demonstration's quaternion path, continuous in sign, from ``matrix_to_quat(R_0)``."""
+    return so3.quat_continuous(so3.matrix_to_quat(r))
+
+
 def _quat_error_series(r: np.ndarray) -> np.ndarray:
-    """Ude et al. 2014: ``2 log(q_g * conj(q(t)))`` on continuous quaternions, ``q_g . q_0 >= 0``."""
-    q = so3.quat_continuous(so3.matrix_to_quat(r))
-    qg = q[-1] if q[-1] @ q[0] >= 0 else -q[-1]
-    return so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q)), shortest=False)
+    """Ude et al. 2014: ``2 log(q_g * conj(q(t)))`` with ``q_g = q(T)`` on the continuous path.
+
+    The goal is *not* flipped onto the start's hemisphere: Ude's DMP works on S^3, so for a turn
+    beyond a half turn the error starts above pi and falls continuously to 0.  (Flipping it made
+    the error run from 360 - turn up to 360 deg, away from the goal, and jump to 0 at the end.)
+    """
+    q = _continuous_quaternions(r)
+    return so3.quat_log(so3.quat_multiply(q[-1], so3.quat_conjugate(q)), shortest=False)
 
 
 def _fit_rotation(series, kind, n_basis, cfg: Preset, horizon, smooth) -> OrientationDmp:
@@ -169,8 +178,9 @@ def _fit_rotation(series, kind, n_basis, cfg: Preset, horizon, smooth) -> Orient
         s, b = dynamics.scaling_terms(cfg.scaling, zero, e[0], zero, e[0], unit, g_.stiffness, learning=True)
         rows.append((phase(t - t[0], tau, g_.alpha_x), f, np.diag(s), b))
     r_ref = series[0][1]
+    goal_q = _continuous_quaternions(r_ref)[-1] if kind == "quaternion" else None
     return OrientationDmp(kind, g_, basis, _regress(rows, basis, cfg.ridge), r_ref[0].copy(), r_ref[-1].copy(),
-                          cfg.scaling, unit)
+                          cfg.scaling, unit, goal_quaternion=goal_q)
 
 
 def _fit_axes(series, rotation_basis, cfg: Preset, horizon, smooth) -> OrientationDmp:

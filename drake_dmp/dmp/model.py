@@ -90,7 +90,9 @@ class OrientationDmp:
 
     ``kind="matrix"``: state ``R`` on SO(3), error ``gamma = log(R_g R^T)``;
     ``kind="quaternion"``: Ude et al. 2014, error ``2 log(q_g * conj(q))`` on the continuous
-    quaternion (may exceed pi, unlike the matrix log);
+    quaternion (may exceed pi, unlike the matrix log); ``goal_quaternion`` is the demonstrated
+    goal on the demonstration's continuous quaternion path from ``matrix_to_quat(start)``, which
+    tells a turn beyond a half turn from its short complement (see :func:`.so3.goal_quaternion`);
     ``kind="axes"``: thesis 2.1.4 (last paragraphs), the ZYX Euler components as three separate
     1-D DMPs in ``axes`` (each with its own basis), on unwrapped angles; ``weights``/``basis``
     are then unused.
@@ -105,9 +107,27 @@ class OrientationDmp:
     scaling: str = "per_axis"
     unit_axes: np.ndarray = field(default_factory=lambda: np.zeros(3, bool))
     axes: tuple[TranslationDmp, TranslationDmp, TranslationDmp] | None = None
+    goal_quaternion: np.ndarray | None = None  # (4,), quaternion kind only
+
+    def turn(self) -> np.ndarray | None:
+        """The demonstrated turn ``q_g * conj(q_0)`` on S^3 (quaternion kind with a stored goal)."""
+        if self.kind != "quaternion" or self.goal_quaternion is None:
+            return None
+        return so3.quat_multiply(self.goal_quaternion, so3.quat_conjugate(so3.matrix_to_quat(self.start)))
+
+    def quaternions(self, start_r=None, goal_r=None) -> tuple[np.ndarray, np.ndarray]:
+        """``(q_0, q_g)`` of a movement: ``q_0`` with ``w >= 0``, ``q_g`` signed by :func:`.so3.goal_quaternion`."""
+        r0 = self.start if start_r is None else np.asarray(start_r, float)
+        rg = self.goal if goal_r is None else np.asarray(goal_r, float)
+        q0 = so3.matrix_to_quat(r0)
+        return q0, so3.goal_quaternion(q0, so3.matrix_to_quat(rg), self.turn())
 
     def displacement(self, start_r=None, goal_r=None) -> np.ndarray:
-        """Rotation vector ``log(R_g R_0^T)`` (the ``D`` of 2.15) of a movement."""
+        """The initial error of a movement, the ``D`` of 2.15: ``log(R_g R_0^T)`` (norm <= pi), or
+        for the quaternion kind ``2 log(q_g * conj(q_0))`` (norm up to 2 pi, Ude et al. 2014)."""
+        if self.kind == "quaternion":
+            q0, qg = self.quaternions(start_r, goal_r)
+            return so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q0)), shortest=False)
         r0 = self.start if start_r is None else np.asarray(start_r, float)
         rg = self.goal if goal_r is None else np.asarray(goal_r, float)
         return so3.rotation_error(rg, r0)
@@ -275,7 +295,8 @@ def _orientation_dict(p: OrientationDmp) -> dict:
             "weights": np.asarray(p.weights).tolist(), "start": np.asarray(p.start).tolist(),
             "goal": np.asarray(p.goal).tolist(), "scaling": p.scaling,
             "unit_axes": np.asarray(p.unit_axes, bool).tolist(),
-            "axes": None if p.axes is None else [_translation_dict(a) for a in p.axes]}
+            "axes": None if p.axes is None else [_translation_dict(a) for a in p.axes],
+            "goal_quaternion": None if p.goal_quaternion is None else np.asarray(p.goal_quaternion).tolist()}
 
 
 class _Reader:
@@ -373,5 +394,11 @@ def _orientation_from(r: _Reader) -> OrientationDmp:
             raise field_error(ModelFileError, r.prefix + "axes", len(raw), "needs three 1-D DMPs")
         axes = tuple(_translation_from(_Reader(a if isinstance(a, dict) else {}, f"{r.prefix}axes[{i}]."))
                      for i, a in enumerate(raw))
+    goal_q = None  # optional: files written before it existed take the shortest way (w >= 0)
+    if kind == "quaternion" and r.data.get("goal_quaternion") is not None:
+        goal_q = r.array("goal_quaternion", (4,))
+        if abs(np.linalg.norm(goal_q) - 1.0) > 1e-6 or not np.allclose(so3.quat_to_matrix(goal_q), goal, atol=1e-6):
+            raise field_error(ModelFileError, r.prefix + "goal_quaternion", goal_q.tolist(),
+                              "must be a unit quaternion of the goal rotation")
     return OrientationDmp(kind, _gains_from(r.sub("gains")), basis, r.array("weights", (basis.size, 3)),
-                          start, goal, _scaling_from(r), r.array("unit_axes", (3,), bool), axes)
+                          start, goal, _scaling_from(r), r.array("unit_axes", (3,), bool), axes, goal_q)

@@ -22,15 +22,6 @@ ORIENTATION_METHODS = ("rk4", "thesis", "rk")
 RK4_STEP = 0.25  # default RK4 substeps keep h * (fastest rate of the linear part) below this
 
 
-def _initial_error(o, r0, rg) -> np.ndarray:
-    if o.kind == "quaternion":
-        q0 = so3.matrix_to_quat(r0)
-        qg = so3.matrix_to_quat(rg)
-        qg = qg if qg @ q0 >= 0 else -qg
-        return so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q0)), shortest=False)
-    return so3.rotation_error(rg, r0)
-
-
 def _rk4_substeps(dt: float, kk: float, dd: float) -> int:
     """Substeps so that ``h * lambda_max <= RK4_STEP`` (RK4 is stable below 2.78, accurate well below)."""
     disc = dd * dd - 4.0 * kk
@@ -55,7 +46,7 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
         tf = _grid(t, n_sub)
         step = tf[1] - tf[0]
         u = (uu * force(np.linspace(tf[0], tf[-1], 2 * len(tf) - 1))).tolist()  # steps and midpoints
-        gam = _rk4_gamma(_initial_error(o, r0, rg).tolist(), list(map(float, w0)), u, step, kk, dd,
+        gam = _rk4_gamma(o.displacement(r0, rg).tolist(), list(map(float, w0)), u, step, kk, dd,
                          wrap)[::n_sub]
         gamma, omega = gam[:, :3], gam[:, 3:]
         r = so3.exp_so3(-gamma) @ rg
@@ -66,9 +57,7 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
         r = np.empty((len(t), 3, 3))
         omega = np.empty((len(t), 3))
         r[0], omega[0] = r0, w0
-        q = so3.matrix_to_quat(r0)
-        qg = so3.matrix_to_quat(rg)
-        qg = qg if qg @ q >= 0 else -qg
+        q, qg = o.quaternions(r0, rg)
         quats = np.empty((len(t), 4))
         quats[0] = q
         for i in range(1, len(t)):
@@ -148,9 +137,7 @@ def _rk4_gamma(gamma, omega, u, h, kk, dd, wrap):
 def _rk_reference(o, t, tau, r0, rg, w0, force):
     gains = o.gains
     quat = o.kind == "quaternion"
-    qg = so3.matrix_to_quat(rg)
-    q0 = so3.matrix_to_quat(r0)
-    qg = qg if qg @ q0 >= 0 else -qg
+    q0, qg = o.quaternions(r0, rg)
 
     def rhs(time, s):
         f = force(np.array([time]))[0]

@@ -203,6 +203,29 @@ def quat_log(q, shortest: bool = True) -> np.ndarray:
     return np.where(small, 2.0 * v, theta * v / np.where(small, 1.0, nv))
 
 
+def goal_quaternion(q0, qg, turn=None) -> np.ndarray:
+    """The sign of the goal quaternion ``q_g`` for a movement starting at ``q0`` (Ude et al. 2014).
+
+    Ude's error ``2 log(q_g * conj(q))`` lives on S^3, not SO(3): ``q_g`` and ``-q_g`` are the same
+    rotation but are reached by turning opposite ways round.  ``turn`` is the demonstrated turn
+    ``q_gd * conj(q_0d)`` (on the demonstration's continuous quaternion path) or ``None``.
+
+    * Demonstrated turn up to a half turn (``turn_w >= 0``) or unknown: ``q_g . q0 >= 0``, the
+      shortest way round (angle in ``[0, pi]``), which the matrix DMP takes too.
+    * Demonstrated turn beyond a half turn (``turn_w < 0``): the sign whose turn
+      ``q_g * conj(q0)`` is nearest on S^3 to the demonstrated one, so the demonstration's own
+      goal is ``q_gd`` itself (no flip: flipping it would make the error run away from the goal)
+      and a goal near it is reached the same way round, by more than half a turn.
+    """
+    q0 = np.asarray(q0, dtype=float)
+    qg = np.asarray(qg, dtype=float)
+    if turn is not None and turn[0] < 0.0:
+        side = float(quat_multiply(qg, quat_conjugate(q0)) @ np.asarray(turn, dtype=float))
+    else:
+        side = float(qg @ q0)
+    return qg if side >= 0.0 else -qg
+
+
 def quat_continuous(q) -> np.ndarray:
     """Flip signs along a sequence ``(T, 4)`` so that consecutive quaternions have ``q_i . q_{i-1} >= 0``.
 

@@ -175,7 +175,7 @@ class DmpDiagram(Diagram):
         error = "quaternion" if dmp.kind == "quaternion" else "matrix"
         rot = self._add("orientation.transformation", RotationalTransformationSystem(
             r0, rg, dmp.gains.alpha_y_dot, dmp.gains.alpha_y, self.tau, start_angular_velocity,
-            error, self.time_step))
+            error, self.time_step, turn=dmp.turn()))
         self._b.Connect(self._phase(dmp.gains.alpha_x), forcing.phase_port)
         self._b.Connect(forcing.forcing_port, rot.forcing_port)
         self._input("dmp.temporal_scale", rot.temporal_scale_port)

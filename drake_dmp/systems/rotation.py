@@ -6,8 +6,9 @@
 
 with ``gamma = log(R_g R^T)`` (2.14, :func:`drake_dmp.dmp.so3.rotation_error`) for the matrix
 DMP, or Ude et al.'s (2014) ``gamma = 2 log(q_g * conj(q))`` on the continuous quaternion (the
-goal's sign aligned with the start's once, so the error may exceed pi) for the quaternion DMP,
-exactly as :mod:`drake_dmp.dmp.rollout` does.  The acceleration is
+goal's sign chosen once per goal by :func:`drake_dmp.dmp.so3.goal_quaternion` from the start and
+the demonstrated ``turn``, so the error may exceed pi) for the quaternion DMP, exactly as
+:mod:`drake_dmp.dmp.rollout` does.  The acceleration is
 :func:`drake_dmp.dmp.dynamics.transformation_acceleration`, the function the learner inverts (2.16).
 
 State:
@@ -62,14 +63,14 @@ class RotationalTransformationSystem(LeafSystem):
     """Inputs ``goal`` (quaternion w, x, y, z), ``forcing`` (3), ``temporal_scale`` (optional).
 
     ``start`` and ``goal`` are rotation matrices (``goal`` is used while the input is not
-    connected).  Outputs ``orientation`` (unit quaternion, ``w >= 0``), ``rotation_matrix``
+    connected); ``turn`` is the quaternion DMP's demonstrated turn (``OrientationDmp.turn()``).  Outputs ``orientation`` (unit quaternion, ``w >= 0``), ``rotation_matrix``
     (9, row-major), ``angular_velocity`` (world frame, ``dR/dt = [omega]x R``), ``euler_zyx``
     (A.7-A.9) and ``angular_acceleration``.
     """
 
     def __init__(self, start, goal=None, alpha_y_dot: float = 25.0, alpha_y: float = 4.0,
                  tau: float = 1.0, start_angular_velocity=None, error: str = "matrix",
-                 time_step: float | None = None):
+                 time_step: float | None = None, turn=None):
         super().__init__()
         r0 = so3.check_rotations(check_array("start_orientation", start, (3, 3)), "start_orientation")
         rg = r0 if goal is None else so3.check_rotations(check_array("goal_orientation", goal, (3, 3)),
@@ -79,6 +80,9 @@ class RotationalTransformationSystem(LeafSystem):
         if error not in ERRORS:
             raise field_error(ParameterError, "error", error, f"must be one of {ERRORS}")
         self.error = error
+        # the demonstrated turn q_gd * conj(q_0d) (quaternion error only): beyond a half turn it
+        # makes goals be reached the long way round, as demonstrated (so3.goal_quaternion)
+        self.turn = None if turn is None else check_array("turn", turn, (4,))
         self.alpha_y_dot = check_positive("alpha_y_dot", alpha_y_dot)
         self.alpha_y = check_positive("alpha_y", alpha_y)
         self.tau = check_positive("tau", tau)
@@ -141,7 +145,7 @@ class RotationalTransformationSystem(LeafSystem):
             matrix = _quat_to_matrix(q)
         else:  # the constructor's matrix itself, not its round trip through a quaternion
             q, matrix = self.default_goal, self._goal_matrix
-        q = q if q @ self._q0 >= 0 else -q  # Ude's error: goal on the start's hemisphere
+        q = so3.goal_quaternion(self._q0, q, self.turn)  # Ude's error on S^3: which way round
         value.set_value(np.concatenate([matrix.reshape(9), q]))
 
     def rotation_error(self, context) -> np.ndarray:

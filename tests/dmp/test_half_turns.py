@@ -1,0 +1,73 @@
+"""Demonstrated turns near and beyond a half turn (QA of issue 2).
+
+The quaternion DMP (Ude et al. 2014) works on S^3: learned against the continuous goal
+quaternion, its error may exceed pi, so it reproduces turns of more than 180 deg.  The matrix DMP's
+``log(R_g R^T)`` wraps at pi (inherent to 2.14): it warns, and names the quaternion kind.
+"""
+
+import numpy as np
+import pytest
+
+from drake_dmp.demonstrations.types import Demonstration
+from drake_dmp.dmp import so3
+from drake_dmp.dmp.learn import fit
+from drake_dmp.dmp.model import DmpModel, load
+
+AXIS = np.array([0.0, 0.6, 0.8])
+
+
+def turn_demo(degrees: float, samples: int = 200) -> Demonstration:
+    """A minimum-jerk turn of ``degrees`` about a fixed axis, from a tilted start, over 2 s."""
+    t = np.linspace(0.0, 2.0, samples)
+    s = t / 2.0
+    angle = np.radians(degrees) * (10 * s**3 - 15 * s**4 + 6 * s**5)
+    r0 = so3.euler_zyx_to_matrix([0.3, -0.2, 0.5])
+    return Demonstration(t, None, so3.exp_so3(angle[:, None] * AXIS) @ r0)
+
+
+def angle_deg(a, b) -> np.ndarray:
+    return np.degrees(np.linalg.norm(so3.rotation_error(a, b), axis=-1))
+
+
+@pytest.mark.parametrize("degrees", [179.9, 181.0, 200.0, 300.0])
+def test_quaternion_dmp_reproduces_turns_beyond_a_half_turn(degrees, tmp_path):
+    demo = turn_demo(degrees)
+    model = fit(demo, orientation="quaternion")
+    turn = np.linalg.norm(model.orientation.displacement())
+    assert np.degrees(turn) == pytest.approx(degrees, abs=1e-6)  # the continuous turn, not its complement
+    back = load(model.save(tmp_path / "m.json"))  # the way round survives the file
+    for m, method in ((model, "rk4"), (model, "thesis"), (model, "rk"), (back, "rk4")):
+        traj = m.rollout(method=method)
+        err = angle_deg(traj.orientations, demo.orientations)
+        assert err.max() < 5.0, (method, err.max())
+        assert err[-1] < 0.1, (method, err[-1])
+    assert np.abs(model.orientation.weights).max() < 5e3  # no fight against a wrong-way error
+
+
+def test_new_goal_near_a_long_demonstrated_turn_is_reached_the_same_way_round():
+    model = fit(turn_demo(300.0), orientation="quaternion")
+    r0 = model.orientation.start
+    for degrees in (280.0, 320.0):
+        goal = so3.exp_so3(np.radians(degrees) * AXIS) @ r0
+        traj = model.rollout(goal_orientation=goal)
+        assert angle_deg(goal, traj.orientations[-1]) < 0.1
+        q = traj.quaternions  # continuous: its total turn is the angle actually travelled
+        travelled = np.linalg.norm(so3.quat_log(so3.quat_multiply(q[-1], so3.quat_conjugate(q[0])), shortest=False))
+        assert np.degrees(travelled) == pytest.approx(degrees, abs=0.5)
+
+
+def test_short_demonstrations_keep_the_shortest_way_to_any_goal():
+    """Below a half turn nothing changed: a new goal is reached the short way (as by the matrix DMP)."""
+    model = fit(turn_demo(90.0), orientation="quaternion")
+    r0 = model.orientation.start
+    goal = so3.exp_so3(np.radians(-100.0) * AXIS) @ r0
+    assert np.degrees(np.linalg.norm(model.orientation.displacement(r0, goal))) == pytest.approx(100.0)
+
+
+def test_model_files_without_goal_quaternion_still_load():
+    model = fit(turn_demo(120.0), orientation="quaternion")
+    data = model.to_dict()
+    del data["orientation"]["goal_quaternion"]
+    old = DmpModel.from_dict(data)
+    assert old.orientation.goal_quaternion is None
+    np.testing.assert_allclose(old.rollout().orientations, model.rollout().orientations, atol=1e-12)
