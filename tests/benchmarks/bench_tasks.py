@@ -8,7 +8,8 @@
   per wall second of the contact simulation itself (``Simulator.AdvanceTo`` loop, as the task
   layer times it), for the demonstration run and for the DMP run;
 * ``sweep``: the same small validation sweep (``tasks.validate.run_cases``, nominal cases of
-  reach and push-one, 2 seeds each; quick: reach only) on 1 and on 2 workers.  One worker runs
+  reach and push-one, 2 seeds each; quick: reach only; cases prepared as ``drake-dmp validate``
+  prepares them) on 1 and on 2 workers.  One worker runs
   the cases in this process (what ``drake-dmp validate --workers 1`` does), two workers run
   them in a process pool whose start-up (importing pydrake in each worker) is part of the time;
   the demonstrations are recorded and learned once, before both sweeps, and not timed.
@@ -61,7 +62,7 @@ def _one_task(task: str, scenario, seed: int = 0) -> dict:
     rec = record(task, scenario, seed)
     demo_sim, demo_wall = float(rec.log.t[-1]), float(rec.log.wall_seconds)
     model = learn(rec.demo, task)
-    out = execute(task, scenario, model, rec.demo)
+    out = execute(task, scenario, model, rec.demo, segments=getattr(rec, "segments", None))
     rtf = out.sim_seconds / out.wall_seconds if out.wall_seconds else None
     row = {"task": task, "success": bool(out.success), "reason": out.reason,
            "sim_seconds": out.sim_seconds, "wall_seconds": out.wall_seconds, "rtf": rtf,
@@ -107,6 +108,10 @@ def _prepare_cases(task_names, seeds: int, folder: Path):
     for task in task_names:
         rec = record(task, scenario, 0)
         demo_path = save_demonstration(rec.demo, folder / f"{task}.npz")
+        if getattr(rec, "segments", None) is not None:  # as `drake-dmp validate` prepares a case
+            from drake_dmp.tasks.demonstrator import save_segments
+
+            save_segments(rec.segments, f"{demo_path}.segments.json")
         model_path = learn(rec.demo, task).save(folder / f"{task}.json")
         files[task] = (str(model_path), str(demo_path))
     return [Case(task, s, seed, *files[task]) for task, s, seed in plan(task_names, ["nominal"], seeds)]
