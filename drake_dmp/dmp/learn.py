@@ -159,15 +159,32 @@ def _quat_error_series(r: np.ndarray) -> np.ndarray:
     return so3.quat_log(so3.quat_multiply(q[-1], so3.quat_conjugate(q)), shortest=False)
 
 
+HALF_TURN_MARGIN = np.radians(5.0)  # the matrix DMP fails from ~0.5 deg short of a half turn on
+
+
+def _warn_half_turn(series) -> None:
+    """Warn when a demonstration is, at some sample, within ``HALF_TURN_MARGIN`` of a half turn
+    from its goal or beyond (measured on the continuous quaternion path, which does not wrap).
+
+    There ``log(R_g R^T)`` of 2.14 jumps to the antipode: the matrix DMP's learned error is not the
+    demonstrated one, and the rollout misses the demonstration by up to 180 deg (inherent to 2.14).
+    """
+    for i, (_, r) in enumerate(series):
+        turn = float(np.linalg.norm(_quat_error_series(r), axis=-1).max())
+        if turn > np.pi - HALF_TURN_MARGIN:
+            log.warning("demos[%d].orientations: the demonstration is up to %.1f deg from its goal; the "
+                        "matrix DMP's log(R_g R^T) wraps at 180 deg and fails near and beyond a half "
+                        "turn: use orientation='quaternion' (Ude et al. 2014, on S^3), which "
+                        "reproduces turns of more than 180 deg", i, np.degrees(turn))
+
+
 def _fit_rotation(series, kind, n_basis, cfg: Preset, horizon, smooth) -> OrientationDmp:
     g_ = cfg.gains
     basis = Basis.make(n_basis, g_.alpha_x, horizon, cfg.placement, cfg.overlap)
     errors = [(_quat_error_series(r) if kind == "quaternion" else so3.rotation_error(r[-1], r)) for _, r in series]
     size = float(np.linalg.norm(errors[0], axis=-1).max())
-    if kind == "matrix" and size > 0.9 * np.pi:
-        log.warning("the demonstration comes within %.0f deg of a half turn from its goal: the matrix "
-                    "log wraps at pi there (use orientation='quaternion' for Ude's continuous error)",
-                    np.degrees(np.pi - size))
+    if kind == "matrix":
+        _warn_half_turn(series)
     unit = np.abs(errors[0][0]) <= cfg.unit_tol * size
     rows = []
     for (t, r), e in zip(series, errors):

@@ -5,6 +5,8 @@ quaternion, its error may exceed pi, so it reproduces turns of more than 180 deg
 ``log(R_g R^T)`` wraps at pi (inherent to 2.14): it warns, and names the quaternion kind.
 """
 
+import logging
+
 import numpy as np
 import pytest
 
@@ -71,3 +73,19 @@ def test_model_files_without_goal_quaternion_still_load():
     old = DmpModel.from_dict(data)
     assert old.orientation.goal_quaternion is None
     np.testing.assert_allclose(old.rollout().orientations, model.rollout().orientations, atol=1e-12)
+@pytest.mark.parametrize("degrees", [176.0, 179.6, 180.0, 180.5, 200.0, 300.0])
+def test_matrix_dmp_warns_near_and_beyond_a_half_turn(degrees, caplog):
+    demo = turn_demo(degrees, samples=100)
+    with caplog.at_level(logging.WARNING, logger="drake_dmp.dmp.learn"):
+        fit(demo, orientation="matrix")
+    assert any("orientation='quaternion'" in r.getMessage() and "demos[0].orientations" in r.getMessage()
+               for r in caplog.records), caplog.text
+    traj = fit(demo, orientation="quaternion").rollout()
+    assert angle_deg(traj.orientations, demo.orientations).max() < 5.0
+
+
+def test_matrix_dmp_is_quiet_on_ordinary_turns(caplog):
+    with caplog.at_level(logging.WARNING, logger="drake_dmp.dmp.learn"):
+        model = fit(turn_demo(150.0, samples=100), orientation="matrix", rotation_basis=30)
+    assert not caplog.records
+    assert angle_deg(model.rollout().orientations, turn_demo(150.0, samples=100).orientations).max() < 5.0
