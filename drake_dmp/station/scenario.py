@@ -242,6 +242,26 @@ def _check_keys(raw, schema, path: str) -> None:
             _check_keys(value, sub, where)
 
 
+def _is_number(value) -> bool:
+    """A YAML scalar that the typed load turns into a float.
+
+    The untyped ``yaml_load`` follows YAML 1.1, where ``5.0e6`` (no sign after the ``e``) is a
+    *string*; ``yaml_load_typed`` reads it as the float the schema asks for, so accept any string
+    that parses as a float here.
+    """
+    if isinstance(value, bool):
+        return False
+    if isinstance(value, (int, float)):
+        return True
+    if isinstance(value, str):
+        try:
+            float(value)
+        except ValueError:
+            return False
+        return True
+    return False
+
+
 def _check_leaf(value, annotation, where: str) -> None:
     """Name the field of a wrongly typed number or list of numbers (Drake names neither)."""
     kind = annotation
@@ -250,10 +270,9 @@ def _check_leaf(value, annotation, where: str) -> None:
             return
         kind = next(a for a in typing.get_args(annotation) if a is not type(None))
     if typing.get_origin(kind) is list and typing.get_args(kind) == (float,):
-        ok = isinstance(value, list) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-        if not ok:
+        if not (isinstance(value, list) and all(_is_number(v) for v in value)):
             raise field_error(ScenarioError, where, value, "must be a list of numbers")
-    elif kind is float and (isinstance(value, bool) or not isinstance(value, (int, float))):
+    elif kind is float and not _is_number(value):
         raise field_error(ScenarioError, where, value, "must be a number")
     elif kind is str and not isinstance(value, str):
         raise field_error(ScenarioError, where, value, "must be a string")

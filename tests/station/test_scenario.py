@@ -82,3 +82,11 @@ def test_cube_overlap_agrees_with_distance(x, y, yaw0, yaw1, dist, angle):
             validate_scenario(s)
     elif dist > circumscribed * 1.001:
         assert len(validate_scenario(s).cubes) == 2
+
+
+def test_scientific_notation_is_a_number():
+    """YAML 1.1 reads ``5.0e6`` as a string untyped; the scenario loader must still take it."""
+    s = scenario_from_yaml("plant: {hydroelastic_modulus: 5.0e6, time_step: 1e-2}\n"
+                           "cubes: [{name: a, size: [4.5e-2, 2.8e-2, 4.5e-2]}]")
+    assert s.plant.hydroelastic_modulus == 5.0e6 and s.plant.time_step == 0.01
+    assert s.cubes[0].size == [0.045, 0.028, 0.045]
