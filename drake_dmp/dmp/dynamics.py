@@ -56,6 +56,31 @@ def transformation_acceleration(error, velocity, forcing_value, tau: float,
             + forcing_value) / tau**2
 
 
+def affine_coefficients(tau: float, alpha_y_dot: float, alpha_y: float) -> tuple[float, float, float]:
+    """``(k, d, u)`` with ``transformation_acceleration(e, v, F) = k e - d v + u F``.
+
+    The transformation system is affine in ``(e, v, F)``; probing the one formula above with unit
+    inputs gives its coefficients without writing it a second time.  The linear recursions and the
+    plain-float RK4 stages of the rollout evaluate the acceleration through these.
+    """
+    def acc(e, v, f):
+        return float(transformation_acceleration(e, v, f, tau, alpha_y_dot, alpha_y))
+
+    return acc(1.0, 0.0, 0.0), -acc(0.0, 1.0, 0.0), acc(0.0, 0.0, 1.0)
+
+
+def thesis_step(y, v, a, dt: float, advance=None):
+    """One step of the thesis's fixed-step scheme (semi-implicit Euler), ``-> (y_new, v_new)``.
+
+    ``v_new = v + a dt`` (2.13 / 2.21), then ``y_new = y + v_new dt`` (2.13) with the *new*
+    velocity; for orientation ``advance(R, v_new dt)`` moves the rotation instead (2.23:
+    ``R_new = exp(dt [omega]x) R``, :func:`.so3.advance_rotation` / :func:`.so3.advance_quaternion`).
+    The numpy rollout (which probes it as a linear map) and the discrete Drake systems call this.
+    """
+    v_new = v + a * dt
+    return (y + v_new * dt if advance is None else advance(y, v_new * dt)), v_new
+
+
 def forcing_target(error, velocity, acceleration, tau: float, alpha_y_dot: float,
                    alpha_y: float):
     """The forcing a demonstration needs, 2.8/2.16: the inverse of the acceleration above."""

@@ -156,7 +156,7 @@ def _quat_error_series(r: np.ndarray) -> np.ndarray:
     the error run from 360 - turn up to 360 deg, away from the goal, and jump to 0 at the end.)
     """
     q = _continuous_quaternions(r)
-    return so3.quat_log(so3.quat_multiply(q[-1], so3.quat_conjugate(q)), shortest=False)
+    return so3.quat_error(q[-1], q)
 
 
 HALF_TURN_MARGIN = np.radians(5.0)  # the matrix DMP fails from ~0.5 deg short of a half turn on

@@ -127,7 +127,7 @@ class OrientationDmp:
         for the quaternion kind ``2 log(q_g * conj(q_0))`` (norm up to 2 pi, Ude et al. 2014)."""
         if self.kind == "quaternion":
             q0, qg = self.quaternions(start_r, goal_r)
-            return so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q0)), shortest=False)
+            return so3.quat_error(qg, q0)
         r0 = self.start if start_r is None else np.asarray(start_r, float)
         rg = self.goal if goal_r is None else np.asarray(goal_r, float)
         return so3.rotation_error(rg, r0)

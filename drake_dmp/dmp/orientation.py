@@ -64,14 +64,12 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="rk4", substeps=None):
             if wrap:
                 err = so3.rotation_error(rg, r[i - 1])
             else:
-                err = so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q)), shortest=False)
+                err = so3.quat_error(qg, q)
             acc = dynamics.transformation_acceleration(err, omega[i - 1], f[i - 1], tau, d, gains.alpha_y)
-            omega[i] = omega[i - 1] + acc * dt
-            if wrap:
-                r[i] = so3.exp_so3(dt * omega[i]) @ r[i - 1]
+            if wrap:  # 2.21, then 2.23
+                r[i], omega[i] = dynamics.thesis_step(r[i - 1], omega[i - 1], acc, dt, so3.advance_rotation)
             else:
-                q = so3.quat_multiply(so3.quat_exp(dt * omega[i]), q)
-                q /= np.linalg.norm(q)
+                q, omega[i] = dynamics.thesis_step(q, omega[i - 1], acc, dt, so3.advance_quaternion)
                 quats[i] = q
         if not wrap:
             r[1:] = so3.quat_to_matrix(quats[1:])
@@ -87,8 +85,10 @@ def _rk4_gamma(gamma, omega, u, h, kk, dd, wrap):
     ``u`` holds the forcing's acceleration at every step and midpoint (``2 n + 1`` rows).  Per
     stage: ``gamma' = -(w + gamma x w / 2 + c(|gamma|) gamma x (gamma x w))`` with
     ``c = (1 - (th/2) cot(th/2)) / th^2`` (series near 0, finite up to 2 pi) and
-    ``omega' = kk gamma - dd omega + u``.  Written out in scalars: a numpy call on a 3-vector
-    costs more than the arithmetic.
+    ``omega' = kk gamma - dd omega + u``: the transformation acceleration in its affine form, with
+    ``(kk, dd, uu)`` from :func:`.dynamics.affine_coefficients` (probed from the one formula; a
+    test checks the two agree).  Written out in scalars: a numpy call on a 3-vector costs more
+    than the arithmetic.
     """
     sqrt, cos, sin, pi = math.sqrt, math.cos, math.sin, math.pi
 
@@ -144,9 +144,8 @@ def _rk_reference(o, t, tau, r0, rg, w0, force):
         w = s[-3:]
         if quat:
             q = s[:4] / np.linalg.norm(s[:4])
-            err = so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q)), shortest=False)
-            dq = 0.5 * so3.quat_multiply(np.concatenate([[0.0], w]), q)
-            head = dq
+            err = so3.quat_error(qg, q)
+            head = so3.quat_rate(q, w)
         else:
             r = s[:9].reshape(3, 3)
             err = so3.rotation_error(rg, r)

@@ -148,24 +148,67 @@ def matrix_to_euler_zyx(r, lock_tol: float = 1e-9) -> np.ndarray:
 
 
 def quat_to_matrix(q) -> np.ndarray:
-    """Unit quaternion ``(w, x, y, z)`` -> rotation matrix (normalises first)."""
+    """Unit quaternion ``(w, x, y, z)`` -> rotation matrix (normalises first).
+
+    One quaternion takes a scalar path (the Drake systems call it once per derivative
+    evaluation); arrays go through scipy.  Both are the same map, checked in the tests.
+    """
     q = np.asarray(q, dtype=float)
+    if q.shape == (4,):
+        w, x, y, z = (float(c) for c in q)
+        n2 = w * w + x * x + y * y + z * z
+        if n2 > 0.0:
+            s = 2.0 / n2
+            return np.array([[1.0 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y)],
+                             [s * (x * y + w * z), 1.0 - s * (x * x + z * z), s * (y * z - w * x)],
+                             [s * (x * z - w * y), s * (y * z + w * x), 1.0 - s * (x * x + y * y)]])
     return Rotation.from_quat(q[..., [1, 2, 3, 0]].reshape(-1, 4)).as_matrix().reshape(
         q.shape[:-1] + (3, 3))
 
 
 def matrix_to_quat(r) -> np.ndarray:
-    """Rotation matrix -> unit quaternion ``(w, x, y, z)`` with ``w >= 0``."""
+    """Rotation matrix -> unit quaternion ``(w, x, y, z)`` with ``w >= 0``.
+
+    One matrix takes a scalar path (Shepperd's method: the largest of ``4 w^2, 4 x^2, ...`` under
+    the square root); arrays go through scipy.  Both are the same map, checked in the tests.
+    """
     r = np.asarray(r, dtype=float)
+    if r.shape == (3, 3):
+        return _matrix_to_quat_single(r)
     q = Rotation.from_matrix(r.reshape(-1, 3, 3)).as_quat()[:, [3, 0, 1, 2]]
     q = np.where(q[:, :1] < 0, -q, q)
     return q.reshape(r.shape[:-2] + (4,))
+
+
+def _matrix_to_quat_single(r: np.ndarray) -> np.ndarray:
+    (a, b, c), (d, e, f), (g, h, i) = r.tolist()
+    tr = a + e + i
+    if tr >= max(a, e, i):
+        s = 2.0 * math.sqrt(max(1.0 + tr, 0.0))
+        q = (0.25 * s, (h - f) / s, (c - g) / s, (d - b) / s)
+    elif a >= e and a >= i:
+        s = 2.0 * math.sqrt(max(1.0 + a - e - i, 0.0))
+        q = ((h - f) / s, 0.25 * s, (b + d) / s, (c + g) / s)
+    elif e >= i:
+        s = 2.0 * math.sqrt(max(1.0 + e - a - i, 0.0))
+        q = ((c - g) / s, (b + d) / s, 0.25 * s, (f + h) / s)
+    else:
+        s = 2.0 * math.sqrt(max(1.0 + i - a - e, 0.0))
+        q = ((d - b) / s, (c + g) / s, (f + h) / s, 0.25 * s)
+    k = 1.0 / math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    k = -k if q[0] < 0.0 else k
+    return np.array([k * q[0], k * q[1], k * q[2], k * q[3]])
 
 
 def quat_multiply(p, q) -> np.ndarray:
     """Hamilton product ``p * q`` of ``(w, x, y, z)`` quaternions."""
     p = np.asarray(p, dtype=float)
     q = np.asarray(q, dtype=float)
+    if p.shape == (4,) and q.shape == (4,):  # one product: scalar arithmetic, same formula
+        a, b, c, d = (float(v) for v in p)
+        e, f, g, h = (float(v) for v in q)
+        return np.array([a * e - b * f - c * g - d * h, a * f + e * b + c * h - d * g,
+                         a * g + e * c + d * f - b * h, a * h + e * d + b * g - c * f])
     pw, pv = p[..., :1], p[..., 1:]
     qw, qv = q[..., :1], q[..., 1:]
     w = pw * qw - np.sum(pv * qv, -1, keepdims=True)
@@ -175,12 +218,29 @@ def quat_multiply(p, q) -> np.ndarray:
 
 def quat_conjugate(q) -> np.ndarray:
     q = np.asarray(q, dtype=float)
+    if q.shape == (4,):
+        return np.array([q[0], -q[1], -q[2], -q[3]])
     return np.concatenate([q[..., :1], -q[..., 1:]], -1)
+
+
+def quat_error(q_goal, q) -> np.ndarray:
+    """Ude et al.'s (2014) orientation error ``2 log(q_g * conj(q))`` on S^3 (norm up to 2 pi).
+
+    ``q`` need not be normalised.  The learner, the numpy rollouts and the Drake system call this.
+    """
+    q = np.asarray(q, dtype=float)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return quat_log(quat_multiply(q_goal, quat_conjugate(q)), shortest=False)
 
 
 def quat_exp(w) -> np.ndarray:
     """Rotation vector ``w`` -> unit quaternion ``exp(w / 2)`` (Ude et al. 2014)."""
     w = np.asarray(w, dtype=float)
+    if w.shape == (3,):  # one vector: scalar arithmetic, same formula and series switch
+        x, y, z = float(w[0]), float(w[1]), float(w[2])
+        th = math.sqrt(x * x + y * y + z * z)
+        k = 0.5 - th * th / 48.0 if th < 1e-8 else math.sin(0.5 * th) / th
+        return np.array([math.cos(0.5 * th), k * x, k * y, k * z])
     theta = np.linalg.norm(w, axis=-1, keepdims=True)
     small = theta < 1e-8
     k = np.where(small, 0.5 - theta**2 / 48.0, np.sin(0.5 * theta) / np.where(small, 1.0, theta))
@@ -194,6 +254,13 @@ def quat_log(q, shortest: bool = True) -> np.ndarray:
     sign, as Ude et al. 2014's quaternion error ``2 log(q_g * conj(q))`` does (angle in ``[0, 2 pi]``).
     """
     q = np.asarray(q, dtype=float)
+    if q.shape == (4,):  # one quaternion: scalar arithmetic, same formula
+        w, x, y, z = (float(c) for c in q)
+        if shortest and w < 0.0:
+            w, x, y, z = -w, -x, -y, -z
+        nv = math.sqrt(x * x + y * y + z * z)
+        k = 2.0 if nv < 1e-12 else 2.0 * math.atan2(nv, w) / nv
+        return np.array([k * x, k * y, k * z])
     if shortest:
         q = np.where(q[..., :1] < 0, -q, q)
     v = q[..., 1:]
@@ -201,6 +268,27 @@ def quat_log(q, shortest: bool = True) -> np.ndarray:
     theta = 2.0 * np.arctan2(nv, q[..., :1])
     small = nv < 1e-12
     return np.where(small, 2.0 * v, theta * v / np.where(small, 1.0, nv))
+
+
+def quat_rate(q, w) -> np.ndarray:
+    """``dq/dt = 1/2 [0, omega] * q`` (Hamilton product): the quaternion of ``dR/dt = [omega]x R``.
+
+    ``omega`` is the world-frame angular velocity; the rate keeps ``|q|`` constant along the flow.
+    """
+    q = np.asarray(q, dtype=float)
+    w = np.asarray(w, dtype=float)
+    return 0.5 * quat_multiply(np.concatenate([np.zeros(w.shape[:-1] + (1,)), w], -1), q)
+
+
+def advance_rotation(r, dphi) -> np.ndarray:
+    """``exp([dphi]x) R``: the rotation step of 2.23 (``dphi = dt omega``, world frame)."""
+    return exp_so3(dphi) @ np.asarray(r, dtype=float)
+
+
+def advance_quaternion(q, dphi) -> np.ndarray:
+    """``exp(dphi / 2) * q``, normalised: 2.23 on S^3 (Ude et al. 2014), keeps the sign's path."""
+    out = quat_multiply(quat_exp(dphi), q)
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)
 
 
 def goal_quaternion(q0, qg, turn=None) -> np.ndarray:

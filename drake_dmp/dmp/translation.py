@@ -25,15 +25,20 @@ def _grid(t: np.ndarray, substeps: int) -> np.ndarray:
 
 
 def _linear_coefficients(tau, gains) -> tuple[float, float, float]:
-    """``a = -k (y - g) - d v + u F``: the coefficients of :func:`.dynamics.transformation_acceleration`.
+    """``a = -k (y - g) - d v + u F``: :func:`.dynamics.affine_coefficients` of these gains."""
+    return dynamics.affine_coefficients(tau, gains.alpha_y_dot, gains.alpha_y)
 
-    The transformation system is affine in ``(g - y, v, F)``; probing the one formula with unit
-    inputs gives the matrix of the linear system without writing the formula a second time.
+
+def _thesis_map(kk: float, dd: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`.dynamics.thesis_step` (2.12/2.13) as ``z_{k+1} = phi z_k + gain u_k`` on ``z = (y - g, v)``.
+
+    The step is linear in ``(y, v, a)`` and ``a = -kk (y - g) - dd v + u``: probing it with unit
+    inputs gives ``phi`` and ``gain`` without writing the update a second time.
     """
-    def acc(e, v, f):
-        return float(dynamics.transformation_acceleration(e, v, f, tau, gains.alpha_y_dot, gains.alpha_y))
-
-    return acc(1.0, 0.0, 0.0), -acc(0.0, 1.0, 0.0), acc(0.0, 0.0, 1.0)
+    (yy, vy), (yv, vv), (ya, va) = (dynamics.thesis_step(*unit, dt)
+                                    for unit in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)))
+    phi = np.array([[yy - kk * ya, yv - dd * ya], [vy - kk * va, vv - dd * va]])
+    return phi, np.array([ya, va])
 
 
 def _expm(m: np.ndarray) -> np.ndarray:
@@ -102,8 +107,8 @@ def translation_rollout(p, t, tau, y0, g, v0, S, b, method="exact", substeps=Non
         # v_i = v + dt a(y, v, F),  y_i = y + dt v_i
         dt = t[1] - t[0]
         u = uu * force(t)
-        phi = np.array([[1.0 - kk * dt * dt, dt * (1.0 - dd * dt)], [-kk * dt, 1.0 - dd * dt]])
-        drive = np.stack([dt * dt * u[:-1], dt * u[:-1]], 1)
+        phi, gain = _thesis_map(kk, dd, dt)
+        drive = gain[None, :, None] * u[:-1, None, :]
         z = linear_recursion(phi, z0, drive)
         y, v = z[:, 0] + g, z[:, 1]
     elif method == "rk":

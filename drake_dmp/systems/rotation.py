@@ -27,23 +27,16 @@ on Euler ZYX angles, A.5) into the same orientation outputs.
 from __future__ import annotations
 
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
-from pydrake.math import RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from ..dmp import so3
-from ..dmp.dynamics import transformation_acceleration
+from ..dmp.dynamics import thesis_step, transformation_acceleration
 from ..dmp.rollout import omega_from_euler_rates
 from ..errors import ParameterError, field_error
 from .common import check_array, check_positive, check_time_step, optional_tau
 
 ERRORS = ("matrix", "quaternion")
-
-
-def _quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w, x, y, z) -> matrix with Drake's C++ (a third of scipy's cost)."""
-    return RotationMatrix(Quaternion(q)).matrix()
 
 
 def _declare_orientation_outputs(system, rotation_of, omega_of, prerequisites):
@@ -130,7 +123,7 @@ class RotationalTransformationSystem(LeafSystem):
         if self._matrix_state:
             value.set_value(self._state(context)[:9].reshape(3, 3))
         else:
-            value.set_value(_quat_to_matrix(self.quaternion(context)))
+            value.set_value(so3.quat_to_matrix(self.quaternion(context)))
 
     def rotation(self, context) -> np.ndarray:
         return self._rotation_cache.Eval(context)
@@ -142,7 +135,7 @@ class RotationalTransformationSystem(LeafSystem):
     def _calc_goal(self, context, value):
         if self.goal_port.HasValue(context):
             q = so3.check_quaternions(self.goal_port.Eval(context), "goal_orientation")
-            matrix = _quat_to_matrix(q)
+            matrix = so3.quat_to_matrix(q)
         else:  # the constructor's matrix itself, not its round trip through a quaternion
             q, matrix = self.default_goal, self._goal_matrix
         q = so3.goal_quaternion(self._q0, q, self.turn)  # Ude's error on S^3: which way round
@@ -152,9 +145,7 @@ class RotationalTransformationSystem(LeafSystem):
         """``gamma`` of 2.14 (matrix) or Ude et al.'s quaternion error, at the context's state."""
         goal = self._goal_cache.Eval(context)
         if self.error == "quaternion":
-            state_q = self._state(context)[:4]
-            return so3.quat_log(so3.quat_multiply(goal[9:], so3.quat_conjugate(state_q / np.linalg.norm(state_q))),
-                                shortest=False)
+            return so3.quat_error(goal[9:], self._state(context)[:4])
         return so3.rotation_error(goal[:9].reshape(3, 3), self.rotation(context))
 
     def angular_acceleration(self, context) -> np.ndarray:
@@ -166,21 +157,19 @@ class RotationalTransformationSystem(LeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         state = self._state(context)
-        q, omega = state[:4], state[4:]
-        wx, wy, wz = omega  # dq/dt = 1/2 [0, omega] * q (Hamilton product), i.e. dR/dt = [omega]x R
-        q_dot = 0.5 * np.array([[0.0, -wx, -wy, -wz], [wx, 0.0, -wz, wy],
-                                [wy, wz, 0.0, -wx], [wz, -wy, wx, 0.0]]) @ q
+        q_dot = so3.quat_rate(state[:4], state[4:])  # dR/dt = [omega]x R on the quaternion
         derivatives.get_mutable_vector().SetFromVector(
             np.concatenate([q_dot, self.angular_acceleration(context)]))
 
     def _discrete_update(self, context, discrete_state):
         state = self._state(context)
-        omega = state[-3:] + self.time_step * self.angular_acceleration(context)     # 2.21
-        if self._matrix_state:
-            head = (so3.exp_so3(self.time_step * omega) @ state[:9].reshape(3, 3)).reshape(9)  # 2.23
-        else:
-            head = so3.quat_multiply(so3.quat_exp(self.time_step * omega), state[:4])   # 2.23 on S^3
-            head = head / np.linalg.norm(head)
+        acc = self.angular_acceleration(context)
+        if self._matrix_state:  # 2.21, then 2.23
+            head, omega = thesis_step(state[:9].reshape(3, 3), state[-3:], acc, self.time_step,
+                                      so3.advance_rotation)
+            head = head.reshape(9)
+        else:  # 2.21, then 2.23 on S^3
+            head, omega = thesis_step(state[:4], state[-3:], acc, self.time_step, so3.advance_quaternion)
         discrete_state.get_mutable_vector(0).SetFromVector(np.concatenate([head, omega]))
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..dmp.dynamics import transformation_acceleration
+from ..dmp.dynamics import thesis_step, transformation_acceleration
 from .common import check_array, check_positive, check_time_step, optional_tau, optional_vector
 
 
@@ -26,7 +26,8 @@ class TransformationSystem(LeafSystem):
         alpha_y_dot, alpha_y: gains of 2.3.
         tau: temporal scale used while ``temporal_scale`` is not connected.
         time_step: ``None`` for continuous state; ``dt`` for the thesis's semi-implicit Euler update
-            2.13 (``v <- v + a dt``, then ``y <- y + v dt`` with the *new* ``v``).
+            2.13 (``v <- v + a dt``, then ``y <- y + v dt`` with the *new* ``v``;
+            :func:`drake_dmp.dmp.dynamics.thesis_step`, as the numpy rollout).
     """
 
     def __init__(self, start, goal=None, alpha_y_dot: float = 25.0, alpha_y: float = 4.0,
@@ -76,8 +77,7 @@ class TransformationSystem(LeafSystem):
 
     def _discrete_update(self, context, discrete_state):
         state = context.get_discrete_state(0).CopyToVector()
-        v = state[self.dim:] + self.time_step * self.acceleration(context)  # 2.13, velocity first
-        y = state[:self.dim] + self.time_step * v                            # 2.13, new velocity
+        y, v = thesis_step(state[:self.dim], state[self.dim:], self.acceleration(context), self.time_step)  # 2.13
         discrete_state.get_mutable_vector(0).SetFromVector(np.concatenate([y, v]))
 
     def set_start(self, context, start, start_velocity=None) -> None:

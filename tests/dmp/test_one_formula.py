@@ -1,0 +1,76 @@
+"""One formula, one place: the shared step/rate/sign functions and their scalar fast paths."""
+
+import numpy as np
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+from drake_dmp.dmp import dynamics, so3
+from drake_dmp.dmp.translation import _thesis_map, linear_recursion
+
+finite = st.floats(-3.0, 3.0)
+vec3 = st.tuples(finite, finite, finite).map(np.array)
+quat = st.tuples(finite, finite, finite, finite).map(np.array).filter(lambda q: np.linalg.norm(q) > 1e-3)
+positive = st.floats(0.05, 5.0)
+
+
+@given(quat, quat, vec3)
+def test_single_quaternion_paths_equal_the_vectorised_ones(p, q, w):
+    np.testing.assert_allclose(so3.quat_multiply(p, q), so3.quat_multiply(p[None], q[None])[0], atol=1e-12)
+    np.testing.assert_allclose(so3.quat_conjugate(q), so3.quat_conjugate(q[None])[0])
+    np.testing.assert_allclose(so3.quat_exp(w), so3.quat_exp(w[None])[0], atol=1e-13)
+    u = q / np.linalg.norm(q)
+    for shortest in (True, False):
+        np.testing.assert_allclose(so3.quat_log(u, shortest), so3.quat_log(u[None], shortest)[0], atol=1e-12)
+    r = so3.quat_to_matrix(q)
+    np.testing.assert_allclose(r, Rotation.from_quat(q[[1, 2, 3, 0]]).as_matrix(), atol=1e-12)
+    back = so3.matrix_to_quat(r)
+    assert back[0] >= 0 and abs(abs(back @ u) - 1.0) < 1e-9
+    if back[0] > 1e-6:  # the sign convention w >= 0 is ambiguous only at w = 0
+        np.testing.assert_allclose(back, so3.matrix_to_quat(r[None])[0], atol=1e-12)
+
+
+@given(quat, vec3)
+def test_quat_rate_is_the_derivative_of_the_thesis_rotation_step(q, w):
+    u = q / np.linalg.norm(q)
+    h = 1e-6
+    numeric = (so3.advance_quaternion(u, h * w) - u) / h
+    np.testing.assert_allclose(so3.quat_rate(u, w), numeric, atol=1e-5)
+    # both are the quaternion of dR/dt = [omega]x R, advance_rotation's step
+    np.testing.assert_allclose(so3.quat_to_matrix(so3.advance_quaternion(u, 0.3 * w)),
+                               so3.advance_rotation(so3.quat_to_matrix(u), 0.3 * w), atol=1e-12)
+
+
+@given(finite, finite, finite, positive, positive, positive)
+def test_affine_coefficients_reproduce_the_transformation_acceleration(e, v, f, tau, ady, ay):
+    k, d, u = dynamics.affine_coefficients(tau, ady, ay)
+    exact = dynamics.transformation_acceleration(e, v, f, tau, ady, ay)
+    assert abs(k * e - d * v + u * f - exact) <= 1e-9 * max(1.0, abs(k * e), abs(d * v), abs(u * f))
+
+
+@given(st.floats(1e-3, 0.05), positive)
+def test_thesis_recursion_is_the_thesis_step_looped(dt, tau):
+    kk, dd, uu = dynamics.affine_coefficients(tau, 25.0, 4.0)
+    rng = np.random.default_rng(0)
+    u = rng.normal(size=(20, 2))
+    goal = np.array([0.5, -1.0])
+    y, v = np.array([1.0, 2.0]), np.array([0.1, -0.3])
+    phi, gain = _thesis_map(kk, dd, dt)
+    z = linear_recursion(phi, np.stack([y - goal, v]), gain[None, :, None] * u[:-1, None, :])
+    for i in range(1, len(u)):
+        a = dynamics.transformation_acceleration(goal - y, v, u[i - 1] / uu, tau, 25.0, 4.0)
+        y, v = dynamics.thesis_step(y, v, a, dt)
+        np.testing.assert_allclose(z[i, 0] + goal, y, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(z[i, 1], v, rtol=1e-9, atol=1e-9)
+
+
+@given(quat, quat, quat)
+def test_goal_quaternion_picks_a_sign_only(q0, qg, turn):
+    q0, qg, turn = (x / np.linalg.norm(x) for x in (q0, qg, turn))
+    assume(abs(turn[0]) > 1e-9)
+    short = so3.goal_quaternion(q0, qg)
+    assert short @ q0 >= 0 and abs(abs(short @ qg) - 1.0) < 1e-12  # the shortest way round
+    np.testing.assert_array_equal(so3.goal_quaternion(q0, qg, np.abs(turn)), short)  # turn <= half: same
+    long = so3.goal_quaternion(q0, qg, -np.abs(turn))  # a demonstrated turn beyond a half turn
+    assert abs(abs(long @ qg) - 1.0) < 1e-12
+    assert so3.quat_multiply(long, so3.quat_conjugate(q0)) @ -np.abs(turn) >= 0  # nearest to it on S^3
