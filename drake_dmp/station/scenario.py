@@ -14,7 +14,6 @@ or above the table.
 
 import dataclasses as dc
 import logging
-import math
 import types
 import typing
 from pathlib import Path
@@ -131,10 +130,17 @@ class ControlConfig:
     gripper_kd: float = 40.0
     #: Maximum squeezing force of each finger pad [N] (the sheet's 20 N finger effort).
     gripper_force_limit: float = 20.0
-    #: An endpoint error larger than these for ``unreachable_after`` seconds flags the target unreachable.
+    #: Reachability flags (``ik_status``, see ``controllers.ReachabilityMonitor``): the *commanded*
+    #: endpoint further than these from the target ...
     unreachable_position_tol: float = 0.005
     unreachable_angle_tol_deg: float = 2.0
+    #: ... for ``unreachable_after`` seconds while diff IK reports "stuck"/"no solution", or while
+    #: the error shrank by less than the fraction ``unreachable_progress`` over that window.
     unreachable_after: float = 0.3
+    unreachable_progress: float = 0.1
+    #: "blocked": the command has converged but the *measured* endpoint stays further than these.
+    blocked_position_tol: float = 0.01
+    blocked_angle_tol_deg: float = 5.0
 
 
 @dc.dataclass
@@ -231,15 +237,29 @@ def _check_keys(raw, schema, path: str) -> None:
         where = f"{path}.{key}" if path else str(key)
         if key not in fields:
             raise field_error(ScenarioError, where, value, f"unknown key; allowed: {sorted(fields)}")
-        sub = _dataclass_of(fields[key].type)
+        annotation = fields[key].type
+        sub = _dataclass_of(annotation)
         if sub is None:
-            _check_leaf(value, fields[key].type, where)
+            _check_leaf(value, annotation, where)
             continue
-        if isinstance(value, list):
+        if typing.get_origin(annotation) is list:
+            if not isinstance(value, list):
+                raise field_error(ScenarioError, where, value, f"must be a list of mappings ({sub.__name__})")
             for i, item in enumerate(value):
+                if not isinstance(item, dict):
+                    raise field_error(ScenarioError, f"{where}[{i}]", item, f"must be a mapping ({sub.__name__})")
                 _check_keys(item, sub, f"{where}[{i}]")
+        elif value is None and _optional(annotation):
+            continue
+        elif not isinstance(value, dict):
+            what = "null" if value is None else type(value).__name__
+            raise field_error(ScenarioError, where, value, f"must be a mapping ({sub.__name__}), not {what}")
         else:
             _check_keys(value, sub, where)
+
+
+def _optional(annotation) -> bool:
+    return typing.get_origin(annotation) in (typing.Union, types.UnionType) and type(None) in typing.get_args(annotation)
 
 
 def _is_number(value) -> bool:
@@ -290,131 +310,26 @@ def _dataclass_of(annotation):
 
 
 # --------------------------------------------------------------------------------------------
-# validation
-
-def _positive(field: str, value: float) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise field_error(ScenarioError, field, value, "must be a positive finite number")
-
-
-def _vector(field: str, value, n: int, positive: bool = False) -> None:
-    if value is None or len(value) != n or not all(math.isfinite(float(v)) for v in value):
-        raise field_error(ScenarioError, field, value, f"must be {n} finite numbers")
-    if positive and not all(v > 0 for v in value):
-        raise field_error(ScenarioError, field, value, "sizes must be positive")
-
-
-def _footprint(cube: CubeConfig) -> list[tuple[float, float]]:
-    """Corners of a cube's footprint on the table, in world xy."""
-    c, s = math.cos(math.radians(cube.yaw_deg)), math.sin(math.radians(cube.yaw_deg))
-    hx, hy = 0.5 * cube.size[0], 0.5 * cube.size[1]
-    return [(cube.xy[0] + c * x - s * y, cube.xy[1] + s * x + c * y)
-            for x, y in ((hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy))]
-
-
-def _separated(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> bool:
-    """Separating-axis test of two convex polygons (footprints)."""
-    for poly in (a, b):
-        for i in range(len(poly)):
-            (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
-            nx, ny = y1 - y0, x0 - x1
-            pa = [nx * x + ny * y for x, y in a]
-            pb = [nx * x + ny * y for x, y in b]
-            if max(pa) <= min(pb) or max(pb) <= min(pa):
-                return True
-    return False
-
-
-def _on_table(points, table: TableConfig) -> bool:
-    hx, hy = 0.5 * table.size[0], 0.5 * table.size[1]
-    return all(abs(x - table.xy[0]) <= hx + 1e-12 and abs(y - table.xy[1]) <= hy + 1e-12 for x, y in points)
-
+# validation (drake_dmp.station.validation; imported late: it reads the dataclasses' constants)
 
 def validate_scenario(s: Scenario) -> Scenario:
-    """Check a scenario's values; raise :class:`ScenarioError` naming the first bad field."""
-    p = s.plant
-    _positive("plant.time_step", p.time_step)
-    if p.discrete_contact_approximation not in APPROXIMATIONS:
-        raise field_error(ScenarioError, "plant.discrete_contact_approximation", p.discrete_contact_approximation,
-                          f"must be one of {APPROXIMATIONS} (SAP family; TAMSI is deprecated)")
-    if p.contact_model not in CONTACT_MODELS:
-        raise field_error(ScenarioError, "plant.contact_model", p.contact_model, f"must be one of {CONTACT_MODELS}")
-    for name in ("hydroelastic_modulus", "point_stiffness", "corner_sphere_radius"):
-        _positive(f"plant.{name}", getattr(p, name))
-    if not (math.isfinite(p.hunt_crossley_dissipation) and p.hunt_crossley_dissipation >= 0):
-        raise field_error(ScenarioError, "plant.hunt_crossley_dissipation", p.hunt_crossley_dissipation, "must be >= 0")
+    """Check a scenario's values; raise :class:`ScenarioError` naming the first bad field.
 
-    t = s.table
-    _vector("table.size", t.size, 2, positive=True)
-    _vector("table.xy", t.xy, 2)
-    _positive("table.thickness", t.thickness)
-    _positive("table.friction", t.friction)
-    if not 0 < t.height - t.thickness:
-        raise field_error(ScenarioError, "table.height", t.height, "must exceed table.thickness (the floor is z=0)")
-    if t.xy[0] - 0.5 * t.size[0] < 0.25:
-        raise field_error(ScenarioError, "table.xy", t.xy, "the table's near edge must stay >= 0.25 m in front "
-                          "of Baxter's base (it would cut the pedestal)")
+    See :mod:`drake_dmp.station.validation` for what is checked (types, signs, bounds, joint limits,
+    jaw range, cubes and target on the table and within the measured reach of an active arm).
+    """
+    if not isinstance(s, Scenario):
+        raise field_error(ScenarioError, "scenario", type(s).__name__, "must be a Scenario")
+    for f in dc.fields(Scenario):
+        value = getattr(s, f.name)
+        sub = _dataclass_of(f.type)
+        if f.name == "cubes":
+            if not isinstance(value, list) or not all(isinstance(c, CubeConfig) for c in value):
+                raise field_error(ScenarioError, "cubes", value, "must be a list of CubeConfig")
+        elif value is None and f.name == "target_area":
+            continue
+        elif sub is not None and not isinstance(value, sub):
+            raise field_error(ScenarioError, f.name, value, f"must be a {sub.__name__}")
+    from .validation import validate_scenario as _validate
 
-    names = set()
-    for i, c in enumerate(s.cubes):
-        where = f"cubes[{i}]"
-        if not c.name or not c.name.replace("_", "").isalnum():
-            raise field_error(ScenarioError, f"{where}.name", c.name, "must be a non-empty identifier")
-        if c.name in names:
-            raise field_error(ScenarioError, f"{where}.name", c.name, "duplicate cube name")
-        names.add(c.name)
-        _vector(f"{where}.size", c.size, 3, positive=True)
-        _positive(f"{where}.mass", c.mass)
-        _positive(f"{where}.friction", c.friction)
-        _vector(f"{where}.xy", c.xy, 2)
-        _vector(f"{where}.color", c.color, 4)
-        if not _on_table(_footprint(c), t):
-            raise field_error(ScenarioError, f"{where}.xy", c.xy, "the cube's footprint is not on the table")
-        for j, other in enumerate(s.cubes[:i]):
-            if not _separated(_footprint(c), _footprint(other)):
-                raise field_error(ScenarioError, f"{where}.xy", c.xy, f"overlaps cubes[{j}] ({other.name!r})")
-
-    if s.target_area is not None:
-        a = s.target_area
-        _vector("target_area.size", a.size, 2, positive=True)
-        _vector("target_area.xy", a.xy, 2)
-        hx, hy = 0.5 * a.size[0], 0.5 * a.size[1]
-        corners = [(a.xy[0] + sx * hx, a.xy[1] + sy * hy) for sx in (-1, 1) for sy in (-1, 1)]
-        if not _on_table(corners, t):
-            raise field_error(ScenarioError, "target_area.xy", a.xy, "the target area is not on the table")
-
-    b = s.baxter
-    _positive("baxter.base_height", b.base_height)
-    if b.initial_pose not in NAMED_POSES:
-        raise field_error(ScenarioError, "baxter.initial_pose", b.initial_pose, f"must be one of {NAMED_POSES}")
-    for side in SIDES:
-        q = getattr(b, f"{side}_q")
-        if q is not None:
-            _vector(f"baxter.{side}_q", q, 7)
-    if not b.active_arms or any(a not in SIDES for a in b.active_arms) or len(set(b.active_arms)) != len(b.active_arms):
-        raise field_error(ScenarioError, "baxter.active_arms", b.active_arms, "must be a non-empty subset of left/right")
-    if b.initial_gripper_width is not None and not 0 <= b.initial_gripper_width <= 0.2:
-        raise field_error(ScenarioError, "baxter.initial_gripper_width", b.initial_gripper_width, "must be in [0, 0.2] m")
-
-    k = s.control
-    for name in ("diff_ik_period", "max_endpoint_speed", "max_endpoint_angular_speed", "arm_kp", "arm_kd",
-                 "gripper_kp", "gripper_kd", "gripper_force_limit", "unreachable_position_tol",
-                 "unreachable_angle_tol_deg", "unreachable_after"):
-        _positive(f"control.{name}", getattr(k, name))
-    if not 0 < k.velocity_limit_scale <= 1:
-        raise field_error(ScenarioError, "control.velocity_limit_scale", k.velocity_limit_scale, "must be in (0, 1]")
-    if k.joint_centering_gain < 0:
-        raise field_error(ScenarioError, "control.joint_centering_gain", k.joint_centering_gain, "must be >= 0")
-    for side in SIDES:
-        posture = getattr(k, f"{side}_posture")
-        if posture is not None:
-            _vector(f"control.{side}_posture", posture, 7)
-    if k.diff_ik_period < p.time_step:
-        raise field_error(ScenarioError, "control.diff_ik_period", k.diff_ik_period,
-                          f"must be >= plant.time_step={p.time_step}")
-
-    if s.simulator.target_realtime_rate < 0:
-        raise field_error(ScenarioError, "simulator.target_realtime_rate", s.simulator.target_realtime_rate, "must be >= 0")
-    _positive("visualization.publish_period", s.visualization.publish_period)
-    _positive("logging.rate_hz", s.logging.rate_hz)
-    return s
+    return _validate(s)

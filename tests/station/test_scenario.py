@@ -50,6 +50,16 @@ def test_default_scene_contents():
     ("baxter: {left_q: [0, 0, 0]}", "baxter.left_q"),
     ("baxter: {active_arms: [middle]}", "baxter.active_arms"),
     ("control: {velocity_limit_scale: 1.5}", "control.velocity_limit_scale"),
+    ("baxter: {left_q: [0, 5, 0, 0, 0, 0, 0]}", "baxter.left_q[1]"),            # past left_s1's limit
+    ("control: {right_posture: [0, 0, 0, -1, 0, 0, 0]}", "control.right_posture[3]"),
+    ("baxter: {initial_gripper_width: 0.15}", "baxter.initial_gripper_width"),  # jaw opens to ~5.3 cm
+    ("baxter: {base_height: 0.2}", "baxter.base_height"),
+    ("table: {height: 0.1}", "table.height"),
+    ("table: {height: 2.0}", "table.height"),
+    ("cubes: [{name: a, color: [5, -1, 0, 1]}]", "cubes[0].color[0]"),
+    ("cubes: {name: a}", "cubes"),
+    ("cubes: [5]", "cubes[0]"),
+    ("table: null", "table"),
 ])
 def test_bad_scenarios_name_the_field(text, field):
     with pytest.raises(ScenarioError) as info:
@@ -66,8 +76,8 @@ def test_unknown_file_is_a_scenario_error(tmp_path):
         load_scenario(bad)
 
 
-@given(x=st.floats(0.45, 0.9), y=st.floats(-0.5, 0.5), yaw0=st.floats(-180, 180), yaw1=st.floats(-180, 180),
-       dist=st.floats(0.0, 0.2), angle=st.floats(-3.14, 3.14))
+@given(x=st.floats(0.45, 0.6), y=st.floats(-0.3, 0.3), yaw0=st.floats(-180, 180), yaw1=st.floats(-180, 180),
+       dist=st.floats(0.0, 0.1), angle=st.floats(-3.14, 3.14))
 def test_cube_overlap_agrees_with_distance(x, y, yaw0, yaw1, dist, angle):
     """Footprints overlap below the inscribed distance and never beyond the circumscribed one."""
     import math
@@ -90,3 +100,20 @@ def test_scientific_notation_is_a_number():
                            "cubes: [{name: a, size: [4.5e-2, 2.8e-2, 4.5e-2]}]")
     assert s.plant.hydroelastic_modulus == 5.0e6 and s.plant.time_step == 0.01
     assert s.cubes[0].size == [0.045, 0.028, 0.045]
+
+
+def test_python_built_scenario_errors_name_the_field():
+    with pytest.raises(ScenarioError, match=r"^cubes\[0\]\.size\[1\]='x'"):
+        validate_scenario(Scenario(cubes=[CubeConfig(name="a", size=[0.045, "x", 0.045])]))
+    with pytest.raises(ScenarioError, match=r"^table="):
+        validate_scenario(Scenario(table=None))
+
+
+def test_joint_limits_of_the_check_are_the_plants():
+    from drake_dmp.station import facts
+    from drake_dmp.station.controllers import make_controller_plant
+
+    _, baxter = make_controller_plant(Scenario())
+    for side in ("left", "right"):
+        lower, upper = baxter.position_limits(side)
+        assert (facts.arm_position_limits(side)[0] == lower).all() and (facts.arm_position_limits(side)[1] == upper).all()
