@@ -17,8 +17,14 @@ def solve_arm_ik(station, side: str, X_WE: RigidTransform, position_tol: float =
     The other joints stay at the station's initial values; the solution is the one nearest to
     ``q_seed`` (default: the initial configuration).  Raises :class:`UnreachableGoalError`.
     """
-    plant, baxter = station.controller_plant, station.controller_baxter
     q_seed = station.q0 if q_seed is None else np.asarray(q_seed, dtype=float)
+    return solve_arm_ik_on(station.controller_plant, station.controller_baxter, side, X_WE, q_seed,
+                           position_tol, angle_tol)
+
+
+def solve_arm_ik_on(plant, baxter, side: str, X_WE: RigidTransform, q_seed: np.ndarray,
+                    position_tol: float = 1e-4, angle_tol: float = 1e-3) -> np.ndarray:
+    """:func:`solve_arm_ik` on a Baxter-only plant (no station needed); ``q_seed`` is Baxter's full q."""
     ik = InverseKinematics(plant)  # adds the joint limits of the plant
     frame = baxter.gripper_frame(side)
     p = X_WE.translation()

@@ -39,10 +39,12 @@ scenarios use hydroelastic + lagged (SAP's lagged Hunt-Crossley model) at 10 ms;
 with corner spheres is the faster alternative with the same results.  Wall-clock figures vary
 by up to 2x with the machine's load.
 
-Reachability (IK with the gripper within 3 deg of vertical, ``solve_arm_ik``-style, grid of 10 cm):
-for table tops at 0.70, 0.78 and 0.85 m either arm reaches every point x in [0.45, 0.75] m,
-|y| <= 0.6 m at cube-grasp height (+2.25 cm) and 12 cm above, most of x = 0.85 m, none of x >= 0.95
-m; hence the table top at 0.78 m (15 cm below the base) spanning x 0.40 ... 1.00 m.
+Reachability: :mod:`drake_dmp.station.reach` measures how far each arm reaches gripper-down
+(table in :mod:`drake_dmp.station.workspace`: 0.79 m from the s0 axis at the cubes' height on the
+default table, hardly depending on the bearing), so cubes on the centre line are reachable up to
+x ~ 0.81 m and the table's far edge (x = 1.0 m) is not; the scenario validation rejects cubes and
+target areas beyond that reach of every active arm.  The table top sits at 0.78 m (15 cm below
+the base) spanning x 0.40 ... 1.00 m.
 """
 
 from __future__ import annotations

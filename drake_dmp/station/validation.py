@@ -9,7 +9,8 @@ Besides types and signs it bounds what the station can physically do:
   (read from the URDF, :mod:`drake_dmp.station.facts`);
 * ``baxter.initial_gripper_width`` inside the jaw range of both hands (it is used for both);
 * colours in [0, 1]; cube mass up to Baxter's payload, friction up to :data:`MAX_FRICTION`;
-* cubes and the target area on the table, cubes not overlapping.
+* cubes and the target area on the table, cubes not overlapping, and each within the *measured*
+  reach (gripper down, :mod:`drake_dmp.station.workspace`) of at least one active arm.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import math
 import numpy as np
 
 from ..errors import ScenarioError, field_error
-from . import facts
+from . import facts, workspace
 from .geometry import footprint_xy, polygons_separated, yaw_rotation
 
 TABLE_HEIGHT_RANGE = (0.60, 0.90)
@@ -82,6 +83,18 @@ def cube_footprint(cube) -> np.ndarray:
 def _on_table(points, table) -> bool:
     hx, hy = 0.5 * table.size[0], 0.5 * table.size[1]
     return all(abs(x - table.xy[0]) <= hx + 1e-12 and abs(y - table.xy[1]) <= hy + 1e-12 for x, y in points)
+
+
+def _check_reach(field: str, xy, z: float, s) -> None:
+    """``xy`` at height ``z`` is inside the measured gripper-down reach of an active arm."""
+    arms = s.baxter.active_arms
+    margins = {a: workspace.reach_margin(a, xy, z, s.baxter.base_height) for a in arms}
+    best = max(margins, key=margins.get)
+    if margins[best] < 0:
+        raise field_error(ScenarioError, field, list(xy),
+                          f"outside the measured reach of the active arm(s) {list(arms)}: gripper down at "
+                          f"z={z:.3f} m the {best} arm falls {100 * -margins[best]:.1f} cm short "
+                          "(drake_dmp.station.reach)")
 
 
 def validate_scenario(s):
@@ -156,6 +169,7 @@ def validate_scenario(s):
         for j, other in enumerate(s.cubes[:i]):
             if not polygons_separated(cube_footprint(c), cube_footprint(other)):
                 raise field_error(ScenarioError, f"{where}.xy", c.xy, f"overlaps cubes[{j}] ({other.name!r})")
+        _check_reach(f"{where}.xy", c.xy, s.cube_center_z(c), s)
 
     if s.target_area is not None:
         a = s.target_area
@@ -165,6 +179,8 @@ def validate_scenario(s):
         corners = [(a.xy[0] + sx * hx, a.xy[1] + sy * hy) for sx in (-1, 1) for sy in (-1, 1)]
         if not _on_table(corners, t):
             raise field_error(ScenarioError, "target_area.xy", a.xy, "the target area is not on the table")
+        half = 0.5 * (s.cubes[0].size[2] if s.cubes else 0.045)
+        _check_reach("target_area.xy", a.xy, t.height + half, s)
 
     k = s.control
     for name in ("diff_ik_period", "max_endpoint_speed", "max_endpoint_angular_speed", "arm_kp", "arm_kd",

@@ -60,6 +60,8 @@ def test_default_scene_contents():
     ("cubes: {name: a}", "cubes"),
     ("cubes: [5]", "cubes[0]"),
     ("table: null", "table"),
+    ("cubes: [{name: a, xy: [0.95, 0.0]}]", "cubes[0].xy"),                     # on the table, out of reach
+    ("target_area: {xy: [0.92, 0.0], size: [0.1, 0.1]}", "target_area.xy"),
 ])
 def test_bad_scenarios_name_the_field(text, field):
     with pytest.raises(ScenarioError) as info:
@@ -107,6 +109,14 @@ def test_python_built_scenario_errors_name_the_field():
         validate_scenario(Scenario(cubes=[CubeConfig(name="a", size=[0.045, "x", 0.045])]))
     with pytest.raises(ScenarioError, match=r"^table="):
         validate_scenario(Scenario(table=None))
+
+
+def test_reach_check_follows_the_active_arms():
+    """A cube far on the right is reachable by the right arm only."""
+    text = "cubes: [{name: a, xy: [0.55, -0.55]}]\ntarget_area: null\nbaxter: {active_arms: %s}"
+    assert scenario_from_yaml(text % "[right]").cubes[0].xy == [0.55, -0.55]
+    with pytest.raises(ScenarioError, match="cubes\\[0\\].xy=.*left arm falls"):
+        scenario_from_yaml(text % "[left]")
 
 
 def test_joint_limits_of_the_check_are_the_plants():
