@@ -62,14 +62,18 @@ def _one_task(task: str, scenario, seed: int = 0) -> dict:
     rec = record(task, scenario, seed)
     demo_sim, demo_wall = float(rec.log.t[-1]), float(rec.log.wall_seconds)
     model = learn(rec.demo, task)
+    cpu0, wall0 = time.process_time(), time.perf_counter()
     out = execute(task, scenario, model, rec.demo, segments=getattr(rec, "segments", None))
+    cpu, wall_all = time.process_time() - cpu0, time.perf_counter() - wall0
     rtf = out.sim_seconds / out.wall_seconds if out.wall_seconds else None
     row = {"task": task, "success": bool(out.success), "reason": out.reason,
            "sim_seconds": out.sim_seconds, "wall_seconds": out.wall_seconds, "rtf": rtf,
+           "execute_cpu_seconds": cpu, "execute_wall_seconds": wall_all,
+           "rtf_cpu": out.sim_seconds / cpu if cpu else None,
            "demo_sim_seconds": demo_sim, "demo_wall_seconds": demo_wall,
            "demo_rtf": demo_sim / demo_wall if demo_wall else None}
-    row["note"] = (f"DMP run {out.sim_seconds:.1f} s simulated in {out.wall_seconds:.1f} s; demonstration "
-                   f"{demo_sim:.1f} s in {demo_wall:.1f} s; task {'succeeded' if out.success else 'FAILED'}")
+    row["note"] = (f"DMP run {out.sim_seconds:.1f} s simulated in {out.wall_seconds:.1f} s wall; per CPU second "
+                   f"{row['rtf_cpu']:.2f}x; task {'succeeded' if out.success else 'FAILED'}")
     log.info("task %s", row)
     return row
 
@@ -85,13 +89,14 @@ def tasks(quick: bool) -> dict:
         except Exception as exc:  # noqa: BLE001 - one task failing must not hide the others
             log.warning("task %s not measured: %s", task, exc)
             rows.append({"task": task, "rtf": None, "note": f"not measured: {type(exc).__name__}: {exc}"})
-    lines = ["Station, task simulations (real-time factor = simulated s / wall s of the contact simulation):",
-             f"  {'task':11} {'DMP run RTF':>11} {'demo RTF':>9} {'sim s':>6} {'wall s':>7}  outcome"]
+    lines = ["Station, task simulations (real-time factor = simulated s / wall s of the contact simulation;",
+             "  'per CPU s' = simulated s / CPU s of the whole execute call, Diagram build included):",
+             f"  {'task':11} {'DMP run RTF':>11} {'per CPU s':>9} {'demo RTF':>9} {'sim s':>6} {'wall s':>7}  outcome"]
     for r in rows:
         if r.get("rtf") is None:
             lines.append(f"  {r['task']:11} {r['note']}")
             continue
-        lines.append(f"  {r['task']:11} {r['rtf']:11.2f} {r['demo_rtf']:9.2f} {r['sim_seconds']:6.1f} "
+        lines.append(f"  {r['task']:11} {r['rtf']:11.2f} {r['rtf_cpu']:9.2f} {r['demo_rtf']:9.2f} {r['sim_seconds']:6.1f} "
                      f"{r['wall_seconds']:7.1f}  {'success' if r['success'] else 'failure: ' + r['reason']}")
     return {"tasks": rows, "table": "\n".join(lines)}
 
@@ -123,17 +128,30 @@ def sweep(quick: bool) -> dict:
     task_names = ("reach",) if quick else ("reach", "push-one")
     with tempfile.TemporaryDirectory(prefix="drake_dmp_bench_") as tmp:
         cases = _prepare_cases(task_names, 2, Path(tmp))
-        walls, outcomes = {}, {}
+        walls, cpus, outcomes = {}, {}, {}
         for workers in (1, 2):
-            t0 = time.perf_counter()
+            t0, c0, k0 = time.perf_counter(), time.process_time(), _children_cpu()
             rows = run_cases(cases, workers=workers, progress=False)
             walls[workers] = time.perf_counter() - t0
+            # CPU seconds of the cases: this process for 1 worker, the pool's (joined) workers for 2
+            cpus[workers] = (time.process_time() - c0) if workers == 1 else (_children_cpu() - k0)
             outcomes[workers] = [bool(r.get("success")) for r in rows]
             log.info("sweep %d worker(s): %.1f s, success %s", workers, walls[workers], outcomes[workers])
     speedup = walls[1] / walls[2] if walls[2] else None
+    cores = cpus[2] / walls[2] if walls[2] else None
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    note = (f"{len(cases)} cases ({', '.join(task_names)} x nominal x 2 seeds): 1 worker {walls[1]:.1f} s, "
-            f"2 workers {walls[2]:.1f} s; same outcomes: {outcomes[1] == outcomes[2]}; load {load:.1f}")
+    note = (f"{len(cases)} cases ({', '.join(task_names)} x nominal x 2 seeds): 1 worker {walls[1]:.1f} s wall "
+            f"({cpus[1]:.1f} CPU s), 2 workers {walls[2]:.1f} s wall ({cpus[2]:.1f} CPU s, i.e. {cores:.2f} cores "
+            f"busy on average); same outcomes: {outcomes[1] == outcomes[2]}; load average {load:.1f}")
     table = "Validation sweep, 1 vs 2 workers:\n  " + note + f"\n  speedup {speedup:.2f}"
-    return {"cases": len(cases), "wall_1": walls[1], "wall_2": walls[2], "speedup": speedup,
-            "same_outcomes": outcomes[1] == outcomes[2], "note": note, "table": table}
+    return {"cases": len(cases), "wall_1": walls[1], "wall_2": walls[2], "cpu_1": cpus[1], "cpu_2": cpus[2],
+            "cores_used_2": cores, "speedup": speedup, "same_outcomes": outcomes[1] == outcomes[2],
+            "load_avg": load, "note": note, "table": table}
+
+
+def _children_cpu() -> float:
+    """User + system CPU seconds of this process's terminated, waited-for children."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
