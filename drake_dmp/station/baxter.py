@@ -28,6 +28,8 @@ from pydrake.multibody.tree import Frame, Joint, JointActuatorIndex, ModelInstan
 from drake_dmp import paths
 from drake_dmp.errors import ParameterError, field_error
 
+from .facts import FINGER_STROKE, JAW_GAP_CLOSED
+
 log = logging.getLogger(__name__)
 
 MODEL_URL = "package://drake_dmp/baxter/baxter.urdf"
@@ -48,12 +50,7 @@ NAMED_POSES: dict[str, dict[str, tuple[float, ...]]] = {
                "right": (1.0, -2.07, -3.0, 2.55, -0.0, 0.01, 0.0)},
 }
 
-#: Finger stroke (m) of each finger joint (sheet §4): l finger 0 … +stroke, r finger -stroke … 0.
-FINGER_STROKE = 0.020833
-#: Inner jaw gap (m) with the fingers closed, slot 2, extended narrow fingers (sheet §4, measured on
-#: the tip meshes; the model's collision tips are placed to reproduce it): paddle tips (left) and
-#: half-round tips (right).  The gap grows by 2 q with the l finger position q.
-JAW_GAP_CLOSED = {"left": 0.0153, "right": 0.0111}
+# Finger stroke and closed jaw gaps (sheet §4) live in facts.py (shared with the scenario check).
 
 
 def _check_side(side: str) -> str:

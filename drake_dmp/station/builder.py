@@ -42,8 +42,9 @@ from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import MatrixGain, StateInterpolatorWithDiscreteDerivative
 
+from ..errors import ParameterError, field_error
 from . import controllers as ctl
-from . import scene
+from . import facts, scene
 from .baxter import SIDES, BaxterInstance, add_baxter
 from .scenario import Scenario, load_scenario
 
@@ -91,6 +92,25 @@ class Station:
     def output_port(self, name: str):
         return self.outputs[name]
 
+    # --- gripper ---------------------------------------------------------------------------------
+    def gripper_closed(self, side: str) -> float:
+        """The ``gripper_width`` command [m] that closes hand ``side`` fully."""
+        return self.controller_baxter.jaw_gap_range(side)[0]
+
+    def gripper_open(self, side: str) -> float:
+        """The ``gripper_width`` command [m] that opens hand ``side`` fully."""
+        return self.controller_baxter.jaw_gap_range(side)[1]
+
+    def _checked_width(self, side: str, width) -> float:
+        if side not in SIDES:
+            raise field_error(ParameterError, "gripper_widths", side, f"keys must be in {SIDES}")
+        closed, opened = self.controller_baxter.jaw_gap_range(side)
+        w = float(width)
+        if not (np.isfinite(w) and closed - 1e-9 <= w <= opened + 1e-9):
+            raise field_error(ParameterError, f"gripper_widths[{side!r}]", width,
+                              f"must be in [{closed:.4f}, {opened:.4f}] m (the {side} jaw range)")
+        return w
+
     # --- initial conditions -----------------------------------------------------------------------
     def initial_endpoint_pose(self, side: str, q: np.ndarray | None = None) -> RigidTransform:
         """FK of the endpoint for Baxter positions ``q`` (default: the initial ones)."""
@@ -103,12 +123,15 @@ class Station:
                                cube_poses: dict[str, RigidTransform] | None = None) -> np.ndarray:
         """Set Baxter's joints, the cubes and the controllers' states consistently in ``root_context``.
 
-        Missing entries keep the scenario's values.  Returns Baxter's full initial q.
+        Missing entries keep the scenario's values.  Returns Baxter's full initial q.  Arm angles
+        outside the model's joint limits and widths outside the hand's jaw range are a
+        :class:`~drake_dmp.errors.ParameterError` naming the joint (diff IK cannot start outside its
+        limits: it finds no solution and the arm freezes).
         """
         arms = ctl.initial_arm_positions(self.scenario, self.controller_baxter)
-        arms.update({k: np.asarray(v, dtype=float) for k, v in (arm_q or {}).items()})
+        arms.update({side: _checked_arm_q(side, q) for side, q in (arm_q or {}).items()})
         widths = {s: ctl.initial_gripper_width(self.scenario, self.controller_baxter, s) for s in SIDES}
-        widths.update(gripper_widths or {})
+        widths.update({side: self._checked_width(side, w) for side, w in (gripper_widths or {}).items()})
         q0 = ctl.full_positions(self.controller_baxter, arms, widths)
         plant_context = self.plant.GetMyMutableContextFromRoot(root_context)
         self.plant.SetPositions(plant_context, self.baxter.model_instance, q0)
@@ -201,6 +224,22 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None,
     log.info("station: %d cubes, active arms %s, contact %s, dt %.4f s", len(scenario.cubes),
              scenario.baxter.active_arms, scenario.plant.contact_model, scenario.plant.time_step)
     return st
+
+
+def _checked_arm_q(side: str, q) -> np.ndarray:
+    """7 finite arm angles inside the model's joint limits, else a ParameterError naming the joint."""
+    if side not in SIDES:
+        raise field_error(ParameterError, "arm_q", side, f"keys must be in {SIDES}")
+    q = np.asarray(q, dtype=float)
+    if q.shape != (7,) or not np.all(np.isfinite(q)):
+        raise field_error(ParameterError, f"arm_q[{side!r}]", q.tolist(), "must be 7 finite angles")
+    bad = facts.limit_violation(side, q)
+    if bad is not None:
+        i, v = bad
+        lower, upper = facts.arm_position_limits(side)
+        raise field_error(ParameterError, f"arm_q[{side!r}][{i}]", v, f"{facts.arm_joint_names(side)[i]} must be "
+                          f"in [{lower[i]:.4f}, {upper[i]:.4f}] rad (the model's joint limits)")
+    return q
 
 
 def _set_default_positions(plant: MultibodyPlant, baxter: BaxterInstance, q: np.ndarray) -> None:

@@ -12,6 +12,7 @@ import time
 import numpy as np
 from pydrake.math import RigidTransform
 
+from .facts import JAW_GAP_CLOSED
 from .ik import solve_arm_ik
 from .run import R_WE_DOWN, StationRun
 from .scenario import Scenario, load_scenario
@@ -115,7 +116,7 @@ def grasp(scenario: Scenario | str = "one_cube", lift: float = 0.06) -> Grasp:
     run = _start_at(s, p, None)
     t0 = time.perf_counter()
     run.fix("baxter.left.X_WE_desired", RigidTransform(R_WE_DOWN, p))
-    run.fix("baxter.left.gripper_width", [0.0])
+    run.fix("baxter.left.gripper_width", [run.station.gripper_closed("left")])
     run.advance(0.5)
     X_C0, X_E0 = run.out(f"cube.{cube.name}.X_WC"), run.out("baxter.left.X_WE")
     for k in range(1, 11):
@@ -142,7 +143,7 @@ def push(scenario: Scenario | str = "one_cube", distance: float = 0.15, duration
     s = load_scenario(scenario)
     cube = s.cubes[0]
     start = np.array([cube.xy[0] - 0.5 * cube.size[0] - 0.025, cube.xy[1], s.table.height + 0.02])
-    run = _start_at(s, start, 0.0)
+    run = _start_at(s, start, JAW_GAP_CLOSED["left"])
     X_C0 = run.out(f"cube.{cube.name}.X_WC")
     t0, n = time.perf_counter(), 30
     for k in range(1, n + 1):
@@ -182,7 +183,7 @@ def grip_forces(scenario: Scenario | str = "one_cube", hold: float = 1.0) -> tup
     p = np.array([cube.xy[0], cube.xy[1], s.table.height + 0.018])
     run = _start_at(s, p, None)
     run.fix("baxter.left.X_WE_desired", RigidTransform(R_WE_DOWN, p))
-    run.fix("baxter.left.gripper_width", [0.0])
+    run.fix("baxter.left.gripper_width", [run.station.gripper_closed("left")])
     run.advance(hold)
     forces = contact_forces(run)
     return tuple(forces.get(tuple(sorted((f"l_gripper_{f}_finger_tip", "cube"))), 0.0) for f in ("l", "r"))

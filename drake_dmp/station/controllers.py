@@ -18,7 +18,8 @@ Data path of one arm (``side``)::
   state.  Gravity compensation is exact and free: ``plant.set_gravity_enabled(baxter, False)`` turns
   gravity off for Baxter's bodies only (cubes keep it); Baxter's real arms are gravity-compensated
   by their controller too.  The actuator effort limits of the model still clamp the PD output.
-* The gripper command is the inner jaw gap in metres, clipped to the hand's range.  Each pad's
+* The gripper command is the inner jaw gap in metres, clipped to the hand's range (a width outside
+  it is logged once per hand; ``Station.gripper_closed(side)``/``gripper_open(side)`` give the ends).  Each pad's
   squeezing force is limited to ``control.gripper_force_limit`` (the finger actuator's effort limit
   is twice that, as the coupler shares the actuator force between the two fingers).
 * An unreachable target: diff IK respects the position limits, so the joints stop at the limits;
@@ -41,6 +42,7 @@ from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from ..errors import ParameterError, field_error
 from .baxter import HEAD_JOINT, SIDES, BaxterInstance, add_baxter
 from .scenario import ControlConfig, Scenario
 
@@ -163,6 +165,7 @@ class BaxterCommand(LeafSystem):
         super().__init__()
         self._baxter = baxter
         self._active = tuple(active_arms)
+        self._warned: set[str] = set()  # hands whose out-of-range width was reported
         nq = len(q0)
         self._q0 = self.DeclareNumericParameter(BasicVector(np.asarray(q0, dtype=float)))
         self._widths = self.DeclareNumericParameter(BasicVector([float(widths[s]) for s in SIDES]))
@@ -193,6 +196,12 @@ class BaxterCommand(LeafSystem):
             default = context.get_numeric_parameter(self._widths).GetAtIndex(SIDES.index(side))
             width = float(port.Eval(context)[0]) if port.HasValue(context) else default
             closed, opened = self._baxter.jaw_gap_range(side)
+            if not np.isfinite(width):
+                raise field_error(ParameterError, f"baxter.{side}.gripper_width", width, "must be a finite width [m]")
+            if not closed - 1e-9 <= width <= opened + 1e-9 and side not in self._warned:
+                self._warned.add(side)
+                log.warning("baxter.%s.gripper_width=%.4f m is outside the jaw range [%.4f, %.4f] m: clipped "
+                            "(use Station.gripper_closed/gripper_open; warned once)", side, width, closed, opened)
             q_f = 0.5 * (float(np.clip(width, closed, opened)) - closed)
             lf, rf = self._finger_idx[side]
             q[lf], q[rf] = q_f, -q_f

@@ -101,3 +101,32 @@ def test_desired_state_reaches_every_actuator_in_its_order():
         j = st.controller_plant.GetJointByName(a.joint().name())
         assert xd[k] == x[j.position_start()] and xd[len(actuators) + k] == x[nq + j.velocity_start()]
     assert len(actuators) == 17   # 14 arm joints, head pan, one finger per hand
+
+
+def test_initial_conditions_outside_the_limits_are_typed_errors():
+    import pytest
+
+    from drake_dmp.errors import ParameterError
+    from drake_dmp.station.run import StationRun
+
+    with pytest.raises(ParameterError, match=r"^arm_q\['left'\]\[1\]=5\.0: left_s1 must be in"):
+        StationRun.make("one_cube", arm_q={"left": [0, 5, 0, 0, 0, 0, 0]})
+    with pytest.raises(ParameterError, match=r"^gripper_widths\['right'\]=0\.15"):
+        StationRun.make("one_cube", gripper_widths={"right": 0.15})
+
+
+def test_out_of_range_gripper_command_is_clipped_and_reported_once(caplog):
+    import logging
+
+    from drake_dmp.station.run import StationRun
+
+    run = StationRun.make("one_cube")
+    st = run.station
+    assert st.gripper_closed("left") < st.gripper_open("left") < 0.06
+    finger = st.controller_baxter.joint("l_gripper_l_finger_joint").position_start()
+    with caplog.at_level(logging.WARNING, logger="drake_dmp.station.controllers"):
+        run.fix("baxter.left.gripper_width", [1.0])
+        run.advance(0.3)
+        run.advance(0.4)
+    assert sum("outside the jaw range" in r.getMessage() for r in caplog.records) == 1
+    assert abs(run.out("baxter.state")[finger] - st.controller_baxter.finger_stroke) < 1e-3   # fully open
