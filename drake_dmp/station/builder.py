@@ -9,7 +9,9 @@ Ports (dotted names; inputs exist for every *active* arm, ``gripper_width`` for 
 ``baxter.state``                out    Baxter's [q; v] (19 + 19: head, arms, fingers; plant order)
 ``baxter.<side>.X_WE``          out    measured endpoint (``<side>_gripper`` frame) pose
 ``baxter.<side>.q_command``     out    full q commanded by that arm's diff IK (active arms)
-``baxter.<side>.ik_status``     out    [unreachable 0/1, position error m, angle error rad]
+``baxter.<side>.ik_status``     out    [unreachable 0/1, command position error m, angle error rad,
+                                       measured position error m, angle error rad, blocked 0/1,
+                                       diff IK status 0/1/2, joint speed / limit] (``monitor.py``)
 ``cube.<name>.X_WC``            out    pose of each cube
 ``body_poses``                  out    every body's pose (plant output)
 ``contact_results``             out    the plant's ContactResults
@@ -197,11 +199,14 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None,
     for side in scenario.baxter.active_arms:
         hold = add(f"baxter.{side}.pose_hold", ctl.PoseHold(st.initial_endpoint_pose(side)))
         ik = add(f"baxter.{side}.diff_ik", ctl.make_diff_ik(ctrl_plant, ctrl_baxter, side, scenario, q0))
-        monitor = add(f"baxter.{side}.reachability",
-                      ctl.ReachabilityMonitor(ctrl_plant, ctrl_baxter, side, scenario.control))
+        monitor = add(f"baxter.{side}.reachability", ctl.ReachabilityMonitor(
+            ctrl_plant, ctrl_baxter, side, scenario.control,
+            ctl.diff_ik_parameters(ctrl_plant, ctrl_baxter, side, scenario.control, q0)))
         builder.Connect(hold.get_output_port(), ik.GetInputPort("X_AE_desired"))
         builder.Connect(hold.get_output_port(), monitor.GetInputPort("X_WE_desired"))
         builder.Connect(ik.get_output_port(), monitor.GetInputPort("q_command"))
+        builder.Connect(endpoints.GetOutputPort(f"{side}.X_WE"), monitor.GetInputPort("X_WE_measured"))
+        builder.Connect(plant.get_state_output_port(baxter.model_instance), monitor.GetInputPort("baxter.state"))
         builder.Connect(ik.get_output_port(), command.q_input(side))
         st.inputs[f"baxter.{side}.X_WE_desired"] = hold.get_input_port()
         st.outputs[f"baxter.{side}.q_command"] = ik.get_output_port()

@@ -68,6 +68,7 @@ class Tracking:
     right_arm_drift_mm: float  # the other (held) arm
     head_drift_rad: float      # the head pan (held)
     wall_s: float
+    blocked: bool = False      # ik_status ever reported the arm blocked
 
 
 def tracking(scenario: Scenario | str = "default", duration: float = 4.0, settle: float = 1.5,
@@ -75,7 +76,7 @@ def tracking(scenario: Scenario | str = "default", duration: float = 4.0, settle
     """The left endpoint follows :func:`circle_target` (5 cm radius, 7.9 cm/s)."""
     run = StationRun.make(scenario)
     X0 = run.station.initial_endpoint_pose("left")
-    errors, flagged, t = [], False, 0.0
+    errors, flagged, blocked, t = [], False, False, 0.0
     t0 = time.perf_counter()
     while t < duration - 1e-9:
         run.fix("baxter.left.X_WE_desired", circle_target(X0, t))
@@ -84,13 +85,16 @@ def tracking(scenario: Scenario | str = "default", duration: float = 4.0, settle
         if t > settle:
             X = run.out("baxter.left.X_WE")
             errors.append(float(np.linalg.norm(X.translation() - circle_target(X0, t - step).translation())))
-            flagged |= bool(run.out("baxter.left.ik_status")[0])
+            status = run.out("baxter.left.ik_status")
+            flagged |= bool(status[0])
+            blocked |= bool(status[5])
     wall = time.perf_counter() - t0
     X_r = run.out("baxter.right.X_WE")
     drift_r = float(np.linalg.norm(X_r.translation() - run.station.initial_endpoint_pose("right").translation()))
     head = run.station.controller_baxter.joint("head_pan").position_start()
     head_drift = abs(float(run.out("baxter.state")[head] - run.station.q0[head]))
-    return Tracking(1e3 * max(errors), 1e3 * float(np.mean(errors)), flagged, 1e3 * drift_r, head_drift, wall)
+    return Tracking(1e3 * max(errors), 1e3 * float(np.mean(errors)), flagged, 1e3 * drift_r, head_drift, wall,
+                    blocked)
 
 
 def _start_at(scenario: Scenario, p_WE: np.ndarray, gripper_width: float | None) -> StationRun:

@@ -15,16 +15,19 @@ Data path of one arm (``side``)::
   recommends against feeding back measured positions (drake#9773).
 * Joint-level control uses the plant's PD-controlled actuators (``JointActuator.set_controller_gains``;
   SAP treats the PD term implicitly, so stiff gains are stable at a 2 ms step) fed with the desired
-  state.  Gravity compensation is exact and free: ``plant.set_gravity_enabled(baxter, False)`` turns
-  gravity off for Baxter's bodies only (cubes keep it); Baxter's real arms are gravity-compensated
-  by their controller too.  The actuator effort limits of the model still clamp the PD output.
+  state.  **Gravity is switched off for Baxter's bodies on purpose** (``plant.set_gravity_enabled(baxter,
+  False)``; the cubes keep it): the real Baxter's controller adds gravity compensation to every
+  command and springs on the shoulders carry the arm's weight, neither of which the model has; with
+  gravity on, s1 would need 50.2 N m just to hold the neutral pose, above its 50 N m effort limit.
+  The actuator effort limits of the model still clamp the PD output.
 * The gripper command is the inner jaw gap in metres, clipped to the hand's range (a width outside
   it is logged once per hand; ``Station.gripper_closed(side)``/``gripper_open(side)`` give the ends).  Each pad's
   squeezing force is limited to ``control.gripper_force_limit`` (the finger actuator's effort limit
   is twice that, as the coupler shares the actuator force between the two fingers).
 * An unreachable target: diff IK respects the position limits, so the joints stop at the limits;
-  :class:`ReachabilityMonitor` compares the commanded endpoint (FK of the IK command) with the
-  target and raises ``unreachable`` (and logs a warning) when the error stays above tolerance.
+  :class:`~drake_dmp.station.monitor.ReachabilityMonitor` flags it (Drake's diff-IK status and the
+  progress of the command error), and flags a *blocked* arm (measured endpoint away from the
+  command) and joint speeds past the limits; layout of ``ik_status`` in :mod:`.monitor`.
 """
 
 from __future__ import annotations
@@ -48,8 +51,8 @@ from .scenario import ControlConfig, Scenario
 
 log = logging.getLogger(__name__)
 
-#: Layout of the ``ik_status`` output: [unreachable (0/1), position error (m), angle error (rad)].
-IK_STATUS_FIELDS = ("unreachable", "position_error", "angle_error")
+# The reachability/blocked monitor and the ``ik_status`` layout live in monitor.py (re-exported here).
+from .monitor import IK_STATUS_FIELDS, ReachabilityMonitor  # noqa: F401
 
 
 def make_controller_plant(scenario: Scenario) -> tuple[MultibodyPlant, BaxterInstance]:
@@ -227,58 +230,12 @@ class EndpointPoses(LeafSystem):
         output.set_value(self._baxter.gripper_frame(side).CalcPoseInWorld(self._context))
 
 
-class ReachabilityMonitor(LeafSystem):
-    """Flags a target the IK command cannot reach: ``ik_status`` = [unreachable, |dp|, angle].
-
-    The errors compare the target with FK of the diff-IK *command* (so they are independent of the
-    PD tracking).  ``unreachable`` becomes 1 once the error has exceeded the tolerances for
-    ``control.unreachable_after`` seconds *without progress* (the error shrinking by less than
-    1 mm/s and 0.5 deg/s), so a long feasible move is not flagged, while a target beyond the
-    limits (or one running away faster than the velocity limits) is; a warning is logged.
-    """
-
-    def __init__(self, ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side: str, control: ControlConfig):
-        super().__init__()
-        self._plant, self._frame, self._side = ctrl_plant, baxter.gripper_frame(side), side
-        self._context = ctrl_plant.CreateDefaultContext()
-        self._tol_p, self._tol_a = control.unreachable_position_tol, np.radians(control.unreachable_angle_tol_deg)
-        self._after, self._period = control.unreachable_after, control.diff_ik_period
-        self._desired = self.DeclareAbstractInputPort("X_WE_desired", AbstractValue.Make(RigidTransform()))
-        self._q = self.DeclareVectorInputPort("q_command", ctrl_plant.num_positions())
-        # state: [time spent above tolerance, unreachable flag, position error, angle error]
-        self._state = self.DeclareDiscreteState(4)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-        self.DeclareVectorOutputPort("ik_status", 3, self._output, {self.xd_ticket()})
-
-    def errors(self, context) -> tuple[float, float]:
-        self._plant.SetPositions(self._context, self._q.Eval(context))
-        X_cmd = self._frame.CalcPoseInWorld(self._context)
-        X_des = self._desired.Eval(context)
-        dp = float(np.linalg.norm(X_des.translation() - X_cmd.translation()))
-        da = float(X_cmd.rotation().InvertAndCompose(X_des.rotation()).ToAngleAxis().angle())
-        return dp, da
-
-    def _update(self, context, discrete_state):
-        timer, flag, dp_prev, da_prev = context.get_discrete_state(0).get_value()
-        dp, da = self.errors(context)
-        far = dp > self._tol_p or da > self._tol_a
-        # Progress = the error shrinks by more than 1 mm/s or 0.5 deg/s: a long but feasible move.
-        progressing = (dp < dp_prev - 1e-3 * self._period) or (da < da_prev - np.radians(0.5) * self._period)
-        timer = timer + self._period if far and not progressing else 0.0
-        new_flag = 1.0 if timer >= self._after else 0.0
-        if new_flag and not flag:
-            log.warning("baxter.%s: target unreachable at t=%.2f s (endpoint command %.1f mm / %.2f deg away)",
-                        self._side, context.get_time(), 1e3 * dp, np.degrees(da))
-        elif flag and not new_flag:
-            log.info("baxter.%s: target reachable again at t=%.2f s", self._side, context.get_time())
-        discrete_state.get_mutable_vector(0).SetFromVector([timer, new_flag, dp, da])
-
-    def _output(self, context, output):
-        output.SetFromVector(context.get_discrete_state(0).get_value()[1:])
-
-
 def configure_actuators(plant: MultibodyPlant, baxter: BaxterInstance, control: ControlConfig) -> None:
-    """PD gains on every Baxter actuator; gripper force limit; gravity off for Baxter (compensation)."""
+    """PD gains on every Baxter actuator; gripper force limit; gravity off for Baxter.
+
+    Gravity off stands for Baxter's own gravity compensation and shoulder springs (see the module
+    docstring: with gravity on, s1 needs 50.2 N m in neutral, above its 50 N m limit).
+    """
     finger_joints = {baxter.finger_joint_names[s][0] for s in SIDES}
     # GetJointActuatorIndices(instance) is empty before Finalize(), so walk all actuators.
     for i in range(plant.num_actuators()):

@@ -12,7 +12,7 @@ from drake_dmp.station.run import StationRun
 def test_diff_ik_tracks_a_moving_target_within_2_mm():
     r = checks.tracking("default", duration=4.0, settle=1.5)   # 5 cm circle at 7.9 cm/s
     assert r.max_error_mm < 2.0
-    assert not r.flagged
+    assert not r.flagged and not r.blocked
     assert r.right_arm_drift_mm < 1.0   # the other arm was held still
     assert r.head_drift_rad < 1e-3      # and the head
 
@@ -110,3 +110,39 @@ def test_joint_centering_moves_the_elbow_in_the_null_space_only():
     e0 = run.station.controller_baxter.joint("left_e0").position_start()
     assert run.out("baxter.state")[e0] > 0.1                            # the elbow turned towards 0.4
     assert np.linalg.norm(run.out("baxter.left.X_WE").translation() - X0.translation()) < 2e-3
+
+
+def test_stuck_creeping_command_is_flagged_within_half_a_second_of_stalling():
+    """40 cm below neutral: the command creeps near the joint limits (Drake: "stuck" at ~1.04 s)."""
+    from drake_dmp.station.monitor import IK_STATUS_FIELDS
+
+    run = StationRun.make("default")
+    X0 = run.station.initial_endpoint_pose("left")
+    run.fix("baxter.left.X_WE_desired", RigidTransform(X0.rotation(), X0.translation() + [0, 0, -0.40]))
+    run.advance(1.0)
+    assert run.out("baxter.left.ik_status")[0] == 0.0     # still making progress
+    run.advance(1.5)
+    status = dict(zip(IK_STATUS_FIELDS, run.out("baxter.left.ik_status")))
+    assert status["unreachable"] == 1.0 and status["position_error"] > 0.1
+    assert status["diff_ik_status"] == 2.0                 # Drake's kStuck
+    assert status["blocked"] == 0.0                        # the arm follows its command
+    assert abs(status["measured_position_error"] - status["position_error"]) < 0.005
+
+
+def test_arm_pressed_on_the_table_is_reported_blocked():
+    """Gripper down over the table, commanded 6 cm into it: the command converges, the arm cannot."""
+    from drake_dmp.station import load_scenario
+    from drake_dmp.station.ik import solve_arm_ik
+    from drake_dmp.station.monitor import IK_STATUS_FIELDS
+    from drake_dmp.station.run import R_WE_DOWN
+
+    s = load_scenario("one_cube")
+    p = np.array([0.6, 0.35, s.table.height + 0.03])
+    q = solve_arm_ik(StationRun.make(s).station, "left", RigidTransform(R_WE_DOWN, p))
+    run = StationRun.make(s, arm_q={"left": q})
+    run.fix("baxter.left.X_WE_desired", RigidTransform(R_WE_DOWN, p - [0, 0, 0.06]))
+    run.advance(1.0)
+    status = dict(zip(IK_STATUS_FIELDS, run.out("baxter.left.ik_status")))
+    assert status["unreachable"] == 0.0 and status["position_error"] < 0.005
+    assert status["blocked"] == 1.0 and status["measured_position_error"] > 0.03
+    assert status["velocity_ratio"] < 1.0
