@@ -62,8 +62,18 @@ class Outcome:
 BASIS_PER_SECOND = 10.0
 
 
-def learn(demo, task: str, scaling: str | None = None, thesis_counts: bool = False):
-    """Fit the task's DMP.
+WHOLE_SCALING = "goal_shift"
+
+
+def learn(demo, task: str, scaling: str | None = WHOLE_SCALING, thesis_counts: bool = False):
+    """Fit the task's whole-demonstration DMP.
+
+    Spatial scaling: the thesis's per-axis ``diag(g - y0)`` (2.4) rescales the whole z profile
+    by the ratio of new to demonstrated start height: a 2 cm higher start (up to 50 % of the cube,
+    3.2.3) drives the pusher 2 cm into the table or over the cube.  Measured on the ``start``
+    set (3 seeds): per-axis 2/3 reach, 2/3 push-one, 1/3 push-two; goal-shift (Hoffmann et al.
+    2009, which the forcing formulas offer) 3/3, 3/3, 2/3.  So goal-shift is the default here;
+    pass ``scaling="per_axis"`` for the thesis's.
 
     ``thesis_counts=True`` uses the thesis's basis counts verbatim (3.2.1, 3.2.2: N_bfs/N_dbfs =
     50/50 reach, 50/200 push-one, 500/200 push-two).  Those were chosen for the thesis's demos;

@@ -73,3 +73,22 @@ def test_reach_nominal(reach, scenario):
     out = execute("reach", scenario, model, rec.demo)
     assert out.success, (out.reason, out.reach)
     assert out.reach.position_error < 0.015 and out.reach.cube_moved < 0.01
+
+
+def test_push_one_at_a_placement_never_demonstrated(push_one, scenario):
+    from drake_dmp.tasks import perturbations
+
+    rec, model, _ = push_one
+    pert = perturbations.draw("placement", "push-one", 1, scene_geometry(scenario), side=-1.0)
+    out = execute("push-one", scenario, model, rec.demo, pert, segments=rec.segments)
+    assert out.success, out.reason
+    assert out.cubes[0].error_xy < 0.02
+
+
+@pytest.mark.parametrize("task", ["push-two", "pick-place"])
+def test_complex_tasks_end_to_end(task, scenario):
+    rec = record(task, scenario, seed=0)
+    out = execute(task, scenario, learn(rec.demo, task), rec.demo, segments=rec.segments)
+    assert out.success, out.reason
+    assert len(out.cubes) == (2 if task == "push-two" else 1)
+    assert all(c.footprint_in and c.tilt_deg < 10 for c in out.cubes)
