@@ -4,6 +4,10 @@
     station = add_station(builder, load_scenario("default"))      # into your DiagramBuilder
     diagram = build_station("default")                             # or a Diagram with named ports
 
+Shared with the task layer: ``geometry.footprint_xy``/``tilt_deg`` (numpy only),
+``contacts.contact_forces``/``contact_pairs`` (labels ``cube_<name>``, ``world``, link names),
+``logs.add_station_logger`` (poses, arm angles, contact pairs), ``monitor.IK_STATUS_FIELDS``.
+
 Names are imported lazily, so ``drake_dmp.station.scenario`` can be used without loading pydrake's
 systems.
 """
@@ -18,13 +22,17 @@ _EXPORTS = {
     "StationRun": "run", "R_WE_DOWN": "run",
     "solve_arm_ik": "ik",
     "add_station_logger": "logs", "StationLog": "logs",
-    "checks": None,
+    "checks": None, "geometry": None, "contacts": None, "reach": None, "workspace": None, "monitor": None,
+    "IK_STATUS_FIELDS": "monitor", "footprint_xy": "geometry", "tilt_deg": "geometry",
+    "contact_forces": "contacts", "contact_pairs": "contacts",
 }
 
 __all__ = [  # noqa: RUF022 - grouped by module
     "Scenario", "load_scenario", "scenario_from_yaml", "validate_scenario",
     "Station", "add_station", "build_station", "build_station_with_handle",
     "StationRun", "R_WE_DOWN", "solve_arm_ik", "add_station_logger", "StationLog", "checks",
+    "geometry", "contacts", "reach", "workspace", "monitor", "IK_STATUS_FIELDS", "footprint_xy", "tilt_deg",
+    "contact_forces", "contact_pairs",
 ]
 
 

@@ -2,6 +2,8 @@
 
 Each function builds a fresh station from a scenario, runs one short simulation and returns plain
 numbers, so the tests assert thresholds on them and the benchmark prints them per contact option.
+``tilt_deg`` is :func:`drake_dmp.station.geometry.tilt_deg`; ``contact_forces(run)`` wraps
+:func:`drake_dmp.station.contacts.contact_forces`.
 """
 
 from __future__ import annotations
@@ -12,7 +14,9 @@ import time
 import numpy as np
 from pydrake.math import RigidTransform
 
+from . import contacts
 from .facts import JAW_GAP_CLOSED
+from .geometry import tilt_deg  # public here too (one formula: geometry.tilt_deg)
 from .ik import solve_arm_ik
 from .run import R_WE_DOWN, StationRun
 from .scenario import Scenario, load_scenario
@@ -21,11 +25,6 @@ from .scenario import Scenario, load_scenario
 def angle_deg(Xa: RigidTransform, Xb: RigidTransform) -> float:
     """Angle of the relative rotation between two poses [deg]."""
     return float(np.degrees(Xa.rotation().InvertAndCompose(Xb.rotation()).ToAngleAxis().angle()))
-
-
-def tilt_deg(X: RigidTransform) -> float:
-    """Angle between a body's z axis and world z [deg] (0 = upright)."""
-    return float(np.degrees(np.arccos(np.clip(X.rotation().matrix()[2, 2], -1.0, 1.0))))
 
 
 @dc.dataclass
@@ -161,23 +160,10 @@ def push(scenario: Scenario | str = "one_cube", distance: float = 0.15, duration
 
 
 def contact_forces(run: StationRun) -> dict[tuple[str, str], float]:
-    """|force| [N] of every touching body pair now, by body names (hydroelastic and point contact)."""
-    plant, inspector = run.station.plant, run.station.scene_graph.model_inspector()
+    """|force| [N] of every touching pair now, by labels (cubes as ``cube_<name>``, the table as
+    ``world``); see :func:`drake_dmp.station.contacts.contact_forces` for a caller's own diagram."""
     results = run.diagram.GetOutputPort("contact_results").Eval(run.context)
-
-    def body(gid):
-        return plant.GetBodyFromFrameId(inspector.GetFrameId(gid)).name()
-
-    forces: dict[tuple[str, str], float] = {}
-    for i in range(results.num_hydroelastic_contacts()):
-        info = results.hydroelastic_contact_info(i)
-        key = tuple(sorted((body(info.contact_surface().id_M()), body(info.contact_surface().id_N()))))
-        forces[key] = forces.get(key, 0.0) + float(np.linalg.norm(info.F_Ac_W().translational()))
-    for i in range(results.num_point_pair_contacts()):
-        info = results.point_pair_contact_info(i)
-        key = tuple(sorted((plant.get_body(info.bodyA_index()).name(), plant.get_body(info.bodyB_index()).name())))
-        forces[key] = forces.get(key, 0.0) + float(np.linalg.norm(info.contact_force()))
-    return forces
+    return contacts.contact_forces(run.station.plant, results, run.station.scene_graph.model_inspector())
 
 
 def grip_forces(scenario: Scenario | str = "one_cube", hold: float = 1.0) -> tuple[float, float]:
@@ -190,4 +176,5 @@ def grip_forces(scenario: Scenario | str = "one_cube", hold: float = 1.0) -> tup
     run.fix("baxter.left.gripper_width", [run.station.gripper_closed("left")])
     run.advance(hold)
     forces = contact_forces(run)
-    return tuple(forces.get(tuple(sorted((f"l_gripper_{f}_finger_tip", "cube"))), 0.0) for f in ("l", "r"))
+    cube_label = f"cube_{cube.name}"
+    return tuple(forces.get(tuple(sorted((f"l_gripper_{f}_finger_tip", cube_label))), 0.0) for f in ("l", "r"))

@@ -1,8 +1,13 @@
 """Station logs: endpoint poses, joint positions and velocities, cube poses at a fixed rate.
 
-A :class:`StationLogger` samples its inputs on a periodic publish event (``logging.rate_hz``) and
-keeps the samples in memory; :meth:`StationLogger.log` returns a :class:`StationLog` of arrays
-with :meth:`StationLog.to_csv`.  Poses are stored as position (m) and quaternion (w, x, y, z).
+A :class:`StationLogger` samples its inputs on a periodic publish event (``logging.rate_hz``,
+first sample at t = 0) and keeps the samples in memory; :meth:`StationLogger.log` returns a
+:class:`StationLog` of arrays with :meth:`StationLog.to_csv`.  Poses are stored as position (m) and
+quaternion (w, x, y, z); :meth:`StationLog.poses` gives them back as (n, 4, 4) matrices and
+:meth:`StationLog.arm_q` the 7 angles of one arm.  With ``contacts_every=k`` the logger also
+collects, every k-th sample, the pairs in contact (labels of :mod:`drake_dmp.station.contacts`)
+into :attr:`StationLog.contacts`.  This is the one sampler of a station run: a caller builds its
+diagram with :func:`add_station_logger`, simulates, and reads ``logger.log()``.
 """
 
 from __future__ import annotations
@@ -11,6 +16,7 @@ import dataclasses as dc
 from pathlib import Path
 
 import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
@@ -36,6 +42,20 @@ class StationLog:
     v: np.ndarray                        # (n, nv) Baxter joint velocities
     X_WC: dict[str, np.ndarray]          # cube name -> (n, 7)
     joint_names: tuple[str, ...] = ()
+    contacts: set = dc.field(default_factory=set)   # label pairs seen in contact (contacts_every > 0)
+
+    def poses(self, name: str) -> np.ndarray:
+        """(n, 4, 4) pose matrices of an endpoint (``"left"``/``"right"``) or a cube (its name)."""
+        rows = self.X_WE[name] if name in self.X_WE else self.X_WC[name]
+        out = np.zeros((len(rows), 4, 4))
+        for k, r in enumerate(rows):
+            out[k] = RigidTransform(Quaternion(r[3:] / np.linalg.norm(r[3:])), r[:3]).GetAsMatrix4()
+        return out
+
+    def arm_q(self, side: str) -> np.ndarray:
+        """(n, 7) angles s0 ... w2 of arm ``side``."""
+        idx = [self.joint_names.index(f"{side}_{j}") for j in ("s0", "s1", "e0", "e1", "w0", "w1", "w2")]
+        return self.q[:, idx]
 
     def columns(self) -> list[str]:
         cols = ["t"]
@@ -58,10 +78,18 @@ class StationLog:
 class StationLogger(LeafSystem):
     """Samples endpoint poses, Baxter's state and cube poses every ``1/rate_hz`` seconds."""
 
-    def __init__(self, nx: int, sides, cube_names, rate_hz: float, joint_names=()):
+    def __init__(self, nx: int, sides, cube_names, rate_hz: float, joint_names=(), plant=None,
+                 contacts_every: int = 0):
         super().__init__()
         self._sides, self._cubes, self._nx = tuple(sides), tuple(cube_names), nx
         self._joint_names = tuple(joint_names)
+        self._plant, self._contacts_every = plant, int(contacts_every)
+        if self._contacts_every > 0:
+            from pydrake.geometry import QueryObject
+            from pydrake.multibody.plant import ContactResults
+
+            self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
+            self.DeclareAbstractInputPort("query_object", AbstractValue.Make(QueryObject()))
         self.DeclareVectorInputPort("baxter.state", nx)
         for s in self._sides:
             self.DeclareAbstractInputPort(f"baxter.{s}.X_WE", AbstractValue.Make(RigidTransform()))
@@ -72,6 +100,7 @@ class StationLogger(LeafSystem):
 
     def clear(self) -> None:
         self._rows: list[tuple] = []
+        self._contacts: set = set()
 
     def _sample(self, context):
         x = np.array(self.GetInputPort("baxter.state").Eval(context))
@@ -80,6 +109,11 @@ class StationLogger(LeafSystem):
         if self._rows and context.get_time() <= self._rows[-1][0]:
             self._rows.pop()  # a re-initialised simulator publishes t again
         self._rows.append((context.get_time(), x, ends, cubes))
+        if self._contacts_every > 0 and (len(self._rows) - 1) % self._contacts_every == 0:
+            from .contacts import contact_pairs
+
+            inspector = self.GetInputPort("query_object").Eval(context).inspector()
+            self._contacts |= contact_pairs(self._plant, self.GetInputPort("contact_results").Eval(context), inspector)
 
     def log(self) -> StationLog:
         n, nq = len(self._rows), self._nx // 2
@@ -87,7 +121,7 @@ class StationLogger(LeafSystem):
         x = np.array([r[1] for r in self._rows]).reshape(n, self._nx)
         ends = {s: np.array([r[2][i] for r in self._rows]).reshape(n, 7) for i, s in enumerate(self._sides)}
         cubes = {c: np.array([r[3][i] for r in self._rows]).reshape(n, 7) for i, c in enumerate(self._cubes)}
-        return StationLog(t, ends, x[:, :nq], x[:, nq:], cubes, self._joint_names)
+        return StationLog(t, ends, x[:, :nq], x[:, nq:], cubes, self._joint_names, set(self._contacts))
 
 
 def baxter_position_names(ctrl_plant) -> tuple[str, ...]:
@@ -100,17 +134,24 @@ def baxter_position_names(ctrl_plant) -> tuple[str, ...]:
     return tuple(names)
 
 
-def add_station_logger(builder, station, rate_hz: float | None = None) -> StationLogger:
-    """Wire a :class:`StationLogger` to a station in ``builder`` (both sides, every cube)."""
+def add_station_logger(builder, station, rate_hz: float | None = None, contacts_every: int = 0,
+                       name: str = "station_logger") -> StationLogger:
+    """Wire a :class:`StationLogger` to a station in ``builder`` (both sides, every cube).
+
+    ``contacts_every=k`` (> 0) also records the contact pairs every k-th sample.
+    """
     rate = station.scenario.logging.rate_hz if rate_hz is None else rate_hz
     cubes = [c.name for c in station.scenario.cubes]
     nx = station.plant.num_multibody_states(station.baxter.model_instance)
-    logger = builder.AddNamedSystem("station_logger", StationLogger(
-        nx, SIDES, cubes, rate, baxter_position_names(station.controller_plant)))
+    logger = builder.AddNamedSystem(name, StationLogger(
+        nx, SIDES, cubes, rate, baxter_position_names(station.controller_plant), station.plant, contacts_every))
+    if contacts_every > 0:
+        builder.Connect(station.output_port("contact_results"), logger.GetInputPort("contact_results"))
+        builder.Connect(station.output_port("query_object"), logger.GetInputPort("query_object"))
     builder.Connect(station.output_port("baxter.state"), logger.GetInputPort("baxter.state"))
     for s in SIDES:
         builder.Connect(station.output_port(f"baxter.{s}.X_WE"), logger.GetInputPort(f"baxter.{s}.X_WE"))
     for c in cubes:
         builder.Connect(station.output_port(f"cube.{c}.X_WC"), logger.GetInputPort(f"cube.{c}.X_WC"))
-    station.systems["station_logger"] = logger
+    station.systems[name] = logger
     return logger
