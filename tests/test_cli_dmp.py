@@ -211,6 +211,7 @@ def test_bad_fit_options(fitted, tmp_path, capsys, options, fragment):
     (["--duration", "-2"], "--duration=-2.0"),
     (["--samples", "0"], "--samples=0"),
     (["--samples", "-5"], "--samples=-5"),
+    (["--samples", "100000000"], "--samples=100000000: must be an integer from 2 to 10000000"),
     (["--goal", "1,2"], "--goal='1.0,2.0'"),
     (["--start-quat", "0,0,0,0"], "--start-quat='0.0,0.0,0.0,0.0'"),
     (["--goal-quat", "0,0,0,0"], "--goal-quat"),

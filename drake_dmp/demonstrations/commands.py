@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dmp import so3
+from ..dmp.rollout import MAX_SAMPLES
 from ..errors import ParameterError, field_error
 from .io import load_demonstration, write_rollout_csv
 
@@ -109,8 +110,8 @@ def rollout_command(args) -> int:
     output = _output(args.output)
     duration = _positive_float(args.duration, "--duration")
     samples = args.samples
-    if samples is not None and samples < 2:
-        raise field_error(ParameterError, "--samples", samples, "must be an integer >= 2")
+    if samples is not None and not 2 <= samples <= MAX_SAMPLES:
+        raise field_error(ParameterError, "--samples", samples, f"must be an integer from 2 to {MAX_SAMPLES}")
     model = drake_dmp.load(args.model)
     columns = None if model.translation is None else tuple(model.translation.columns)
     start = _point(args.start, "--start", columns)
@@ -123,14 +124,18 @@ def rollout_command(args) -> int:
                 raise field_error(ParameterError, option, ",".join(map(str, value)),
                                   "the model has no orientation (it was learned from positions only)")
     tic = time.perf_counter()
-    traj = model.rollout(start=start, goal=goal, start_orientation=start_r, goal_orientation=goal_r,
-                         duration=duration, samples=samples)
-    log.info("rolled out in %.3f s", time.perf_counter() - tic)
-    for name in ("positions", "velocities", "orientations", "angular_velocities"):
-        value = getattr(traj, name)
-        if value is not None and not np.all(np.isfinite(value)):
-            raise field_error(ParameterError, name, "NaN/inf", "the rollout diverged; nothing written")
-    path = write_rollout_csv(output, traj)
+    try:
+        traj = model.rollout(start=start, goal=goal, start_orientation=start_r, goal_orientation=goal_r,
+                             duration=duration, samples=samples)
+        log.info("rolled out in %.3f s", time.perf_counter() - tic)
+        for name in ("positions", "velocities", "orientations", "angular_velocities"):
+            value = getattr(traj, name)
+            if value is not None and not np.all(np.isfinite(value)):
+                raise field_error(ParameterError, name, "NaN/inf", "the rollout diverged; nothing written")
+        path = write_rollout_csv(output, traj)
+    except MemoryError:  # the atomic writer has removed its temporary file: nothing is left behind
+        raise field_error(ParameterError, "--samples", samples if samples is not None else model.n_samples,
+                          "not enough memory for this many samples; nothing written") from None
     t = np.asarray(traj.t)
     print(f"wrote {path} ({t.size} samples over {t[-1] - t[0]:g} s)")
     return 0

@@ -57,6 +57,8 @@ from .orientation import (  # noqa: F401 (API)
 from .phase import tau_for
 from .translation import TRANSLATION_METHODS, linear_recursion, translation_rollout  # noqa: F401 (API)
 
+MAX_SAMPLES = 10_000_000  # a rollout holds ~20 floats per sample: 10 M samples are ~2 GB
+
 
 def rollout(model, start=None, goal=None, start_orientation=None, goal_orientation=None,
             duration=None, samples=None, start_velocity=None, start_angular_velocity=None,
@@ -72,6 +74,8 @@ def rollout(model, start=None, goal=None, start_orientation=None, goal_orientati
 
     duration = model.duration if duration is None else _positive(duration, "duration")
     samples = model.n_samples if samples is None else _count(samples)
+    if samples > MAX_SAMPLES:
+        raise field_error(ParameterError, "samples", samples, f"must be at most {MAX_SAMPLES}")
     substeps = None if substeps is None else _count(substeps, "substeps", 1)
     if method not in (None, "exact", "rk4", "thesis", "rk"):
         raise field_error(ParameterError, "method", method, "must be 'exact', 'rk4', 'thesis' or 'rk'")

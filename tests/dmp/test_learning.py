@@ -136,8 +136,9 @@ def test_bad_rollout_arguments_and_duck_typed_demos():
     model = fit(thesis_demo("linear", 50), n_basis=10)
     for kwargs, field in (({"goal": [1, 2]}, "goal"), ({"duration": 0}, "duration"), ({"samples": 1}, "samples"),
                           ({"method": "euler"}, "method"), ({"start_velocity": [np.nan] * 3}, "start_velocity"),
-                          ({"goal_orientation": np.eye(3)}, "orientation")):
-        with pytest.raises(ParameterError):
+                          ({"goal_orientation": np.eye(3)}, "orientation"),
+                          ({"samples": 10_000_001}, "samples=10000001: must be at most")):
+        with pytest.raises(ParameterError, match=field):
             model.rollout(**kwargs)
     rot = fit(thesis_demo("euler_linear", 50), rotation_basis=10)
     with pytest.raises(ParameterError, match="goal_orientation"):
