@@ -34,7 +34,12 @@ class UnreachableGoalError(DrakeDmpError):
 
 
 def field_error(cls: type[DrakeDmpError], field: str, value, why: str) -> DrakeDmpError:
-    """Build ``cls`` with the uniform message ``"<field>=<value>: <why>"``."""
+    """Build ``cls`` with the uniform message ``"<field>=<value>: <why>"``.
+
+    NumPy values are shown as plain Python numbers and lists (``2.0``, not ``np.float64(2.0)``).
+    """
+    if type(value).__module__ == "numpy" and hasattr(value, "tolist"):
+        value = value.tolist()
     text = repr(value)
     if len(text) > 80:
         text = text[:77] + "..."

@@ -148,6 +148,7 @@ BAD_DEMOS = {
     "inf": ("t,x,y,z\n0,0,0,0\n0.5,0.5,inf,0.1\n1,1,0.3,0.4\n", "y[1]=inf"),
     "non-monotonic": ("t,x,y,z\n0,0,0,0\n0.5,0.5,0.2,0.1\n0.4,1,0.3,0.4\n1,1,1,1\n", "t[2]=0.4"),
     "duplicate": ("t,x,y,z\n0,0,0,0\n0.5,0.5,0.2,0.1\n0.5,1,0.3,0.4\n1,1,1,1\n", "t[2]=0.5"),
+    "decreasing": ("t,x\n0,0\n2,1\n1,2\n3,3\n", "t[2]=1.0: times must increase strictly (decreasing: t[1]=2.0)"),
     "two samples": ("t,x,y,z\n0,0,0,0\n1,1,0.3,0.4\n", "t=2"),
     "missing t": ("x,y,z\n0,0,0\n0.5,0.2,0.1\n1,0.3,0.4\n", "column='t'"),
     "missing qz": ("t,x,qw,qx,qy\n0,0,1,0,0\n1,1,1,0,0\n2,2,1,0,0\n", "column='qz'"),

@@ -54,7 +54,7 @@ def _check_times(t) -> np.ndarray:
         i = int(bad[0]) + 1
         kind = "duplicate" if steps[bad[0]] == 0.0 else "decreasing"
         raise field_error(DemonstrationError, f"t[{i}]", float(t[i]),
-                          f"times must increase strictly ({kind}: t[{i - 1}]={t[i - 1]!r})")
+                          f"times must increase strictly ({kind}: t[{i - 1}]={float(t[i - 1])!r})")
     return t
 
 

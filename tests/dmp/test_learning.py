@@ -193,3 +193,13 @@ def test_thesis_preset_is_2_6_2_7_and_2_9_verbatim():
         for j in range(n):
             psi = np.exp(-p.basis.widths[j] * (x - p.basis.centers[j]) ** 2)
             assert p.weights[j, d] == pytest.approx((s * psi) @ f_in / ((s * psi) @ s), rel=1e-9)
+
+
+def test_messages_show_plain_numbers():
+    with pytest.raises(DemonstrationError) as info:
+        Demonstration([0.0, 2.0, 1.0, 3.0], np.zeros(4))
+    assert str(info.value) == "t[2]=1.0: times must increase strictly (decreasing: t[1]=2.0)"
+    from drake_dmp.errors import field_error
+
+    assert str(field_error(ParameterError, "x", np.float64(2.5), "why")) == "x=2.5: why"
+    assert str(field_error(ParameterError, "v", np.array([1.0, 2.0]), "why")) == "v=[1.0, 2.0]: why"
