@@ -38,6 +38,7 @@ Each flag change is logged (warning when raised).
 from __future__ import annotations
 
 import logging
+import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -61,9 +62,14 @@ _WINDOW = 23
 
 
 def pose_errors(X_a: RigidTransform, X_b: RigidTransform) -> tuple[float, float]:
-    """(|p_a - p_b| [m], angle of R_a^T R_b [rad])."""
+    """(|p_a - p_b| [m], angle of R_a^T R_b [rad]).
+
+    The angle from the trace, cos = (tr(R_a^T R_b) - 1) / 2 (resolution ~1e-8 rad near 0, far
+    below any tolerance here; cheaper than an angle-axis conversion at every diff-IK step).
+    """
     dp = float(np.linalg.norm(X_a.translation() - X_b.translation()))
-    return dp, float(X_a.rotation().InvertAndCompose(X_b.rotation()).ToAngleAxis().angle())
+    c = 0.5 * (float(np.sum(X_a.rotation().matrix() * X_b.rotation().matrix())) - 1.0)
+    return dp, math.acos(min(1.0, max(-1.0, c)))
 
 
 class ReachabilityMonitor(LeafSystem):
@@ -118,9 +124,10 @@ class ReachabilityMonitor(LeafSystem):
 
         # the target's window: restart it whenever the target moves
         target = np.concatenate([X_des.rotation().matrix().ravel(), X_des.translation()])
-        static = x[_STATIC] + 1 if np.allclose(target, x[_TARGET:_TARGET + 12], atol=1e-9) else 0
-        window = np.roll(x[_WINDOW:], -1)
-        window[-1] = dp + da * self._tol_p / self._tol_a  # one error in metres (the angle weighted by the tolerances)
+        moved = float(np.abs(target - x[_TARGET:_TARGET + 12]).max()) > 1e-9   # (np.allclose is slow here)
+        static = 0.0 if moved else x[_STATIC] + 1
+        # one error in metres (the angle weighted by the tolerances), appended to the window
+        window = np.append(x[_WINDOW + 1:], dp + da * self._tol_p / self._tol_a)
         oldest = window[0]
         no_progress = static >= self._n - 1 and oldest - window[-1] < self._progress * oldest
         t_stuck = x[_T_STUCK] + self._period if far and code != 0.0 else 0.0
