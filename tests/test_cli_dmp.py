@@ -174,7 +174,7 @@ def test_bad_demonstration_csv(tmp_path, capsys, case):
     _assert_clean_failure(rc, capsys, fragment, tmp_path, ["bad.csv"])
 
 
-@pytest.mark.parametrize("case", ["mismatched lengths", "not rotations", "corrupt npz", "missing file"])
+@pytest.mark.parametrize("case", ["mismatched lengths", "not rotations", "corrupt npz", "not a zip", "missing file"])
 def test_bad_demonstration_npz(tmp_path, capsys, case):
     t = np.linspace(0, 1, 10)
     path = tmp_path / "bad.npz"
@@ -186,7 +186,10 @@ def test_bad_demonstration_npz(tmp_path, capsys, case):
         fragment = "orientations[0]"
     elif case == "corrupt npz":
         path.write_bytes(b"PK\x03\x04 truncated")
-        fragment = "NPZ"
+        fragment = "not a valid .npz file"
+    elif case == "not a zip":  # np.load alone would call this "pickled (object) data"
+        path.write_text("hello\n")
+        fragment = "not a valid .npz file (not a zip archive)"
     else:
         fragment = "absent.npz"
     target = path if case != "missing file" else tmp_path / "absent.npz"

@@ -123,11 +123,20 @@ def _write_csv(demo: Demonstration, path: Path) -> None:
 
 # --- NPZ -------------------------------------------------------------------------------------
 def _read_npz(path: Path) -> Demonstration:
+    # np.load guesses the format from the first bytes and takes anything else for a pickle, so a
+    # file that is not a zip archive at all would be reported as "pickled (object) data"
+    if path.is_file() and not zipfile.is_zipfile(path):
+        raise field_error(DemonstrationError, "file", str(path), "not a valid .npz file (not a zip archive)")
     try:
         with np.load(path, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
-    except (zipfile.BadZipFile, OSError, ValueError, EOFError) as exc:
-        raise field_error(DemonstrationError, "file", str(path), f"not a readable NPZ archive ({exc})") from None
+    except ValueError as exc:
+        if "pickle" in str(exc):  # inside a real archive: an object array (pickles are never read)
+            raise field_error(DemonstrationError, "file", str(path), "not a valid .npz demonstration: it holds "
+                              "pickled Python objects; save numeric arrays only") from None
+        raise field_error(DemonstrationError, "file", str(path), f"not a valid .npz file ({exc})") from None
+    except (zipfile.BadZipFile, OSError, EOFError) as exc:
+        raise field_error(DemonstrationError, "file", str(path), f"not a valid .npz file ({exc})") from None
     for k in data:
         if k not in NPZ_KEYS:
             raise field_error(DemonstrationError, "key", k, f"unknown NPZ key; expected {', '.join(NPZ_KEYS)}")

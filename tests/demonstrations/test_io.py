@@ -67,8 +67,11 @@ def test_bad_csv_names_field_and_value(tmp_path, text, field):
 def test_bad_npz(tmp_path):
     corrupt = tmp_path / "c.npz"
     corrupt.write_bytes(b"not a zip archive")
-    with pytest.raises(DemonstrationError, match="NPZ"):
+    with pytest.raises(DemonstrationError, match=r"not a valid \.npz file \(not a zip archive\)"):
         load_demonstration(corrupt)
+    np.savez(tmp_path / "o.npz", t=np.array([0.0, 1.0, 2.0], dtype=object))
+    with pytest.raises(DemonstrationError, match="pickled Python objects"):
+        load_demonstration(tmp_path / "o.npz")
     np.savez(tmp_path / "k.npz", t=T, positions=P, speed=T)
     with pytest.raises(DemonstrationError, match="key='speed'"):
         load_demonstration(tmp_path / "k.npz")
