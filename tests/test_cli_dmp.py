@@ -234,7 +234,8 @@ def test_unparsable_option_is_one_line_exit_2(fitted, tmp_path, capsys):
     _assert_clean_failure(2, capsys, "--duration", tmp_path, [])
 
 
-@pytest.mark.parametrize("case", ["garbage", "truncated", "other version", "other format", "binary"])
+@pytest.mark.parametrize("case", ["garbage", "truncated", "other version", "other format", "binary",
+                                  "unknown placement"])
 def test_bad_model_file(fitted, tmp_path, capsys, case):
     _, _, good = fitted
     text = good.read_text()
@@ -248,6 +249,11 @@ def test_bad_model_file(fitted, tmp_path, capsys, case):
     elif case == "binary":
         path.write_bytes(b"\xff\xfe\x00\x81" * 10)
         fragment = "model="
+    elif case == "unknown placement":
+        data = json.loads(text)
+        data["translation"]["basis"]["placement"] = "spiral"
+        path.write_text(json.dumps(data))
+        fragment = "translation.basis.placement='spiral': must be one of ('even', 'thesis')"
     else:
         data = json.loads(text)
         key, value = ("format_version", 99) if case == "other version" else ("format", "pydmps")

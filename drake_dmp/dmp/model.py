@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import ModelFileError, field_error
 from . import dynamics, so3
-from .basis import centers_and_widths
+from .basis import PLACEMENTS, centers_and_widths
 
 FORMAT = "drake-dmp-model"
 FORMAT_VERSION = 1
@@ -357,7 +357,10 @@ def _gains_from(r: _Reader) -> Gains:
 
 def _basis_from(r: _Reader) -> Basis:
     c = r.array("centers", (None,))
-    return Basis(c, r.array("widths", (c.size,)), r.text("placement"))
+    placement = r.text("placement")
+    if placement not in PLACEMENTS:
+        raise field_error(ModelFileError, r.prefix + "placement", placement, f"must be one of {PLACEMENTS}")
+    return Basis(c, r.array("widths", (c.size,)), placement)
 
 
 def _scaling_from(r: _Reader) -> str:

@@ -14,6 +14,7 @@ from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import so3
 from drake_dmp.dmp.learn import fit
 from drake_dmp.dmp.model import DmpModel, load
+from drake_dmp.errors import ModelFileError
 
 AXIS = np.array([0.0, 0.6, 0.8])
 
@@ -64,6 +65,13 @@ def test_short_demonstrations_keep_the_shortest_way_to_any_goal():
     r0 = model.orientation.start
     goal = so3.exp_so3(np.radians(-100.0) * AXIS) @ r0
     assert np.degrees(np.linalg.norm(model.orientation.displacement(r0, goal))) == pytest.approx(100.0)
+
+
+def test_a_goal_quaternion_that_is_not_the_goal_is_a_file_error():
+    data = fit(turn_demo(200.0), orientation="quaternion").to_dict()
+    data["orientation"]["goal_quaternion"] = [1.0, 0.0, 0.0, 0.0]
+    with pytest.raises(ModelFileError, match=r"orientation\.goal_quaternion"):
+        DmpModel.from_dict(data)
 
 
 def test_model_files_without_goal_quaternion_still_load():

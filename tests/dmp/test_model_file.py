@@ -68,6 +68,8 @@ def _edit(d, dotted, value=None, delete=False):
     ("translation.weights", None, True, "translation.weights"),
     ("translation.basis.centers", "abc", False, "translation.basis.centers"),
     ("translation.scaling", "warp", False, "translation.scaling"),
+    ("translation.basis.placement", "spiral", False, "translation.basis.placement='spiral'"),
+    ("orientation.basis.placement", 3, False, "orientation.basis.placement"),
     ("orientation.goal", [[1, 0, 0], [0, 1, 0], [0, 0, 2]], False, "orientation.goal"),
     ("orientation.kind", "euler", False, "orientation.kind"),
     ("orientation.gains.alpha_x", "NaN", False, "orientation.gains.alpha_x"),
