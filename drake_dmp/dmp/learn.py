@@ -89,6 +89,24 @@ def _preset(name: str, scaling: str | None, overrides: dict) -> Preset:
     return replace(p, gains=replace(p.gains, **gains), **overrides)
 
 
+LONG_HORIZON = 20.0  # alpha_x H above this: the phase ends below e^-20 and 2.7's late widths fail
+
+
+def _warn_long_horizon(preset: str, cfg: Preset, horizon: float) -> None:
+    """Warn when ``H = T`` (the thesis preset) makes the phase decay far too much on a long demo.
+
+    With ``x = exp(-alpha_x t / tau)`` and ``tau = T / H`` the phase ends at ``exp(-alpha_x H)``;
+    the thesis takes ``H = T`` in seconds, so a 60 s demonstration ends at ``e^-60``: the 2.7 width
+    rule then leaves the late basis functions spread over most of the movement, and the forcing
+    term (``x`` times the basis mix) vanishes long before the end, so the movement is not imitated.
+    """
+    if cfg.phase_horizon is None and cfg.gains.alpha_x * horizon > LONG_HORIZON:
+        log.warning("preset=%r: alpha_x * T = %.3g, so the phase decays to exp(-%.3g) by the end of "
+                    "this %.3g s demonstration (H = T) and the imitation degrades badly; preset='default' "
+                    "(H = %g whatever T is) is the robust choice", preset, cfg.gains.alpha_x * horizon,
+                    cfg.gains.alpha_x * horizon, horizon, PRESETS["default"].phase_horizon)
+
+
 def _count(value, name: str, default: int) -> int:
     value = default if value is None else value
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
@@ -244,6 +262,7 @@ def fit(demo_or_demos, n_basis=None, rotation_basis=None, orientation: str = "ma
             raise field_error(DemonstrationError, f"demos[{i}]", "parts", "must have the same parts and columns as demos[0]")
     duration = float(times[0][-1] - times[0][0])
     horizon = duration if cfg.phase_horizon is None else float(cfg.phase_horizon)
+    _warn_long_horizon(preset, cfg, horizon)
     model = DmpModel(duration=duration, phase_horizon=horizon, n_samples=int(times[0].size), preset=preset,
                      settings={"placement": cfg.placement, "overlap": cfg.overlap, "unit_tol": cfg.unit_tol,
                                "ridge": cfg.ridge, "smooth": smooth, "n_demos": len(demos),

@@ -1,5 +1,7 @@
 """LWR, derivatives, robustness (g == y0 axes, empty bases, several demos) and parameter checks."""
 
+import logging
+
 import numpy as np
 import pytest
 
@@ -193,6 +195,25 @@ def test_thesis_preset_is_2_6_2_7_and_2_9_verbatim():
         for j in range(n):
             psi = np.exp(-p.basis.widths[j] * (x - p.basis.centers[j]) ** 2)
             assert p.weights[j, d] == pytest.approx((s * psi) @ f_in / ((s * psi) @ s), rel=1e-9)
+
+
+def test_thesis_preset_warns_on_a_long_demonstration(caplog):
+    """H = T: a 60 s demonstration ends at x = e^-60 and is not imitated; the default preset is."""
+    t = np.linspace(0.0, 60.0, 600)
+    demo = Demonstration(t, np.stack([np.sin(t / 10), t / 60, np.cos(t / 20)], -1))
+    errors = {}
+    for preset in ("thesis", "default"):
+        caplog.clear()
+        with caplog.at_level(logging.WARNING, logger="drake_dmp.dmp.learn"):
+            traj = fit(demo, preset=preset).rollout()
+        errors[preset] = float((np.abs(traj.positions - demo.positions).max(0) / np.ptp(demo.positions, 0)).max())
+        warned = [r.getMessage() for r in caplog.records if "alpha_x * T = 60" in r.getMessage()]
+        assert bool(warned) == (preset == "thesis") and all("preset='default'" in w for w in warned)
+    assert errors["thesis"] > 0.3 and errors["default"] < 0.05
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="drake_dmp.dmp.learn"):
+        fit(thesis_demo("linear", 50), preset="thesis")  # the thesis's own 1 s demos: no warning
+    assert not caplog.records
 
 
 def test_messages_show_plain_numbers():
