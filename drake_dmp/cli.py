@@ -40,6 +40,17 @@ def _floats(n_min: int, n_max: int | None = None):
     return parse
 
 
+def _counts(text: str) -> int | tuple[int, ...]:
+    """``N`` or ``A,B,C`` (``fit --rotation-basis``: one count per Euler axis for ``--orientation axes``)."""
+    try:
+        vals = tuple(int(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer N or three integers A,B,C")
+    if len(vals) not in (1, 3):
+        raise argparse.ArgumentTypeError(f"{text!r} has {len(vals)} values, expected 1 or 3")
+    return vals[0] if len(vals) == 1 else vals
+
+
 def _vector(text: str) -> tuple[float, ...]:
     return _floats(1, 3)(text)
 
@@ -55,7 +66,8 @@ def build_parser() -> argparse.ArgumentParser:
                    " folder); several files are learned together (LWR over all their samples, thesis 2.9)")
     f.add_argument("-o", "--output", required=True, metavar="MODEL.json")
     f.add_argument("--basis", type=int, default=None, help="basis functions per position dimension")
-    f.add_argument("--rotation-basis", type=int, default=None, help="basis functions of the orientation DMP")
+    f.add_argument("--rotation-basis", type=_counts, default=None, metavar="N|A,B,C",
+                   help="basis functions of the orientation DMP (axes: one count or three, alpha,beta,gamma)")
     f.add_argument("--orientation", choices=("matrix", "axes", "quaternion"), default="matrix")
     f.add_argument("--preset", choices=("default", "thesis"), default="default")
     f.add_argument("--scaling", choices=("per_axis", "goal_shift", "rotodilation"), default=None)

@@ -93,6 +93,9 @@ def test_position_subset_and_orientation_kinds(tmp_path):
         assert main(["rollout", str(model), "-o", str(out), "--samples", "50"]) == 0
         header, data = _read(out)
         assert header == ["t", "qw", "qx", "qy", "qz", "wx", "wy", "wz"] and data.shape == (50, 8)
+    assert main(["fit", str(rot), "-o", str(model), "--orientation", "axes", "--rotation-basis", "30,20,10"]) == 0
+    saved = json.loads(model.read_text())["orientation"]["axes"]
+    assert [len(a["basis"]["centers"]) for a in saved] == [30, 20, 10]
     assert main(["rollout", str(model), "-o", str(tmp_path / "none.csv"), "--start", "0,0,0"]) == 2
     assert not (tmp_path / "none.csv").exists()
 
@@ -202,6 +205,8 @@ def test_bad_demonstration_npz(tmp_path, capsys, case):
     (["--basis", "0"], "--basis=0"),
     (["--basis", "-3"], "--basis=-3"),
     (["--rotation-basis", "0"], "--rotation-basis=0"),
+    (["--rotation-basis", "30,20,10"], "--rotation-basis='30,20,10': three counts are for --orientation axes"),
+    (["--orientation", "axes", "--rotation-basis", "30,0,10"], "--rotation-basis='30,0,10'"),
     (["--smooth", "-0.1"], "--smooth=-0.1"),
 ])
 def test_bad_fit_options(fitted, tmp_path, capsys, options, fragment):
@@ -226,12 +231,15 @@ def test_bad_rollout_options(fitted, tmp_path, capsys, options, fragment):
     _assert_clean_failure(rc, capsys, fragment, tmp_path, [])
 
 
-def test_unparsable_option_is_one_line_exit_2(fitted, tmp_path, capsys):
-    _, _, model = fitted
+@pytest.mark.parametrize("argv, option", [(["rollout", "MODEL", "--duration", "soon"], "--duration"),
+                                           (["fit", "DEMO", "--rotation-basis", "3,4"], "--rotation-basis")])
+def test_unparsable_option_is_one_line_exit_2(fitted, tmp_path, capsys, argv, option):
+    _, demo, model = fitted
+    argv = [{"MODEL": str(model), "DEMO": str(demo)}.get(a, a) for a in argv]
     with pytest.raises(SystemExit) as info:
-        main(["rollout", str(model), "-o", str(tmp_path / "out.csv"), "--duration", "soon"])
+        main([*argv, "-o", str(tmp_path / "out.csv")])
     assert info.value.code == 2
-    _assert_clean_failure(2, capsys, "--duration", tmp_path, [])
+    _assert_clean_failure(2, capsys, option, tmp_path, [])
 
 
 @pytest.mark.parametrize("case", ["garbage", "truncated", "other version", "other format", "binary",

@@ -28,6 +28,19 @@ def _positive_int(value, option: str) -> int | None:
     return value
 
 
+def _rotation_basis(value, orientation: str):
+    """``--rotation-basis N`` for any orientation kind, or ``A,B,C`` (one per Euler axis) for ``axes``."""
+    if not isinstance(value, tuple):
+        return _positive_int(value, "--rotation-basis")
+    text = ",".join(map(str, value))
+    if orientation != "axes":
+        raise field_error(ParameterError, "--rotation-basis", text,
+                          "three counts are for --orientation axes (one per Euler angle); give one count")
+    if any(v <= 0 for v in value):
+        raise field_error(ParameterError, "--rotation-basis", text, "counts must be positive integers")
+    return value
+
+
 def _positive_float(value, option: str) -> float | None:
     if value is not None and not (np.isfinite(value) and value > 0):
         raise field_error(ParameterError, option, value, "must be a positive number of seconds")
@@ -50,7 +63,7 @@ def fit_command(args) -> int:
 
     output = _output(args.output)
     n_basis = _positive_int(args.basis, "--basis")
-    rotation_basis = _positive_int(args.rotation_basis, "--rotation-basis")
+    rotation_basis = _rotation_basis(args.rotation_basis, args.orientation)
     smooth = _positive_float(args.smooth, "--smooth")
     paths = [args.demo] if isinstance(args.demo, str) else list(args.demo)
     demos = [load_demonstration(path, topic=args.topic) for path in paths]
