@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..station.baxter import FINGER_STROKE, JAW_GAP_CLOSED
 from .control import PoseSource
 from .geometry import SceneGeometry
 from .operator import THESIS_STEP, OperatorConfig, OperatorSignal, drive
@@ -52,8 +53,9 @@ class Recording:
 def task_tool(side: str, X0) -> Tool:
     """The tool description for arm ``side`` starting at endpoint pose ``X0``."""
     R0 = X0.rotation().matrix()
+    closed = JAW_GAP_CLOSED[side]
     return replace(Tool(), preferred_yaw=float(np.arctan2(R0[1, 0], R0[0, 0])), pusher_half=PUSHER_HALF[side],
-                   shoulder_xy=SHOULDER_XY[side])
+                   shoulder_xy=SHOULDER_XY[side], closed_width=closed, open_width=closed + 2 * FINGER_STROKE)
 
 
 def segments_of(signal: OperatorSignal, waypoints) -> list[Segment]:

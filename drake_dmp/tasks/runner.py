@@ -21,7 +21,7 @@ from .control import PoseSource
 from .demonstrator import arm_side, open_gripper
 from .perturbations import Perturbation
 from .rig import RunLog, build_rig
-from .scene import placed, scene_geometry, task_scene
+from .scene import placed, scene_geometry, station_scenario, task_scene
 from .specs import Tool, spec, task_cubes
 
 log = logging.getLogger(__name__)
@@ -117,6 +117,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     run_scenario = placed(scenario, cubes_xy=_full_cubes(geometry0, task, pert.cubes_xy),
                           target_xy=pert.target_xy) if pert.moves_scene else scenario
     geometry = scene_geometry(run_scenario)
+    run_scenario = station_scenario(run_scenario)
     goal = np.asarray(demo.positions[-1], dtype=float)
     R_goal = np.asarray(demo.orientations[-1], dtype=float)
     if task == "reach" and pert.cubes_xy:

@@ -63,6 +63,20 @@ def placed(scenario, cubes_xy=None, target_xy=None, n_cubes: int | None = None):
     return validate_scenario(s)
 
 
+def station_scenario(scenario):
+    """``scenario`` as the station may build it: a target area off the table (only the judge needs
+    it; the station's marking is visual) is dropped from the copy the station sees."""
+    from ..errors import ScenarioError as _Err
+    from ..station.scenario import validate_scenario
+
+    try:
+        return validate_scenario(scenario)
+    except _Err:
+        s = copy.deepcopy(scenario)
+        s.target_area = None
+        return validate_scenario(s)
+
+
 def task_scene(task: str, scenario):
     """The scene a task is demonstrated and run in: ``scenario``, except for ``push-two``.
 
