@@ -20,7 +20,7 @@ TASKS = ("reach", "push-one", "push-two", "pick-place")
 class _Parser(argparse.ArgumentParser):
     """argparse that reports usage errors in one line (exit 2), like data errors."""
 
-    def error(self, message):  # noqa: D102
+    def error(self, message):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 

@@ -6,11 +6,11 @@ the wheel (see ``pyproject.toml``), so a non-editable install in a fresh venv fi
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 
-@lru_cache(maxsize=None)
+@cache
 def models_dir() -> Path:
     """The folder holding ``package.xml``, ``baxter/``, ``scenarios/`` ..."""
     installed = Path(__file__).resolve().parent / "models"

@@ -15,16 +15,14 @@ failure never leaves a partial file behind.
 
 from __future__ import annotations
 
-import contextlib
 import csv
-import os
-import tempfile
 import zipfile
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import DemonstrationError, field_error
+from ..fileio import atomic_output
 from .types import AXES, Demonstration
 
 QUAT_COLUMNS = ("qw", "qx", "qy", "qz")
@@ -32,22 +30,6 @@ VEL_COLUMNS = ("vx", "vy", "vz")
 OMEGA_COLUMNS = ("wx", "wy", "wz")
 NPZ_KEYS = ("t", "positions", "position_columns", "orientations", "quaternions", "name")
 BAG_SUFFIXES = (".bag", ".db3", ".mcap")
-
-
-# --- atomic output ---------------------------------------------------------------------------
-@contextlib.contextmanager
-def atomic_output(path, mode: str = "w"):
-    """Open a temporary file beside ``path``; on success it replaces ``path``, on error it vanishes."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, mode, **({"newline": ""} if "b" not in mode else {})) as f:
-            yield f
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
 
 
 def _write_rows(path, header, columns) -> None:

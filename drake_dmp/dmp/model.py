@@ -11,14 +11,13 @@ when the file is corrupt, incomplete or of another format version.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ModelFileError, field_error
+from ..fileio import atomic_output
 from . import dynamics, so3
 from .basis import PLACEMENTS, centers_and_widths
 
@@ -233,18 +232,8 @@ class DmpModel:
         """Write the model as JSON atomically (temporary file in the same folder + ``os.replace``)."""
         path = Path(path)
         text = json.dumps(self.to_dict(), indent=1)
-        fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}.",
-                                   suffix=".tmp")
-        try:
-            with os.fdopen(fd, "w") as fh:
-                fh.write(text)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        with atomic_output(path) as fh:
+            fh.write(text)
         return path
 
 
