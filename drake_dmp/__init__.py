@@ -33,7 +33,7 @@ _EXPORTS = {
     "load_scenario": "drake_dmp.station.scenario",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = list(sorted(_EXPORTS))  # noqa: C414
 
 
 def __getattr__(name: str):
