@@ -33,7 +33,20 @@ _EXPORTS = {
     "load_scenario": "drake_dmp.station.scenario",
 }
 
-__all__ = list(sorted(_EXPORTS))  # noqa: C414
+__all__ = [  # the names of _EXPORTS
+    "Demonstration",
+    "DmpModel",
+    "Trajectory",
+    "add_station",
+    "build_dmp_diagram",
+    "build_station",
+    "fit",
+    "load",
+    "load_demonstration",
+    "load_scenario",
+    "save_demonstration",
+    "simulate_dmp",
+]
 
 
 def __getattr__(name: str):
