@@ -103,7 +103,7 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
     rig = build_rig(scenario, side, PoseSource(signal.t, signal.p, signal.R), gripper=gripper, meshcat=meshcat)
     log.info("%s demonstration (seed %d): %d operator steps, %.1f s", task, seed, len(signal.t), signal.t[-1])
     run = rig.run(signal.t[-1] + SETTLE, rate_hz=scenario.logging.rate_hz,
-                  record=_recorder(meshcat) if recording else None)
+                  record=meshcat if recording else None)
     t, p, R = run.resampled(THESIS_STEP)
     demo = Demonstration(t, positions=p, orientations=R, name=f"{task} seed {seed}")
     return Recording(demo, signal, run, geometry, side, segments_of(signal, waypoints))
@@ -113,6 +113,3 @@ def open_gripper(rig, side: str):
     """A gripper schedule holding the jaw fully open (grasp-ready)."""
     return (np.array([0.0]), np.array([rig.baxter.jaw_gap_range(side)[1]]))
 
-
-def _recorder(meshcat):
-    return meshcat

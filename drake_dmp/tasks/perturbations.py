@@ -8,10 +8,13 @@ seed gives the same case):
 ``corners`` (reach)
     the cube at one of the four corners of the reachable workspace on the table (figure 3.30);
     seed ``k`` takes corner ``k mod 4``.
-``start`` (complex tasks)
+``start``
     the initial endpoint pose perturbed by up to 50 % of the cube's size along each axis and 5 deg
-    about each Euler angle, or 30 deg for the Euler components that barely change in the
-    demonstration (thesis 3.2.3, last paragraph).
+    about each Euler angle (thesis 3.2.3, last paragraph);
+``start30``
+    the same with up to 30 deg for the Euler components that barely change in the demonstration
+    (ibid.).  Some of these starts are outside the arm's reach (the neutral pose cannot tilt its
+    wrist 30 deg); the runner reports them as infeasible, not as DMP failures.
 ``placement``
     cubes and target where the demonstration never put them (beyond the thesis), executed by
     sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012) and roto-dilation
@@ -28,14 +31,17 @@ from ..errors import ParameterError, field_error
 from .geometry import Rect, SceneGeometry
 from .specs import spec
 
-SETS = ("nominal", "corners", "start", "placement")
+SETS = ("nominal", "corners", "start", "start30", "placement")
 TASK_SETS = {
-    "reach": ("nominal", "corners", "start"),
-    "push-one": ("nominal", "start", "placement"),
-    "push-two": ("nominal", "start", "placement"),
-    "pick-place": ("nominal", "start", "placement"),
+    "reach": ("nominal", "corners", "start", "start30"),
+    "push-one": ("nominal", "start", "start30", "placement"),
+    "push-two": ("nominal", "start", "start30", "placement"),
+    "pick-place": ("nominal", "start", "start30", "placement"),
 }
-BARELY_CHANGES_DEG = 3.0  # an Euler component whose demonstrated range is below this "barely changes"
+#: An Euler component whose demonstrated range is below this "barely changes" (3.2.3).  The
+#: operator's tremor alone moves roll and pitch of a gripper-down tool by 5-9 deg (measured on
+#: the scripted demonstrations), the yaw of a push turns by 45-95 deg.
+BARELY_CHANGES_DEG = 15.0
 
 
 @dataclass(frozen=True)
@@ -74,10 +80,10 @@ def corners(geometry: SceneGeometry, side: float = 1.0, inset: float = 0.05) -> 
     return [(near, inner), (far, inner), (far, outer), (near, outer)]
 
 
-def _start_offset(rng, geometry: SceneGeometry, euler_range_deg) -> tuple[float, ...]:
+def _start_offset(rng, geometry: SceneGeometry, euler_range_deg, wide: bool) -> tuple[float, ...]:
     size = np.asarray(geometry.cube_size)
     dp = rng.uniform(-0.5, 0.5, 3) * size
-    limit = np.where(np.asarray(euler_range_deg) < BARELY_CHANGES_DEG, 30.0, 5.0)
+    limit = np.where(np.asarray(euler_range_deg) < BARELY_CHANGES_DEG, 30.0 if wide else 5.0, 5.0)
     # roll, pitch, yaw order of the CLI (--start-offset DX,DY,DZ,DROLL,DPITCH,DYAW)
     dr = np.radians(rng.uniform(-1.0, 1.0, 3) * limit)
     return tuple(float(v) for v in np.concatenate([dp, dr]))
@@ -108,8 +114,9 @@ def draw(set_name: str, task: str, seed: int, geometry: SceneGeometry,
     if set_name == "corners":
         k = seed % 4
         return Perturbation("corners", seed, cubes_xy=(corners(geometry, side)[k],), notes={"corner": k + 1})
-    if set_name == "start":
-        return Perturbation("start", seed, start_offset=_start_offset(rng, geometry, euler_range_deg))
+    if set_name in ("start", "start30"):
+        return Perturbation(set_name, seed,
+                            start_offset=_start_offset(rng, geometry, euler_range_deg, set_name == "start30"))
     # placement: the target and the cubes somewhere new on the arm's half of the workspace
     ws = workspace(geometry)
     half = Rect((ws.center_xy[0], ws.center_xy[1] + side * 0.5 * ws.half_xy[1]),

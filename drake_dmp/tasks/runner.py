@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
+from ..errors import UnreachableGoalError
 from . import success
 from .control import PoseSource
 from .demonstrator import arm_side, open_gripper
@@ -42,11 +43,13 @@ class Outcome:
     wall_seconds: float = 0.0
     log: RunLog | None = None
     diagram: object = None
+    feasible: bool = True
 
     def as_json(self) -> dict:
         errs = [c.error_xy for c in self.cubes]
         return {
             "success": bool(self.success), "task": self.task, "reason": self.reason,
+            "feasible": bool(self.feasible),
             "cube_errors": {c.name: c.error_xy for c in self.cubes},
             "cube_error_max": max(errs) if errs else float("nan"),
             "cube_error_mean": float(np.mean(errs)) if errs else float("nan"),
@@ -129,7 +132,10 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     q_start = None
     if any(pert.start_offset):
         X0 = offset_pose(X0, pert.start_offset)
-        q_start = probe.solve_ik(X0, q0)
+        try:
+            q_start = probe.solve_ik(X0, q0)
+        except UnreachableGoalError as exc:
+            return Outcome(task, False, f"infeasible start: {exc}", feasible=False)
         X0 = probe.endpoint_pose(q_start)
     gripper = open_gripper(probe, side) if task == "reach" else None
     if segments and (pert.moves_scene or task == "pick-place"):

@@ -23,7 +23,7 @@ from .perturbations import SETS, TASK_SETS
 
 log = logging.getLogger(__name__)
 
-COLUMNS = ("task", "set", "seed", "success", "reason", "cube_error_max", "cube_error_mean",
+COLUMNS = ("task", "set", "seed", "success", "feasible", "reason", "cube_error_max", "cube_error_mean",
            "sim_seconds", "wall_seconds", "realtime_factor", "error")
 
 
@@ -122,11 +122,13 @@ def summarize(rows: list[dict]) -> list[dict]:
     out = []
     for (task, s), rs in groups.items():
         ok = sum(bool(r["success"]) for r in rs)
-        errs = [_num(r["cube_error_max"]) for r in rs if not math.isnan(_num(r["cube_error_max"]))]
-        sim = [_num(r["sim_seconds"]) for r in rs if not math.isnan(_num(r["sim_seconds"]))]
-        wall = [_num(r["wall_seconds"]) for r in rs if not math.isnan(_num(r["wall_seconds"]))]
+        feasible = [r for r in rs if r.get("feasible", True) not in (False, "False")]
+        errs = [_num(r["cube_error_max"]) for r in feasible if not math.isnan(_num(r["cube_error_max"]))]
+        sim = [_num(r["sim_seconds"]) for r in feasible if not math.isnan(_num(r["sim_seconds"]))]
+        wall = [_num(r["wall_seconds"]) for r in feasible if not math.isnan(_num(r["wall_seconds"]))]
         out.append({
-            "task": task, "set": s, "n": len(rs), "successes": ok, "rate": ok / len(rs),
+            "task": task, "set": s, "n": len(rs), "successes": ok, "infeasible": len(rs) - len(feasible),
+            "rate": ok / len(feasible) if feasible else math.nan,
             "cube_error_mean": sum(errs) / len(errs) if errs else math.nan,
             "cube_error_max": max(errs) if errs else math.nan,
             "sim_seconds": sum(sim) / len(sim) if sim else math.nan,
@@ -137,12 +139,13 @@ def summarize(rows: list[dict]) -> list[dict]:
 
 
 def markdown(summary: list[dict]) -> str:
-    """The summary as a Markdown table."""
-    head = ("| task | set | success | rate | cube error mean [mm] | cube error max [mm] "
-            "| sim [s] | wall [s] | real-time factor |\n|---|---|---|---|---|---|---|---|---|\n")
+    """The summary as a Markdown table (the rate is over the feasible cases)."""
+    head = ("| task | set | success | infeasible | rate | cube error mean [mm] | cube error max [mm] "
+            "| sim [s] | wall [s] | real-time factor |\n|---|---|---|---|---|---|---|---|---|---|\n")
     lines = []
     for r in summary:
-        lines.append(f"| {r['task']} | {r['set']} | {r['successes']}/{r['n']} | {100 * r['rate']:.0f} % "
+        lines.append(f"| {r['task']} | {r['set']} | {r['successes']}/{r['n'] - r['infeasible']} | {r['infeasible']} "
+                     f"| {100 * r['rate']:.0f} % "
                      f"| {1000 * r['cube_error_mean']:.1f} | {1000 * r['cube_error_max']:.1f} "
                      f"| {r['sim_seconds']:.1f} | {r['wall_seconds']:.1f} | {r['realtime_factor']:.2f} |")
     return head + "\n".join(lines) + "\n"

@@ -37,4 +37,4 @@ def test_local_and_dask_give_the_same_rows(cases, tmp_path):
         assert a["success"] == b["success"] and a["reach"] == b["reach"]
     csv_path, md = write_tables(local, tmp_path)
     assert csv_path.read_text().count("\n") == 3
-    assert "| reach | nominal | 1/1 | 100 % |" in markdown(summarize(local)) == md.read_text()
+    assert "| reach | nominal | 1/1 | 0 | 100 % |" in markdown(summarize(local)) == md.read_text()
