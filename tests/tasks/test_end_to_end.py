@@ -56,10 +56,12 @@ def _rig_parts(scenario):
     return rig.baxter, rig.plant
 
 
-def test_push_one_survives_a_shove_with_phase_stopping(push_one, scenario):
+@pytest.mark.parametrize("force, t0", [([0.0, 0.0, 120.0], 4.0),   # up, on the way to the cube
+                                      ([0.0, 60.0, 0.0], 11.0)])  # sideways, while pushing it
+def test_push_one_survives_a_shove_with_phase_stopping(push_one, scenario, force, t0):
     rec, model, nominal = push_one
-    t0, t1 = 4.0, 4.8  # on the way to the cube
-    out = execute("push-one", scenario, model, rec.demo, shove=("right_lower_forearm", [0.0, 0.0, 120.0], t0, t1),
+    t1 = t0 + 0.8
+    out = execute("push-one", scenario, model, rec.demo, shove=("right_lower_forearm", force, t0, t1),
                   coupling=True)
     assert out.success, out.reason
     k = (out.log.t >= t0) & (out.log.t <= t1 + 0.5)
