@@ -97,12 +97,12 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
     signal = drive(X0.translation(), X0.rotation().matrix(), waypoints, seed, config)
     gripper = open_gripper(probe, side) if task == "reach" else None
     if np.any(np.isfinite(signal.gripper)):
-        closed = probe.baxter.jaw_gap_range(side)[0]
+        closed = probe.station.gripper_closed(side)
         widths = np.where(np.isfinite(signal.gripper), signal.gripper, closed)
         gripper = (signal.t, widths)
     rig = build_rig(scenario, side, PoseSource(signal.t, signal.p, signal.R), gripper=gripper, meshcat=meshcat)
     log.info("%s demonstration (seed %d): %d operator steps, %.1f s", task, seed, len(signal.t), signal.t[-1])
-    run = rig.run(signal.t[-1] + SETTLE, rate_hz=scenario.logging.rate_hz,
+    run = rig.run(signal.t[-1] + SETTLE,
                   record=meshcat if recording else None)
     t, p, R = run.resampled(THESIS_STEP)
     demo = Demonstration(t, positions=p, orientations=R, name=f"{task} seed {seed}")
@@ -111,5 +111,5 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
 
 def open_gripper(rig, side: str):
     """A gripper schedule holding the jaw fully open (grasp-ready)."""
-    return (np.array([0.0]), np.array([rig.baxter.jaw_gap_range(side)[1]]))
+    return (np.array([0.0]), np.array([rig.station.gripper_open(side)]))
 

@@ -3,8 +3,9 @@
 :func:`build_rig` adds the station to a builder and wires a pose source (the operator's signal,
 a numpy rollout or a DMP Diagram's ``dmp.pose``) into ``baxter.<side>.X_WE_desired``, a gripper
 schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling and an
-external shove; :meth:`Rig.run` simulates and samples a :class:`RunLog` (endpoint pose, arm
-angles, cube poses, contacts) at a fixed rate.
+external shove, and the station's logger (:func:`drake_dmp.station.logs.add_station_logger`,
+contacts every 5th sample); :meth:`Rig.run` simulates and returns a :class:`RunLog` (endpoint pose,
+arm angles, cube poses, contacts of the driven arm) built from that logger's ``StationLog``.
 
 The tasks reach across the front of the table; with the station's default null-space posture
 (the initial angles) the right elbow swings into the torso there (measured: torso/screen contact
@@ -26,6 +27,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from ..station.builder import add_station
 from ..station.ik import solve_arm_ik
+from ..station.logs import add_station_logger
 from .control import GripperSchedule, Shove, TrackingError
 
 log = logging.getLogger(__name__)
@@ -80,6 +82,7 @@ class Rig:
     side: str
     scenario: object
     meshcat: object = None
+    logger: object = None
 
     @property
     def plant(self):
@@ -106,74 +109,38 @@ class Rig:
         """Arm angles placing the endpoint at ``X_WE`` (station IK, within joint limits)."""
         return solve_arm_ik(self.station, self.side, X_WE, q_seed=self.arm_q(q_seed))
 
-    def run(self, duration: float, q_arm0=None, rate_hz: float = 50.0, record=None) -> RunLog:
-        """Simulate ``duration`` seconds from the arm angles ``q_arm0`` (default: the scenario's)."""
+    def run(self, duration: float, q_arm0=None, record=None) -> RunLog:
+        """Simulate ``duration`` seconds from the arm angles ``q_arm0`` (default: the scenario's).
+
+        The samples are the station logger's (the rig's ``rate_hz``, first at t = 0, last at
+        ``duration``); contacts are the pairs seen at every 5th sample.
+        """
         sim = Simulator(self.diagram)
         ctx = sim.get_mutable_context()
         self.station.set_initial_conditions(ctx, arm_q=None if q_arm0 is None else {self.side: q_arm0})
+        self.logger.clear()
         sim.Initialize()
-        plant, st = self.plant, self.station
-        plant_ctx = plant.GetMyContextFromRoot(ctx)
-        X_port = st.output_port(f"baxter.{self.side}.X_WE")
-        cube_ports = {n: st.output_port(f"cube.{n}.X_WC") for n in st.scene.cube_bodies}
-        idx = self.baxter.arm_position_indices(self.side)
-        ts, X, qs, cubes, contacts = [], [], [], {n: [] for n in cube_ports}, set()
-        inspector = None
-        n = round(duration * rate_hz)
         wall = time.perf_counter()
         if record is not None:
             record.StartRecording()
-        for k in range(n + 1):
-            t = k / rate_hz
-            if k:
-                sim.AdvanceTo(t)
-            ts.append(t)
-            X.append(_eval(X_port, ctx).GetAsMatrix4())
-            qs.append(plant.GetPositions(plant_ctx)[idx])
-            for name, port in cube_ports.items():
-                cubes[name].append(_eval(port, ctx).GetAsMatrix4())
-            if k % 5 == 0:
-                inspector = inspector or _eval(st.output_port("query_object"), ctx).inspector()
-                contacts |= _contact_pairs(plant, _eval(st.output_port("contact_results"), ctx), inspector)
+        sim.AdvanceTo(duration)
         wall = time.perf_counter() - wall
         if record is not None:
             record.StopRecording()
             record.PublishRecording()
-        return RunLog(np.array(ts), np.array(X), np.array(qs), {k: np.array(v) for k, v in cubes.items()},
-                      contacts, wall)
-
-
-def _eval(port, root_context):
-    """Evaluate a (subsystem's) output port in the root context."""
-    return port.Eval(port.get_system().GetMyContextFromRoot(root_context))
-
-
-def _contact_pairs(plant, res, inspector) -> set:
-    """Body-name pairs in contact now (point pairs and hydroelastic surfaces); cubes by instance."""
-    pairs = set()
-
-    def name(body):
-        if body is None:
-            return "world"
-        return plant.GetModelInstanceName(body.model_instance()) if body.name() == "cube" else body.name()
-
-    for i in range(res.num_point_pair_contacts()):
-        info = res.point_pair_contact_info(i)
-        pairs.add((name(plant.get_body(info.bodyA_index())), name(plant.get_body(info.bodyB_index()))))
-    for i in range(res.num_hydroelastic_contacts()):
-        s = res.hydroelastic_contact_info(i).contact_surface()
-        pairs.add((name(plant.GetBodyFromFrameId(inspector.GetFrameId(s.id_M()))),
-                   name(plant.GetBodyFromFrameId(inspector.GetFrameId(s.id_N())))))
-    return pairs
+        slog = self.logger.log()
+        return RunLog(slog.t, slog.poses(self.side), slog.arm_q(self.side),
+                      {n: slog.poses(n) for n in slog.X_WC}, slog.contacts, wall)
 
 
 def build_rig(scenario, side: str, command_system=None, gripper=None, shove=None, meshcat=None,
-              coupling: bool = False) -> Rig:
+              coupling: bool = False, rate_hz: float | None = None) -> Rig:
     """The station with arm ``side`` tracking ``command_system``'s pose output.
 
     ``gripper`` is ``(times, widths)`` or ``None`` (held closed, for pushing); ``shove`` is
     ``(body_name, force_W, t0, t1)``; ``coupling`` feeds the tracking error to ``dmp.coupling``.
-    Without a command system the arm holds its initial pose (for FK/IK queries).
+    Without a command system the arm holds its initial pose (for FK/IK queries).  The logger
+    samples at ``rate_hz`` (default: the scenario's ``logging.rate_hz``).
     """
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
@@ -186,14 +153,14 @@ def build_rig(scenario, side: str, command_system=None, gripper=None, shove=None
             builder.Connect(st.output_port(f"baxter.{side}.X_WE"), err.measured_port)
             builder.Connect(cmd.GetOutputPort("dmp.pose"), err.desired_port)
             builder.Connect(err.get_output_port(0), cmd.GetInputPort("dmp.coupling"))
-    closed = st.baxter.jaw_gap_range(side)[0]
-    grip = builder.AddSystem(GripperSchedule(*gripper) if gripper else GripperSchedule([0.0], [closed]))
+    grip = builder.AddSystem(GripperSchedule(*gripper) if gripper else GripperSchedule([0.0], [st.gripper_closed(side)]))
     builder.Connect(grip.get_output_port(0), st.input_port(f"baxter.{side}.gripper_width"))
     if shove is not None:
         body, f, t0, t1 = shove
         s = builder.AddSystem(Shove(st.plant.GetBodyByName(body, st.baxter.model_instance), f, t0, t1))
         builder.Connect(s.get_output_port(0), st.plant.get_applied_spatial_force_input_port())
-    return Rig(builder.Build(), st, side, scenario, meshcat)
+    logger = add_station_logger(builder, st, rate_hz=rate_hz, contacts_every=5)
+    return Rig(builder.Build(), st, side, scenario, meshcat, logger)
 
 
 def _pose_port_name(system) -> str:

@@ -146,7 +146,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
                                           cubes=task_cubes(task, geometry0))
         command = PoseSource(t, p, R)
         if len(gt):
-            closed = probe.baxter.jaw_gap_range(side)[0]
+            closed = probe.station.gripper_closed(side)
             gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
         motion_time = float(t[-1])
     else:
@@ -160,7 +160,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     recording = meshcat is not None and html is not None
     if recording:
         meshcat.StartRecording()
-    run = rig.run(duration, q_arm0=q_start, rate_hz=scenario.logging.rate_hz)
+    run = rig.run(duration, q_arm0=q_start)
     if recording:
         meshcat.StopRecording()
         meshcat.PublishRecording()

@@ -20,6 +20,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..station.geometry import footprint_xy, tilt_deg  # one formula, one place (the station's)
 from .geometry import Rect, SceneGeometry
 
 MAX_TILT_DEG = 10.0
@@ -38,18 +39,6 @@ class CubeCheck:
     @property
     def ok(self) -> bool:
         return self.center_in and self.footprint_in and self.tilt_deg < MAX_TILT_DEG and self.on_table
-
-
-def footprint_xy(p_WC, R_WC, size) -> np.ndarray:
-    """The four bottom corners of a box of extents ``size`` at ``(p_WC, R_WC)``, projected: (4, 2)."""
-    hx, hy, hz = 0.5 * np.asarray(size, dtype=float)
-    corners = np.array([[sx * hx, sy * hy, -hz] for sx in (-1, 1) for sy in (-1, 1)])
-    return (np.asarray(p_WC) + corners @ np.asarray(R_WC).T)[:, :2]
-
-
-def tilt_deg(R_WC) -> float:
-    """Angle between the body z axis and the world z axis, in degrees."""
-    return float(np.degrees(np.arccos(np.clip(np.asarray(R_WC)[2, 2], -1.0, 1.0))))
 
 
 def check_cube(name: str, p_WC, R_WC, geometry: SceneGeometry, target: Rect | None = None,

@@ -42,8 +42,11 @@ from pydrake.visualization import MeshcatPoseSliders
 from ..errors import ParameterError, field_error
 from ..station.builder import add_station
 from ..station.controllers import initial_gripper_width
+from ..station.monitor import IK_STATUS_FIELDS
 from ..station.scenario import Scenario, load_scenario
 from .operator import THESIS_STEP
+
+_UNREACHABLE = IK_STATUS_FIELDS.index("unreachable")
 
 log = logging.getLogger(__name__)
 
@@ -119,9 +122,13 @@ class TeleopRecording:
     demo: object                 # Demonstration of the executed endpoint pose X_WE
     targets: np.ndarray          # (T, 4, 4) commanded X_WE (the sliders)
     gripper: np.ndarray          # (T,) commanded jaw gap [m]
-    ik_status: np.ndarray        # (T, 3) [unreachable, position error m, angle error rad]
+    ik_status: np.ndarray        # (T, 8) the station monitor's ik_status, columns IK_STATUS_FIELDS
     stopped_by: str              # "button", "gamepad", "duration" or "interrupt"
     wall_seconds: float
+
+    def ik(self, field: str) -> np.ndarray:
+        """(T,) one column of :attr:`ik_status` by its name in ``IK_STATUS_FIELDS`` (station/monitor.py)."""
+        return self.ik_status[:, IK_STATUS_FIELDS.index(field)]
 
     def tracking_error(self) -> tuple[np.ndarray, np.ndarray]:
         """Per sample: position error [m] and angle error [rad] of the executed pose vs the target."""
@@ -348,7 +355,7 @@ class TeleopRecorder:
         err = np.linalg.norm(row[0][:3, 3] - row[1][:3, 3])
         wall = time.perf_counter() - wall0
         log.info("teleop t=%5.1f s  p_WE=(%.3f, %.3f, %.3f) m  target error %.1f mm  gripper %.3f m%s  rt %.2f",
-                 t, *row[0][:3, 3], 1e3 * err, row[2], "  UNREACHABLE" if row[3][0] > 0.5 else "",
+                 t, *row[0][:3, 3], 1e3 * err, row[2], "  UNREACHABLE" if row[3][_UNREACHABLE] > 0.5 else "",
                  t / wall if wall > 0 else float("inf"))
 
     def close(self) -> None:

@@ -64,7 +64,7 @@ def test_recording_follows_the_sliders_and_is_a_demonstration(recorder, tmp_path
     # The executed endpoint starts where the arm was, moves, and settles on the slider pose.
     p_err, a_err = result.tracking_error()
     assert p_err[0] > 0.15 and np.max(p_err[-20:]) < 2e-3 and np.degrees(np.max(a_err[-20:])) < 0.5
-    assert not np.any(result.ik_status[:, 0])
+    assert result.ik_status.shape[1] == 8 and not np.any(result.ik("unreachable"))
     # The file round-trips and the learner accepts the recording.
     loaded = load_demonstration(tmp_path / "teleop.csv")
     np.testing.assert_allclose(loaded.positions, demo.positions, atol=1e-9)
