@@ -83,9 +83,19 @@ def drive(start_p, start_R, waypoints: list[Waypoint], seed: int,
     euler = matrix_to_euler_zyx(np.asarray(start_R, dtype=float))
     stick = np.zeros(6)
     a = np.exp(-cfg.dt / cfg.jitter_time)
-    ts, ps, rs, wps, grips = [0.0], [p.copy()], [euler_zyx_to_matrix(euler)], [0], [start_gripper]
+    ts, ps, rs, wps, grips = [], [], [], [], []
+
+    def emit(t, k, grip):
+        """One operator sample at time t: the current position and Euler angles."""
+        ts.append(t)
+        ps.append(p.copy())
+        rs.append(euler_zyx_to_matrix(euler))
+        wps.append(k)
+        grips.append(grip)
+
     grip = start_gripper
     t = 0.0
+    emit(t, 0, grip)
     for k, wp in enumerate(waypoints):
         goal_p = np.asarray(wp.p, dtype=float)
         goal_R = np.asarray(wp.R, dtype=float)
@@ -118,27 +128,19 @@ def drive(start_p, start_R, waypoints: list[Waypoint], seed: int,
             # a world-frame rotation increment is converted to Euler increments by composing.
             p = p + dp
             euler = matrix_to_euler_zyx(exp_so3(dw) @ R)
-            euler = _unwrap(euler, matrix_to_euler_zyx(R))
+            euler = nearest_branch(euler, matrix_to_euler_zyx(R))
             t += cfg.dt
-            ts.append(t)
-            ps.append(p.copy())
-            rs.append(euler_zyx_to_matrix(euler))
-            wps.append(k)
-            grips.append(grip)
+            emit(t, k, grip)
         # hesitate at the waypoint, then act on the gripper if asked
         if wp.gripper is not None:
             grip = float(wp.gripper)
         for _ in range(round(rng.uniform(*cfg.pause) / cfg.dt)):
             t += cfg.dt
-            ts.append(t)
-            ps.append(p.copy())
-            rs.append(euler_zyx_to_matrix(euler))
-            wps.append(k)
-            grips.append(grip)
+            emit(t, k, grip)
     return OperatorSignal(t=np.array(ts), p=np.array(ps), R=np.array(rs), waypoint=np.array(wps),
                           gripper=np.array(grips, dtype=float))
 
 
-def _unwrap(angles, reference) -> np.ndarray:
+def nearest_branch(angles, reference) -> np.ndarray:
     """Shift each angle by multiples of 2 pi to the branch nearest ``reference``."""
     return reference + (np.asarray(angles) - reference + np.pi) % (2 * np.pi) - np.pi
