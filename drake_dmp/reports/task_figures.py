@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dmp.so3 import matrix_to_euler_zyx
+from ..tasks.operator import nearest_branch
 
 log = logging.getLogger(__name__)
 
@@ -45,9 +46,19 @@ def _pyplot():
     return plt
 
 
-def euler(motion) -> np.ndarray:
-    """Euler ZYX angles (A.7-A.9), unwrapped in time, in degrees."""
-    return np.degrees(np.unwrap(matrix_to_euler_zyx(np.asarray(motion.orientations)), axis=0))
+def euler(motion, like=None) -> np.ndarray:
+    """Euler ZYX angles (A.7-A.9), unwrapped in time, in degrees.
+
+    With ``like`` (another motion) the whole series is shifted by the multiple of 2 pi per angle
+    that brings its first sample nearest ``like``'s first sample: the same rotation can start on
+    either branch (gamma = -180 deg vs +180 deg), and a figure comparing two motions must show
+    them on one branch.
+    """
+    e = np.unwrap(matrix_to_euler_zyx(np.asarray(motion.orientations)), axis=0)
+    if like is not None and len(e):
+        ref = np.unwrap(matrix_to_euler_zyx(np.asarray(like.orientations)[:1]), axis=0)[0]
+        e = e + (nearest_branch(e[0], ref) - e[0])
+    return np.degrees(e)
 
 
 def velocity(motion) -> np.ndarray:
@@ -72,9 +83,10 @@ def plot_paths(demo, dmp, path: Path, title: str = "") -> Path:
     ax.set(xlabel="t [s]", ylabel="position [m]", title="(b) displacements vs time")
     ax.legend(ncol=3, fontsize=8)
     ax = fig.add_subplot(2, 2, 3)
+    e_demo, e_dmp = euler(demo), euler(dmp, like=demo)
     for k, name in enumerate(("alpha (z)", "beta (y)", "gamma (x)")):
-        line, = ax.plot(demo.t, euler(demo)[:, k], label=f"{name} demo")
-        ax.plot(dmp.t, euler(dmp)[:, k], "--", color=line.get_color(), label=f"{name} DMP")
+        line, = ax.plot(demo.t, e_demo[:, k], label=f"{name} demo")
+        ax.plot(dmp.t, e_dmp[:, k], "--", color=line.get_color(), label=f"{name} DMP")
     ax.set(xlabel="t [s]", ylabel="angle [deg]", title="(c) Euler angles ZYX vs time")
     ax.legend(ncol=3, fontsize=8)
     ax = fig.add_subplot(2, 2, 4)
@@ -99,7 +111,8 @@ def plot_monitor(demo_run, dmp_run, path: Path, title: str = "") -> Path:
     plt = _pyplot()
     fig, axes = plt.subplots(3, 2, figsize=(12, 9), sharex="col")
     for col, (m, who) in enumerate(((demo_run, "demonstration (joystick)"), (dmp_run, "DMP"))):
-        p, v, e = np.asarray(m.positions), velocity(m), euler(m)
+        # the DMP run's Euler angles on the demonstration run's branch, like the paths figure
+        p, v, e = np.asarray(m.positions), velocity(m), euler(m, like=demo_run if col else None)
         vmax = max(float(np.linalg.norm(v, axis=1).max()), 1e-9)
         for k, axis in enumerate("xyz"):
             axes[0, col].plot(m.t, p[:, k], label=axis)

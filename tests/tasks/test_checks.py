@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from drake_dmp.dmp.so3 import euler_zyx_to_matrix
@@ -97,3 +97,20 @@ def test_perturbation_sets_are_seeded_and_bounded(task):
                 assert GEOM.table.contains(xy)
     with pytest.raises(ParameterError, match="set"):
         perturbations.draw("corners", "push-one", 0, GEOM)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(-3.1, 3.1), st.floats(-1.4, 1.4), st.floats(-3.1, 3.1), st.floats(-0.3, 0.3))
+def test_figure_euler_angles_of_the_dmp_start_on_the_demonstrations_branch(a, b, g, dg):
+    from drake_dmp.reports.task_figures import Motion, euler
+
+    def motion(gammas):
+        R = np.array([euler_zyx_to_matrix([a, b, x]) for x in gammas])
+        return Motion(np.arange(len(gammas), dtype=float), np.zeros((len(gammas), 3)), R)
+
+    demo = motion([np.pi - 1e-6 if g > 0 else -np.pi + 1e-6, g])   # starts at +-180 deg
+    dmp = motion([g + dg, g])
+    e_demo, e_dmp = euler(demo), euler(dmp, like=demo)
+    assert np.all(np.abs(e_dmp[0] - e_demo[0]) <= 180.0 + 1e-6)
+    shift = e_dmp - euler(dmp)          # a whole multiple of 360 deg, the same for every sample
+    assert np.allclose(shift, shift[0]) and np.allclose(np.round(shift / 360.0) * 360.0, shift)
