@@ -41,10 +41,12 @@ def _source(args, scenario, task):
 def simulate_command(args) -> int:
     from ..station.scenario import load_scenario
     from .perturbations import Perturbation
-    from .runner import execute
+    from .runner import check_cubes_xy, execute
+    from .scene import scene_geometry, task_scene
 
     t0 = time.perf_counter()
     scenario = load_scenario(args.scenario)
+    check_cubes_xy(args.task, scene_geometry(task_scene(args.task, scenario)), args.cube_xy or ())
     model, demo, segments = _source(args, scenario, args.task)
     pert = Perturbation("cli", args.seed, start_offset=tuple(args.start_offset or (0.0,) * 6),
                         cubes_xy=tuple(tuple(c) for c in (args.cube_xy or ())),

@@ -7,7 +7,8 @@ seed gives the same case):
     the demonstrated scene and start: the thesis's replay (3.2.1, 3.2.2).
 ``corners`` (reach)
     the cube at one of the four corners of the reachable workspace on the table (figure 3.30);
-    seed ``k`` takes corner ``k mod 4``.
+    seed ``k`` takes corner ``k mod 4``; the set has no randomness, so a sweep runs seeds 0-3
+    (:data:`FIXED_CASES`) whatever its ``--seeds``.
 ``start``
     the initial endpoint pose perturbed by up to 50 % of the cube's size along each axis and 5 deg
     about each Euler angle (thesis 3.2.3, last paragraph);
@@ -38,6 +39,8 @@ TASK_SETS = {
     "push-two": ("nominal", "start", "start30", "placement"),
     "pick-place": ("nominal", "start", "start30", "placement"),
 }
+#: Sets without randomness and their number of distinct cases (seeds ``0 .. n-1``).
+FIXED_CASES = {"corners": 4}
 #: An Euler component whose demonstrated range is below this "barely changes" (3.2.3).  The
 #: operator's tremor alone moves roll and pitch of a gripper-down tool by 5-9 deg (measured on
 #: the scripted demonstrations), the yaw of a push turns by 45-95 deg.

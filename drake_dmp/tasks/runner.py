@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
-from ..errors import UnreachableGoalError
+from ..errors import ParameterError, UnreachableGoalError, field_error
 from . import success
 from .control import PoseSource
 from .demonstrator import arm_side, open_gripper
@@ -171,8 +171,17 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     return out
 
 
+def check_cubes_xy(task: str, geometry, cubes_xy) -> None:
+    """``--cube-xy`` gives at most one position per cube the task moves (more would be dropped)."""
+    n = len(task_cubes(task, geometry))
+    if len(cubes_xy) > n:
+        raise field_error(ParameterError, "--cube-xy", [list(c) for c in cubes_xy],
+                          f"{task} moves {n} cube(s), got {len(cubes_xy)} positions")
+
+
 def _full_cubes(geometry, task: str, cubes_xy):
     """All cubes' xy with the task's cubes moved to ``cubes_xy`` (others stay)."""
+    check_cubes_xy(task, geometry, cubes_xy)
     xy = [list(c) for c in geometry.cubes_xy]
     for k, new in zip(task_cubes(task, geometry), cubes_xy):
         xy[k] = list(new)

@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from ..errors import ParameterError, field_error
-from .perturbations import SETS, TASK_SETS
+from .perturbations import FIXED_CASES, SETS, TASK_SETS
 
 log = logging.getLogger(__name__)
 
@@ -38,18 +38,32 @@ class Case:
 
 
 def plan(tasks: Iterable[str], sets: Iterable[str] | None, seeds: int) -> list[tuple[str, str, int]]:
-    """The (task, set, seed) triples of a sweep; a set that does not apply to a task is skipped."""
+    """The (task, set, seed) triples of a sweep; a set that does not apply to a task is skipped.
+
+    A random set runs seeds ``0 .. seeds-1``; a deterministic set (:data:`FIXED_CASES`, e.g. the
+    four ``corners`` of reach) runs each of its cases once whatever ``seeds`` is, since another
+    seed would repeat the same simulation.  An empty sweep (no requested set applies to any
+    requested task) is a :class:`ParameterError` naming the combination.
+    """
     if seeds < 1:
         raise field_error(ParameterError, "seeds", seeds, "must be >= 1")
+    tasks = list(tasks)
     if sets is not None:
+        sets = list(sets)
         for s in sets:
             if s not in SETS:
                 raise field_error(ParameterError, "sets", s, f"unknown perturbation set; have {SETS}")
     out = []
     for task in tasks:
-        for s in TASK_SETS[task]:
-            if sets is None or s in sets:
-                out += [(task, s, seed) for seed in range(seeds)]
+        chosen = [s for s in TASK_SETS[task] if sets is None or s in sets]
+        if not chosen:
+            log.warning("validate: no requested set applies to %s (it takes %s)", task, ", ".join(TASK_SETS[task]))
+        for s in chosen:
+            out += [(task, s, seed) for seed in range(FIXED_CASES.get(s, seeds))]
+    if not out:
+        takes = "; ".join(f"{t} takes {', '.join(TASK_SETS[t])}" for t in tasks)
+        raise ParameterError(f"--tasks={' '.join(tasks)} --sets={' '.join(sets or ())}: "
+                             f"empty sweep, no set applies to these tasks ({takes})")
     return out
 
 

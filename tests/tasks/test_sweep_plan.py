@@ -1,0 +1,48 @@
+"""What a validation sweep runs: every corner of reach, no empty sweeps, no dropped --cube-xy."""
+
+import pytest
+
+from drake_dmp.cli import main
+from drake_dmp.errors import ParameterError
+from drake_dmp.station.scenario import load_scenario
+from drake_dmp.tasks.perturbations import corners, draw
+from drake_dmp.tasks.runner import check_cubes_xy
+from drake_dmp.tasks.scene import scene_geometry
+from drake_dmp.tasks.validate import plan
+
+
+@pytest.mark.parametrize("seeds", [1, 3, 7])
+def test_corners_set_runs_all_four_corners_whatever_seeds(seeds):
+    geometry = scene_geometry(load_scenario("default"))
+    cases = [c for c in plan(["reach"], ["corners"], seeds)]
+    drawn = {draw(s, t, seed, geometry).cubes_xy[0] for t, s, seed in cases}
+    assert len(cases) == 4 and drawn == set(corners(geometry, -1.0))
+    # the random sets still follow --seeds
+    assert len(plan(["reach"], ["start"], seeds)) == seeds
+
+
+def test_empty_sweep_is_a_parameter_error_naming_the_combination():
+    with pytest.raises(ParameterError, match=r"--tasks=push-one --sets=corners.*push-one takes nominal"):
+        plan(["push-one"], ["corners"], 1)
+    # a task the sets do not apply to is dropped from a non-empty sweep
+    assert {t for t, _, _ in plan(["reach", "push-one"], ["corners"], 1)} == {"reach"}
+
+
+def test_validate_cli_empty_sweep_exits_2(tmp_path, capsys):
+    code = main(["validate", "--tasks", "push-one", "--sets", "corners", "--seeds", "1", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 2 and "empty sweep" in err and "push-one" in err
+    assert not (tmp_path / "results.csv").exists()
+
+
+def test_extra_cube_xy_is_a_parameter_error():
+    geometry = scene_geometry(load_scenario("default"))
+    check_cubes_xy("push-one", geometry, [(0.6, -0.2)])
+    with pytest.raises(ParameterError, match=r"--cube-xy=.*push-one moves 1 cube\(s\), got 2"):
+        check_cubes_xy("push-one", geometry, [(0.6, -0.2), (0.6, -0.1)])
+
+
+def test_simulate_cli_extra_cube_xy_exits_2_before_simulating(capsys):
+    code = main(["simulate", "reach", "--cube-xy", "0.6,-0.2", "--cube-xy", "0.6,-0.1", "--json"])
+    captured = capsys.readouterr()
+    assert code == 2 and "--cube-xy" in captured.err and captured.out == ""
