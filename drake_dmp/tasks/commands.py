@@ -17,6 +17,24 @@ log = logging.getLogger(__name__)
 DEMO_START_OFFSET = (0.015, -0.01, 0.01, 0.0, 0.0, np.radians(4.0))  # the demo's modified start
 
 
+def to_json(obj, **kw) -> str:
+    """Strict JSON (RFC 8259 has no NaN): non-finite floats become null, NumPy values plain."""
+    def clean(v):
+        if isinstance(v, dict):
+            return {str(k): clean(x) for k, x in v.items()}
+        if isinstance(v, (list, tuple)):
+            return [clean(x) for x in v]
+        if isinstance(v, np.ndarray):
+            return clean(v.tolist())
+        if isinstance(v, np.generic):
+            v = v.item()
+        if isinstance(v, float) and not np.isfinite(v):
+            return None
+        return v
+
+    return json.dumps(clean(obj), allow_nan=False, **kw)
+
+
 def _say(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
@@ -64,11 +82,14 @@ def simulate_command(args) -> int:
     result = out.as_json()
     result["total_wall_seconds"] = time.perf_counter() - t0
     if args.json:
-        print(json.dumps(result, default=float))
+        print(to_json(result))
     else:
         print(f"{args.task}: {'success' if out.success else 'FAILURE'} {out.reason}".rstrip())
         for name, err in result["cube_errors"].items():
             print(f"  {name}: {1000 * err:.1f} mm from the target centre")
+        if out.reach is not None:
+            print(f"  endpoint {1000 * out.reach.position_error:.1f} mm from grasp-ready, "
+                  f"tool axis {out.reach.pointing_error_deg:.1f} deg from vertical")
         print(f"  simulated {out.sim_seconds:.1f} s in {out.wall_seconds:.1f} s")
     return 0 if out.success else 1
 
@@ -102,7 +123,7 @@ def demo_command(args) -> int:
                   meshcat=mc2, html=True)
     files.append(write_html(mc2, out / "dmp_execution.html"))
     result = res.as_json()
-    (out / "outcome.json").write_text(json.dumps(result, indent=2, default=float))
+    (out / "outcome.json").write_text(to_json(result, indent=2))
     files.append(out / "outcome.json")
     _say("[4/5] figures ...")
     X0 = res.log.X_WE[0]
@@ -116,8 +137,9 @@ def demo_command(args) -> int:
     _say("[5/5] diagrams ...")
     files += write_diagram(res.diagram, out / "diagrams" / "push_one_dmp_station.dot")
     verdict = "succeeded" if res.success else f"FAILED ({res.reason})"
+    err = result["cube_error_max"]
     print(f"drake-dmp demo: {task} {verdict}; cube error "
-          f"{1000 * result['cube_error_max']:.1f} mm; total {time.perf_counter() - t0:.0f} s")
+          f"{'n/a' if err is None else f'{1000 * err:.1f} mm'}; total {time.perf_counter() - t0:.0f} s")
     print(f"outputs in {out.resolve()}:")
     for f in files:
         print(f"  {Path(f).resolve()}")

@@ -46,19 +46,20 @@ class Outcome:
     feasible: bool = True
 
     def as_json(self) -> dict:
+        """The outcome as JSON-ready values; a number that does not exist (no cube moved) is None."""
         errs = [c.error_xy for c in self.cubes]
         return {
             "success": bool(self.success), "task": self.task, "reason": self.reason,
             "feasible": bool(self.feasible),
             "cube_errors": {c.name: c.error_xy for c in self.cubes},
-            "cube_error_max": max(errs) if errs else float("nan"),
-            "cube_error_mean": float(np.mean(errs)) if errs else float("nan"),
+            "cube_error_max": max(errs) if errs else None,
+            "cube_error_mean": float(np.mean(errs)) if errs else None,
             "cubes": [success.as_dict(c) for c in self.cubes],
             "reach": success.as_dict(self.reach) if self.reach else None,
             "joint_limits": success.as_dict(self.limits) if self.limits else None,
             "bad_contacts": [list(p) for p in self.bad_contacts],
             "sim_seconds": self.sim_seconds, "wall_seconds": self.wall_seconds,
-            "realtime_factor": self.sim_seconds / self.wall_seconds if self.wall_seconds else float("nan"),
+            "realtime_factor": self.sim_seconds / self.wall_seconds if self.wall_seconds else None,
         }
 
 
@@ -245,4 +246,7 @@ def run_case(case) -> dict:
     out = execute(case.task, scenario, model, demo, pert, segments=load_segments(case.demo + ".segments.json"))
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)
+    if out.reach is not None:  # reach has no cube error; its numbers are the reach check's
+        row["reach_position_error"] = out.reach.position_error
+        row["reach_pointing_error_deg"] = out.reach.pointing_error_deg
     return row

@@ -24,6 +24,7 @@ from .perturbations import FIXED_CASES, SETS, TASK_SETS
 log = logging.getLogger(__name__)
 
 COLUMNS = ("task", "set", "seed", "success", "feasible", "reason", "cube_error_max", "cube_error_mean",
+           "reach_position_error", "reach_pointing_error_deg",
            "sim_seconds", "wall_seconds", "realtime_factor", "error")
 
 
@@ -128,6 +129,16 @@ def _num(v) -> float:
         return math.nan
 
 
+def _column(rows: list[dict], key: str) -> list[float]:
+    """The numbers of ``key`` in ``rows`` (missing, empty and NaN cells left out)."""
+    values = [_num(r.get(key)) for r in rows]
+    return [v for v in values if not math.isnan(v)]
+
+
+def _cell(value: float, scale: float = 1.0, digits: int = 1) -> str:
+    return "-" if math.isnan(value) else f"{scale * value:.{digits}f}"
+
+
 def summarize(rows: list[dict]) -> list[dict]:
     """One row per (task, set): n, successes, rate, mean/max final cube error, run times."""
     groups: dict[tuple[str, str], list[dict]] = {}
@@ -137,14 +148,16 @@ def summarize(rows: list[dict]) -> list[dict]:
     for (task, s), rs in groups.items():
         ok = sum(bool(r["success"]) for r in rs)
         feasible = [r for r in rs if r.get("feasible", True) not in (False, "False")]
-        errs = [_num(r["cube_error_max"]) for r in feasible if not math.isnan(_num(r["cube_error_max"]))]
-        sim = [_num(r["sim_seconds"]) for r in feasible if not math.isnan(_num(r["sim_seconds"]))]
-        wall = [_num(r["wall_seconds"]) for r in feasible if not math.isnan(_num(r["wall_seconds"]))]
+        errs, sim, wall, reach, pointing = (_column(feasible, c) for c in (
+            "cube_error_max", "sim_seconds", "wall_seconds", "reach_position_error", "reach_pointing_error_deg"))
         out.append({
             "task": task, "set": s, "n": len(rs), "successes": ok, "infeasible": len(rs) - len(feasible),
             "rate": ok / len(feasible) if feasible else math.nan,
             "cube_error_mean": sum(errs) / len(errs) if errs else math.nan,
             "cube_error_max": max(errs) if errs else math.nan,
+            "reach_error_mean": sum(reach) / len(reach) if reach else math.nan,
+            "reach_error_max": max(reach) if reach else math.nan,
+            "pointing_error_max_deg": max(pointing) if pointing else math.nan,
             "sim_seconds": sum(sim) / len(sim) if sim else math.nan,
             "wall_seconds": sum(wall) / len(wall) if wall else math.nan,
             "realtime_factor": sum(sim) / sum(wall) if wall and sum(wall) > 0 else math.nan,
@@ -153,15 +166,19 @@ def summarize(rows: list[dict]) -> list[dict]:
 
 
 def markdown(summary: list[dict]) -> str:
-    """The summary as a Markdown table (the rate is over the feasible cases)."""
+    """The summary as a Markdown table (the rate is over the feasible cases; "-" where a number
+    does not apply, e.g. cube errors of reach, reach errors of the pushing tasks)."""
     head = ("| task | set | success | infeasible | rate | cube error mean [mm] | cube error max [mm] "
-            "| sim [s] | wall [s] | real-time factor |\n|---|---|---|---|---|---|---|---|---|---|\n")
+            "| reach error mean [mm] | reach error max [mm] | pointing error max [deg] "
+            "| sim [s] | wall [s] | real-time factor |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
     lines = []
     for r in summary:
         lines.append(f"| {r['task']} | {r['set']} | {r['successes']}/{r['n'] - r['infeasible']} | {r['infeasible']} "
-                     f"| {100 * r['rate']:.0f} % "
-                     f"| {1000 * r['cube_error_mean']:.1f} | {1000 * r['cube_error_max']:.1f} "
-                     f"| {r['sim_seconds']:.1f} | {r['wall_seconds']:.1f} | {r['realtime_factor']:.2f} |")
+                     f"| {_cell(r['rate'], 100, 0)}{'' if math.isnan(r['rate']) else ' %'} "
+                     f"| {_cell(r['cube_error_mean'], 1000)} | {_cell(r['cube_error_max'], 1000)} "
+                     f"| {_cell(r['reach_error_mean'], 1000)} | {_cell(r['reach_error_max'], 1000)} "
+                     f"| {_cell(r['pointing_error_max_deg'])} "
+                     f"| {_cell(r['sim_seconds'])} | {_cell(r['wall_seconds'])} | {_cell(r['realtime_factor'], 1, 2)} |")
     return head + "\n".join(lines) + "\n"
 
 

@@ -11,3 +11,34 @@ def test_simulate_off_table_target_is_a_failure(capsys):
     assert code == 1 and out["success"] is False and out["task"] == "pick-place"
     assert out["cube_errors"]["blue"] > 0.3  # nowhere near the impossible target
     assert out["sim_seconds"] > 0 and out["wall_seconds"] > 0
+
+
+def _strict(text: str):
+    """json.loads that rejects NaN/Infinity (not JSON, RFC 8259)."""
+    def bad(name):
+        raise ValueError(f"non-JSON constant {name}")
+    return json.loads(text, parse_constant=bad)
+
+
+def test_simulate_reach_json_is_strict_json_with_null_cube_error(capsys):
+    code = main(["simulate", "reach", "--json"])
+    out = _strict(capsys.readouterr().out)
+    assert code == 0 and out["success"] is True
+    assert out["cube_error_max"] is None and out["cube_error_mean"] is None and out["cube_errors"] == {}
+    assert 0 <= out["reach"]["position_error"] < 0.015 and out["reach"]["pointing_error_deg"] < 10
+
+
+def test_validate_reach_rows_carry_the_reach_errors(tmp_path, capsys):
+    import csv
+
+    code = main(["validate", "--tasks", "reach", "--sets", "nominal", "--seeds", "1", "--workers", "1",
+                 "--out", str(tmp_path)])
+    assert code == 0
+    (row,) = list(csv.DictReader((tmp_path / "results.csv").read_text().splitlines()))
+    assert row["cube_error_max"] == "" and "nan" not in row.values()
+    assert 0 <= float(row["reach_position_error"]) < 0.015 and float(row["reach_pointing_error_deg"]) < 10
+    md = (tmp_path / "summary.md").read_text()
+    line = next(x for x in md.splitlines() if x.startswith("| reach | nominal"))
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    assert "nan" not in line and cells[5:7] == ["-", "-"]
+    assert abs(float(cells[7]) - 1000 * float(row["reach_position_error"])) < 0.06
