@@ -82,6 +82,35 @@ def arm_side(geometry: SceneGeometry) -> str:
     return "left" if geometry.target.center_xy[1] >= 0.0 else "right"
 
 
+def task_arm(scenario) -> str:
+    """The arm that does the task: one of the scenario's ``baxter.active_arms`` (the station only
+    drives those), the one on the target's side (:func:`arm_side`) when both are active."""
+    active = tuple(scenario.baxter.active_arms)
+    preferred = arm_side(scene_geometry(scenario))
+    return preferred if preferred in active else active[0]
+
+
+def check_reachable(probe, task: str, waypoints) -> None:
+    """Every waypoint of ``task`` within reach of the probe rig's arm (station IK, joint limits).
+
+    The station's scenario validation checks the cubes and the target area gripper-down for the
+    active arms; a task's waypoints (behind a cube, above it) go further.  An unreachable one means
+    the task cannot be done with this arm: a :class:`ScenarioError` naming ``baxter.active_arms``.
+    """
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    from ..errors import ScenarioError, UnreachableGoalError, field_error
+
+    q = None
+    for wp in waypoints:
+        try:
+            q = probe.solve_ik(RigidTransform(RotationMatrix(np.asarray(wp.R)), np.asarray(wp.p, dtype=float)), q)
+        except UnreachableGoalError as exc:
+            raise field_error(ScenarioError, "baxter.active_arms", list(probe.scenario.baxter.active_arms),
+                              f"{task} cannot be done with the {probe.side} arm: waypoint "
+                              f"'{wp.label}' is out of reach ({exc})") from exc
+
+
 def record(task: str, scenario, seed: int, tool: Tool | None = None, config: OperatorConfig | None = None,
            meshcat=None, recording=False) -> Recording:
     """Record a scripted demonstration of ``task`` on ``scenario`` (different per ``seed``)."""
@@ -89,11 +118,12 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
 
     scenario = task_scene(task, scenario)
     geometry = scene_geometry(scenario)
-    side = arm_side(geometry)
+    side = task_arm(scenario)
     probe = build_rig(scenario, side)
     X0 = probe.endpoint_pose()
     tool = tool or task_tool(side, X0)
     waypoints = task_waypoints(task, geometry, tool)
+    check_reachable(probe, task, waypoints)
     signal = drive(X0.translation(), X0.rotation().matrix(), waypoints, seed, config)
     gripper = open_gripper(probe, side) if task == "reach" else None
     if np.any(np.isfinite(signal.gripper)):

@@ -19,7 +19,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from ..errors import ParameterError, UnreachableGoalError, field_error
 from . import success
 from .control import PoseSource
-from .demonstrator import arm_side, open_gripper
+from .demonstrator import open_gripper, task_arm
 from .perturbations import Perturbation
 from .rig import RunLog, build_rig
 from .scene import placed, scene_geometry, station_scenario, task_scene
@@ -117,7 +117,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     pert = perturbation or Perturbation()
     scenario = task_scene(task, scenario)
     geometry0 = scene_geometry(scenario)
-    side = arm_side(geometry0)
+    side = task_arm(scenario)
     run_scenario = placed(scenario, cubes_xy=_full_cubes(geometry0, task, pert.cubes_xy),
                           target_xy=pert.target_xy) if pert.moves_scene else scenario
     geometry = scene_geometry(run_scenario)
@@ -241,7 +241,7 @@ def run_case(case) -> dict:
     demo = load_demonstration(case.demo)
     model = load(case.model)
     euler = np.degrees(np.ptp(np.unwrap(demo.euler_zyx, axis=0), axis=0))[::-1]  # roll, pitch, yaw
-    side = 1.0 if arm_side(scene_geometry(scenario)) == "left" else -1.0
+    side = 1.0 if task_arm(scenario) == "left" else -1.0
     pert = draw(case.set, case.task, case.seed, scene_geometry(scenario), euler_range_deg=euler, side=side)
     out = execute(case.task, scenario, model, demo, pert, segments=load_segments(case.demo + ".segments.json"))
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
