@@ -97,6 +97,17 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
     spins the box (we saw it do so), so the displacement is split into a leg along the cube's x
     axis and one along its y axis.  For each leg the tool comes down behind the cube (on the side
     away from the goal) with the finger tips just above the table, pushes, backs off and lifts.
+
+    Known weakness (push-two, ``start`` set, measured 2/4 on seeds 0-3): the descent behind the
+    first cube (blue, pushed along -y) comes down at x = 0.654 m beside the second cube (red, its
+    +x face at 0.6225 m), about 3 cm away.  The two failing seeds are exactly those whose start
+    is offset by dx = -0.02 m (seeds 0 and 3; seeds 1, 2 have dx = -0.002, +0.016): the
+    whole-demonstration DMP shifts that descent towards -x, the fingers land on red's edge at
+    t = 6.9 s (the monitor flags the arm blocked at 7.3 s) and tip it 90 deg; the second push then
+    moves a lying cube (seed 0: in the target but tilted 90 deg; seed 3: 0.23 m short).  So it
+    is not the second cube's final push.  The fix belongs here, not in the DMP: choose legs whose
+    descent keeps a margin of at least the start perturbation (50 % of the cube size) from every
+    other cube, which changes the demonstrations (not attempted under the time limit).
     """
     p_C = geometry.cube_p(cube)
     yaw = geometry.cubes_yaw[cube]
