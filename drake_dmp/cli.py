@@ -100,6 +100,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--start-offset", type=_floats(3, 6), default=None, metavar="DX,DY,DZ[,DROLL,DPITCH,DYAW]")
     s.add_argument("--html", default=None, metavar="FILE", help="write a Meshcat replay")
     s.add_argument("--json", action="store_true", help="print one JSON object with the outcome")
+    s.add_argument("--phase-stop", action="store_true",
+                   help="couple the tracking error into the DMP's phase (Ijspeert et al. 2013 phase stopping)")
     s.set_defaults(handler="drake_dmp.tasks.commands:simulate_command")
 
     d = sub.add_parser("demo", help="the main job: record, learn and replay push-one on the default scene")
@@ -114,15 +116,18 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--seeds", type=int, default=3)
     v.add_argument("--sets", nargs="+", default=None, metavar="SET", help="perturbation sets (default: all)")
     v.add_argument("--out", default="validation", metavar="DIR")
+    v.add_argument("--phase-stop", action="store_true", help="run every case with phase stopping (see simulate)")
     v.set_defaults(handler="drake_dmp.tasks.commands:validate_command")
 
     t = sub.add_parser("teleop", help="record a demonstration by driving the endpoint in Meshcat (sliders, keys, gamepad)")
     t.add_argument("--out", required=True, metavar="FILE", help="demonstration file (.csv or .npz)")
-    t.add_argument("--scenario", default="one_cube", help="scenario name or YAML file")
-    t.add_argument("--side", default="left", choices=("left", "right"))
+    t.add_argument("--scenario", default=None, metavar="FILE",
+                   help="scenario name or YAML file (default: the default scene, as simulate)")
+    t.add_argument("--side", default=None, choices=("left", "right"),
+                   help="arm to drive (default: the arm simulate runs the tasks with on that scenario)")
     t.add_argument("--duration", type=float, default=None, help="simulated seconds (default: until stopped)")
     t.add_argument("--html", default=None, metavar="FILE", help="also write a Meshcat HTML replay")
-    t.set_defaults(handler="drake_dmp.tasks.teleop:teleop_command")
+    t.set_defaults(handler="drake_dmp.tasks.commands:teleop_command")
 
     # --- artefacts -----------------------------------------------------------------------------
     g = sub.add_parser("diagrams", help="regenerate the block diagrams in diagrams/")

@@ -74,7 +74,8 @@ def simulate_command(args) -> int:
         from ..reports.replay import new_meshcat
 
         meshcat = new_meshcat()
-    out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments)
+    out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
+                  coupling=args.phase_stop)
     if args.html:
         from ..reports.replay import write_html
 
@@ -100,7 +101,7 @@ def demo_command(args) -> int:
     from ..reports import task_figures
     from ..reports.replay import new_meshcat, write_diagram, write_html
     from ..station.scenario import load_scenario
-    from .demonstrator import record
+    from .demonstrator import record, save_segments
     from .perturbations import Perturbation
     from .runner import execute, learn
 
@@ -113,6 +114,8 @@ def demo_command(args) -> int:
     mc = new_meshcat()
     rec = record(task, scenario, args.seed, meshcat=mc, recording=True)
     files = [save_demonstration(rec.demo, out / "demonstration.csv"), write_html(mc, out / "demonstration.html")]
+    save_segments(rec.segments, out / "demonstration.csv.segments.json")  # simulate --demo reads it
+    files.append(out / "demonstration.csv.segments.json")
     _say(f"      {rec.demo.n_samples} samples over {rec.demo.duration:.1f} s")
     _say("[2/5] learning the DMP ...")
     model = learn(rec.demo, task)
@@ -166,9 +169,24 @@ def validate_command(args) -> int:
         save_segments(rec.segments, f"{demo}.segments.json")
         model = learn(rec.demo, task).save(out / "models" / f"{task}.json")
         paths[task] = (str(model), str(demo))
-    cases = [Case(t, s, seed, *paths[t]) for t, s, seed in triples]
+    cases = [Case(t, s, seed, *paths[t], coupling=args.phase_stop) for t, s, seed in triples]
     rows = run_cases(cases, workers=args.workers, scheduler=args.scheduler)
     csv_path, md = write_tables(rows, out)
     print(markdown(summarize(rows)))
     print(f"results: {csv_path.resolve()}, {md.resolve()}")
     return 0
+
+
+def teleop_command(args) -> int:
+    """``drake-dmp teleop`` with simulate's defaults: the default scene and the arm its tasks use."""
+    from ..station.scenario import load_scenario
+    from .demonstrator import task_arm
+    from .teleop import teleop_command as record_by_hand
+
+    name = args.scenario or "default"
+    scenario = load_scenario(args.scenario)
+    if args.side is None:
+        args.side = task_arm(scenario)
+    log.info("teleop: scenario %s, %s arm", name, args.side)
+    args.scenario = scenario
+    return record_by_hand(args)

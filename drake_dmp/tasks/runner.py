@@ -44,6 +44,7 @@ class Outcome:
     log: RunLog | None = None
     diagram: object = None
     feasible: bool = True
+    warnings: list = field(default_factory=list)
 
     def as_json(self) -> dict:
         """The outcome as JSON-ready values; a number that does not exist (no cube moved) is None."""
@@ -60,6 +61,7 @@ class Outcome:
             "bad_contacts": [list(p) for p in self.bad_contacts],
             "sim_seconds": self.sim_seconds, "wall_seconds": self.wall_seconds,
             "realtime_factor": self.sim_seconds / self.wall_seconds if self.wall_seconds else None,
+            "warnings": list(self.warnings),
         }
 
 
@@ -104,6 +106,42 @@ def offset_pose(X: RigidTransform, offset) -> RigidTransform:
     return RigidTransform(R, X.translation() + off[:3])
 
 
+#: A demonstration starting farther than this from the arm (its initial endpoint, or outside its
+#: measured reach) was most likely recorded with the other arm or in another scene.
+START_WARN_DISTANCE = 0.10  # m
+
+
+def start_warnings(demo, X0: RigidTransform, side: str, scenario) -> list[str]:
+    """Why the demonstration may not suit arm ``side`` starting at ``X0`` (empty if it does)."""
+    from ..station.workspace import reach_margin
+
+    p0 = np.asarray(demo.positions[0], dtype=float)
+    out = []
+    d = float(np.linalg.norm(p0 - X0.translation()))
+    if d > START_WARN_DISTANCE:
+        out.append(f"the demonstration starts {100 * d:.0f} cm from the {side} arm's initial endpoint "
+                   f"{np.round(X0.translation(), 3).tolist()}: recorded with another arm or scene? "
+                   f"(drake-dmp teleop --side {side})")
+    margin = reach_margin(side, p0[:2], float(p0[2]), scenario.baxter.base_height)
+    if margin < -START_WARN_DISTANCE:
+        out.append(f"the demonstration starts {100 * -margin:.0f} cm outside the {side} arm's measured reach")
+    return out
+
+
+def path_warnings(task: str, pert: Perturbation, segments, sequenced: bool, coupling: bool) -> list[str]:
+    """What the chosen execution path cannot honour of the request."""
+    out = []
+    if not segments and ((pert.moves_scene and task != "reach") or task == "pick-place"):
+        why = "a placement (--cube-xy/--target-xy)" if pert.moves_scene else "pick-place's gripper"
+        out.append(f"{why} needs the demonstration's segments (its .segments.json sidecar; --model has none): "
+                   "running the single whole-demonstration DMP with the demonstrated goal instead of the "
+                   "sequenced segment DMPs")
+    if coupling and sequenced:
+        out.append("phase stopping (--phase-stop) acts on the whole-demonstration DMP's phase; the sequenced "
+                   "segment DMPs are played open loop, without it")
+    return out
+
+
 def execute(task: str, scenario, model, demo, perturbation: Perturbation | None = None,
             shove=None, coupling: bool = False, meshcat=None, html=None, segments=None) -> Outcome:
     """Run ``model`` (learned on ``demo``, recorded on ``scenario``) under ``perturbation``.
@@ -139,7 +177,12 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
             return Outcome(task, False, f"infeasible start: {exc}", feasible=False)
         X0 = probe.endpoint_pose(q_start)
     gripper = open_gripper(probe, side) if task == "reach" else None
-    if segments and (pert.moves_scene or task == "pick-place"):
+    sequenced = bool(segments) and (pert.moves_scene or task == "pick-place")
+    warnings = start_warnings(demo, probe.endpoint_pose(), side, scenario)
+    warnings += path_warnings(task, pert, segments, sequenced, coupling)
+    for w in warnings:
+        log.warning("%s: %s", task, w)
+    if sequenced:
         from .demonstrator import task_tool
         from .sequence import plan_sequence
 
@@ -169,6 +212,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     out = judge(task, run, geometry, rig, side, goal_height=_grasp_height(demo, geometry0, task),
                 cubes=task_cubes(task, geometry0))
     out.sim_seconds, out.wall_seconds, out.log, out.diagram = float(run.t[-1]), wall, run, rig.diagram
+    out.warnings = warnings
     return out
 
 
@@ -243,7 +287,8 @@ def run_case(case) -> dict:
     euler = np.degrees(np.ptp(np.unwrap(demo.euler_zyx, axis=0), axis=0))[::-1]  # roll, pitch, yaw
     side = 1.0 if task_arm(scenario) == "left" else -1.0
     pert = draw(case.set, case.task, case.seed, scene_geometry(scenario), euler_range_deg=euler, side=side)
-    out = execute(case.task, scenario, model, demo, pert, segments=load_segments(case.demo + ".segments.json"))
+    out = execute(case.task, scenario, model, demo, pert, segments=load_segments(case.demo + ".segments.json"),
+                  coupling=case.coupling)
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)
     if out.reach is not None:  # reach has no cube error; its numbers are the reach check's

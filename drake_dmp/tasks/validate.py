@@ -36,6 +36,7 @@ class Case:
     model: str          # path of the learned model (JSON) of the task's demonstration
     demo: str           # path of that demonstration (NPZ), for the scene it was recorded in
     scenario: str = "default"
+    coupling: bool = False  # phase stopping (Ijspeert et al. 2013), ``--phase-stop``
 
 
 def plan(tasks: Iterable[str], sets: Iterable[str] | None, seeds: int) -> list[tuple[str, str, int]]:

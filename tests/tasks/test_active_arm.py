@@ -43,4 +43,4 @@ def test_simulate_reach_on_one_cube_uses_its_left_arm(capsys):
     code = main(["simulate", "reach", "--scenario", "one_cube", "--json"])
     out = json.loads(capsys.readouterr().out)
     assert code == 0 and out["success"] is True
-    assert out["joint_limits"]["worst_joint"].startswith("left_")
+    assert out["joint_limits"]["worst_joint"].startswith("left_") and out["warnings"] == []

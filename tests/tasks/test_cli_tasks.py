@@ -25,6 +25,7 @@ def test_simulate_reach_json_is_strict_json_with_null_cube_error(capsys):
     out = _strict(capsys.readouterr().out)
     assert code == 0 and out["success"] is True
     assert out["cube_error_max"] is None and out["cube_error_mean"] is None and out["cube_errors"] == {}
+    assert out["warnings"] == []  # the scripted demonstration suits the arm
     assert 0 <= out["reach"]["position_error"] < 0.015 and out["reach"]["pointing_error_deg"] < 10
 
 
