@@ -238,12 +238,7 @@ def _checked_arm_q(side: str, q) -> np.ndarray:
     q = np.asarray(q, dtype=float)
     if q.shape != (7,) or not np.all(np.isfinite(q)):
         raise field_error(ParameterError, f"arm_q[{side!r}]", q.tolist(), "must be 7 finite angles")
-    bad = facts.limit_violation(side, q)
-    if bad is not None:
-        i, v = bad
-        lower, upper = facts.arm_position_limits(side)
-        raise field_error(ParameterError, f"arm_q[{side!r}][{i}]", v, f"{facts.arm_joint_names(side)[i]} must be "
-                          f"in [{lower[i]:.4f}, {upper[i]:.4f}] rad (the model's joint limits)")
+    facts.check_arm_limits(side, q, f"arm_q[{side!r}]", ParameterError)
     return q
 
 

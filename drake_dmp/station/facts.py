@@ -13,6 +13,7 @@ from functools import cache, lru_cache
 import numpy as np
 
 from .. import paths
+from ..errors import field_error
 
 SIDES = ("left", "right")
 ARM_JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
@@ -63,11 +64,11 @@ def _frozen(values) -> np.ndarray:
     return a
 
 
-def limit_violation(side: str, q) -> tuple[int, float] | None:
-    """``(joint index, angle)`` of the first arm angle of ``q`` outside the model's limits, or None."""
+def check_arm_limits(side: str, q, field: str, error: type) -> None:
+    """Raise ``error`` naming ``field[i]`` for the first angle of ``q`` outside the model's limits."""
     lower, upper = arm_position_limits(side)
     q = np.asarray(q, dtype=float)
     for i, (lo, hi, v) in enumerate(zip(lower, upper, q)):
         if not lo - 1e-9 <= v <= hi + 1e-9:
-            return i, float(v)
-    return None
+            raise field_error(error, f"{field}[{i}]", float(v), f"{arm_joint_names(side)[i]} must be in "
+                              f"[{lo:.4f}, {hi:.4f}] rad (the model's joint limits)")

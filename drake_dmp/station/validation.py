@@ -67,12 +67,7 @@ def _vector(field: str, value, n: int, positive: bool = False) -> None:
 def _arm_angles(field: str, side: str, q) -> None:
     """7 finite angles inside the model's limits of arm ``side``."""
     _vector(field, q, 7)
-    bad = facts.limit_violation(side, q)
-    if bad is not None:
-        i, v = bad
-        lower, upper = facts.arm_position_limits(side)
-        raise field_error(ScenarioError, f"{field}[{i}]", v, f"{facts.arm_joint_names(side)[i]} must be in "
-                          f"[{lower[i]:.4f}, {upper[i]:.4f}] rad (the model's joint limits)")
+    facts.check_arm_limits(side, q, field, ScenarioError)
 
 
 def cube_footprint(cube) -> np.ndarray:
