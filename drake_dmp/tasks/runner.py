@@ -291,6 +291,7 @@ def run_case(case) -> dict:
                   coupling=case.coupling)
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)
+    row["warnings"] = " | ".join(row["warnings"])  # one CSV cell
     if out.reach is not None:  # reach has no cube error; its numbers are the reach check's
         row["reach_position_error"] = out.reach.position_error
         row["reach_pointing_error_deg"] = out.reach.pointing_error_deg

@@ -25,7 +25,7 @@ log = logging.getLogger(__name__)
 
 COLUMNS = ("task", "set", "seed", "success", "feasible", "reason", "cube_error_max", "cube_error_mean",
            "reach_position_error", "reach_pointing_error_deg",
-           "sim_seconds", "wall_seconds", "realtime_factor", "error")
+           "sim_seconds", "wall_seconds", "realtime_factor", "warnings", "error")
 
 
 @dataclass(frozen=True)

@@ -32,12 +32,17 @@ def test_simulate_reach_json_is_strict_json_with_null_cube_error(capsys):
 def test_validate_reach_rows_carry_the_reach_errors(tmp_path, capsys):
     import csv
 
+    from drake_dmp.dmp.model import load
+
     code = main(["validate", "--tasks", "reach", "--sets", "nominal", "--seeds", "1", "--workers", "1",
-                 "--out", str(tmp_path)])
+                 "--phase-stop", "--out", str(tmp_path)])
     assert code == 0
     (row,) = list(csv.DictReader((tmp_path / "results.csv").read_text().splitlines()))
-    assert row["cube_error_max"] == "" and "nan" not in row.values()
+    assert row["cube_error_max"] == "" and "nan" not in row.values() and row["warnings"] == ""
     assert 0 <= float(row["reach_position_error"]) < 0.015 and float(row["reach_pointing_error_deg"]) < 10
+    # --phase-stop reached the case: its run has the coupled execution's 3 s of extra settling
+    duration = load(tmp_path / "models" / "reach.json").duration
+    assert abs(float(row["sim_seconds"]) - (duration + 1.5 + 3.0)) < 0.05
     md = (tmp_path / "summary.md").read_text()
     line = next(x for x in md.splitlines() if x.startswith("| reach | nominal"))
     cells = [c.strip() for c in line.strip("|").split("|")]
