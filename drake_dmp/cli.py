@@ -99,6 +99,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--target-xy", type=_floats(2), default=None, metavar="X,Y")
     s.add_argument("--start-offset", type=_floats(3, 6), default=None, metavar="DX,DY,DZ[,DROLL,DPITCH,DYAW]")
     s.add_argument("--html", default=None, metavar="FILE", help="write a Meshcat replay")
+    s.add_argument("--figures", default=None, metavar="DIR",
+                   help="write the thesis's figures of this run (paths.png, monitor.png) into DIR")
     s.add_argument("--json", action="store_true", help="print one JSON object with the outcome")
     s.add_argument("--phase-stop", action="store_true",
                    help="couple the tracking error into the DMP's phase (Ijspeert et al. 2013 phase stopping)")

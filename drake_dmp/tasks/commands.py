@@ -80,6 +80,13 @@ def simulate_command(args) -> int:
         from ..reports.replay import write_html
 
         write_html(meshcat, args.html)
+    if args.figures:
+        from ..reports import task_figures
+
+        demo_run = task_figures.Motion(np.asarray(demo.t), np.asarray(demo.positions),
+                                       np.asarray(demo.orientations), "demonstration")
+        for f in _figures(args.task, model, demo, demo_run, out, Path(args.figures), "this run"):
+            _say(f"wrote {f}")
     result = out.as_json()
     result["total_wall_seconds"] = time.perf_counter() - t0
     if args.json:
@@ -93,6 +100,20 @@ def simulate_command(args) -> int:
                   f"tool axis {out.reach.pointing_error_deg:.1f} deg from vertical")
         print(f"  simulated {out.sim_seconds:.1f} s in {out.wall_seconds:.1f} s")
     return 0 if out.success else 1
+
+
+def _figures(task, model, demo, demo_run, res, folder: Path, what: str) -> list[Path]:
+    """The thesis's figures of one run into ``folder``: ``paths.png`` (3-D path, x/y/z, Euler angles,
+    rotation entries: demonstration vs DMP from the executed start) and ``monitor.png`` (the
+    real-time monitor: executed coordinates, velocities and Euler angles, demonstration vs DMP run)."""
+    from ..reports import task_figures
+
+    X0 = res.log.X_WE[0]
+    traj = model.rollout(start=X0[:3, 3], start_orientation=X0[:3, :3], samples=len(demo.t))
+    dmp_run = task_figures.Motion(res.log.t, res.log.positions, res.log.orientations, "DMP")
+    return [task_figures.plot_paths(demo, traj, folder / "paths.png", f"{task}: demonstration vs DMP ({what})"),
+            task_figures.plot_monitor(demo_run, dmp_run, folder / "monitor.png",
+                                      f"{task}: real-time monitor (executed, from the simulation logs)")]
 
 
 def demo_command(args) -> int:
@@ -129,14 +150,8 @@ def demo_command(args) -> int:
     (out / "outcome.json").write_text(to_json(result, indent=2))
     files.append(out / "outcome.json")
     _say("[4/5] figures ...")
-    X0 = res.log.X_WE[0]
-    traj = model.rollout(start=X0[:3, 3], start_orientation=X0[:3, :3], samples=rec.demo.n_samples)
-    files.append(task_figures.plot_paths(rec.demo, traj, out / "figures" / "paths.png",
-                                         f"{task}: demonstration vs DMP (modified start)"))
     demo_run = task_figures.Motion(rec.log.t, rec.log.positions, rec.log.orientations, "demonstration")
-    dmp_run = task_figures.Motion(res.log.t, res.log.positions, res.log.orientations, "DMP")
-    files.append(task_figures.plot_monitor(demo_run, dmp_run, out / "figures" / "monitor.png",
-                                           f"{task}: real-time monitor (executed, from the simulation logs)"))
+    files += _figures(task, model, rec.demo, demo_run, res, out / "figures", "modified start")
     _say("[5/5] diagrams ...")
     files += write_diagram(res.diagram, out / "diagrams" / "push_one_dmp_station.dot")
     verdict = "succeeded" if res.success else f"FAILED ({res.reason})"

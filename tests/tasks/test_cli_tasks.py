@@ -20,9 +20,11 @@ def _strict(text: str):
     return json.loads(text, parse_constant=bad)
 
 
-def test_simulate_reach_json_is_strict_json_with_null_cube_error(capsys):
-    code = main(["simulate", "reach", "--json"])
+def test_simulate_reach_json_is_strict_json_with_null_cube_error(tmp_path, capsys):
+    code = main(["simulate", "reach", "--json", "--figures", str(tmp_path / "figs")])
     out = _strict(capsys.readouterr().out)
+    for name in ("paths.png", "monitor.png"):  # the thesis's figures of this very run
+        assert (tmp_path / "figs" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert code == 0 and out["success"] is True
     assert out["cube_error_max"] is None and out["cube_error_mean"] is None and out["cube_errors"] == {}
     assert out["warnings"] == []  # the scripted demonstration suits the arm
