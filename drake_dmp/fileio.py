@@ -7,6 +7,7 @@ Data go to a temporary file beside the target, which replaces the target only on
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -37,3 +38,17 @@ def atomic_output(path, mode: str = "w"):
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def plain(value):
+    """``value`` with NumPy arrays/scalars turned into lists/Python numbers and non-finite floats
+    into ``None``, ready for strict JSON (RFC 8259 has no NaN)."""
+    if isinstance(value, dict):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    if hasattr(value, "tolist"):  # numpy arrays and scalars
+        return plain(value.tolist())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value

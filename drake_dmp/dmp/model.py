@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ModelFileError, field_error
-from ..fileio import atomic_output
+from ..fileio import atomic_output, plain
 from . import dynamics, so3
 from .basis import PLACEMENTS, centers_and_widths
 
@@ -156,14 +156,14 @@ class Trajectory:
         """``(T, 4)`` unit quaternions ``(w, x, y, z)`` with continuous signs."""
         if self.orientations is None:
             return None
-        return so3.quat_continuous(so3.matrix_to_quat(self.orientations))
+        return so3.sequence_quaternions(self.orientations)
 
     @property
     def euler_zyx(self) -> np.ndarray | None:
         """``(T, 3)`` Euler ZYX angles ``(alpha, beta, gamma)`` (A.7-A.9), unwrapped in time."""
         if self.orientations is None:
             return None
-        return np.unwrap(so3.matrix_to_euler_zyx(self.orientations), axis=0)
+        return so3.sequence_euler_zyx(self.orientations)
 
 
 # --------------------------------------------------------------------------------------------
@@ -203,7 +203,7 @@ class DmpModel:
         return {"format": FORMAT, "format_version": FORMAT_VERSION,
                 "duration": float(self.duration), "phase_horizon": float(self.phase_horizon),
                 "n_samples": int(self.n_samples), "preset": self.preset,
-                "settings": _jsonable(self.settings),
+                "settings": plain(self.settings),
                 "translation": None if self.translation is None else _translation_dict(self.translation),
                 "orientation": None if self.orientation is None else _orientation_dict(self.orientation)}
 
@@ -252,18 +252,6 @@ def load(path) -> DmpModel:
 
 
 # ---- serialisation helpers ------------------------------------------------------------------
-def _jsonable(value):
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
 def _gains_dict(g: Gains) -> dict:
     return {"alpha_y_dot": g.alpha_y_dot, "alpha_y": g.alpha_y, "alpha_x": g.alpha_x}
 

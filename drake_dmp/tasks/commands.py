@@ -13,26 +13,15 @@ from pathlib import Path
 
 import numpy as np
 
+from ..fileio import plain
+
 log = logging.getLogger(__name__)
 DEMO_START_OFFSET = (0.015, -0.01, 0.01, 0.0, 0.0, np.radians(4.0))  # the demo's modified start
 
 
 def to_json(obj, **kw) -> str:
     """Strict JSON (RFC 8259 has no NaN): non-finite floats become null, NumPy values plain."""
-    def clean(v):
-        if isinstance(v, dict):
-            return {str(k): clean(x) for k, x in v.items()}
-        if isinstance(v, (list, tuple)):
-            return [clean(x) for x in v]
-        if isinstance(v, np.ndarray):
-            return clean(v.tolist())
-        if isinstance(v, np.generic):
-            v = v.item()
-        if isinstance(v, float) and not np.isfinite(v):
-            return None
-        return v
-
-    return json.dumps(clean(obj), allow_nan=False, **kw)
+    return json.dumps(plain(obj), allow_nan=False, **kw)
 
 
 def _say(msg: str) -> None:
