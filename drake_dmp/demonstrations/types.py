@@ -184,14 +184,14 @@ class Demonstration:
         """``(T, 4)`` unit quaternions ``(w, x, y, z)`` with continuous signs (``q_i . q_{i-1} >= 0``)."""
         if self._orientations is None:
             return None
-        return so3.quat_continuous(so3.matrix_to_quat(self._orientations))
+        return so3.sequence_quaternions(self._orientations)
 
     @property
     def euler_zyx(self) -> np.ndarray | None:
         """``(T, 3)`` Euler ZYX angles (A.7-A.9), each unwrapped over time."""
         if self._orientations is None:
             return None
-        return np.unwrap(so3.matrix_to_euler_zyx(self._orientations), axis=0)
+        return so3.sequence_euler_zyx(self._orientations)
 
     # --- derived --------------------------------------------------------------------------
     def resampled(self, n_samples: int | None = None, dt: float | None = None) -> Demonstration:

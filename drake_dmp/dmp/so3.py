@@ -362,3 +362,13 @@ def check_quaternions(q, field: str) -> np.ndarray:
         raise field_error(DemonstrationError, f"{field}[{bad[0]}]", q.reshape(-1, 4)[bad[0]].tolist(),
                           "quaternion has zero norm")
     return q / n[..., None]
+
+
+def sequence_quaternions(r) -> np.ndarray:
+    """Quaternions ``(T, 4)`` of a rotation sequence ``(T, 3, 3)``, with continuous signs."""
+    return quat_continuous(matrix_to_quat(r))
+
+
+def sequence_euler_zyx(r) -> np.ndarray:
+    """Euler ZYX angles ``(T, 3)`` (A.7-A.9) of a rotation sequence, each unwrapped over time."""
+    return np.unwrap(matrix_to_euler_zyx(r), axis=0)
