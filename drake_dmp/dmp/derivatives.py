@@ -13,7 +13,6 @@ from __future__ import annotations
 import logging
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 from ..errors import ParameterError, field_error
 from . import so3
@@ -38,6 +37,8 @@ def _window(t: np.ndarray, smooth: float | None) -> int | None:
 def _smooth(y: np.ndarray, window: int | None) -> np.ndarray:
     if window is None:
         return y
+    from scipy.signal import savgol_filter  # imported here: scipy.signal costs ~0.6 s to import
+
     return savgol_filter(y, window, 3, axis=0, mode="interp")
 
 
