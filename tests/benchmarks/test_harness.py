@@ -80,7 +80,7 @@ def test_timing_takes_the_median_of_the_repeats():
 
 
 def test_bench_command_finds_the_harness_and_explains_when_it_cannot(tmp_path):
-    from drake_dmp import bench
+    from drake_dmp.cli import bench
 
     assert bench.find_harness(Path(__file__).resolve().parents[2]).name == "run.py"
     assert bench.harness_argv(SimpleNamespace(json="x.json", quick=True, only=["pose"], repeats=4,
@@ -88,7 +88,7 @@ def test_bench_command_finds_the_harness_and_explains_when_it_cannot(tmp_path):
         "--json", "x.json", "--quick", "--only", "pose", "--repeats", "4", "--durations", "1", "10"]
     real = bench.Path(bench.__file__)
     try:
-        bench.__file__ = str(tmp_path / "drake_dmp" / "bench.py")  # pretend: installed elsewhere
+        bench.__file__ = str(tmp_path / "drake_dmp" / "cli" / "bench.py")  # pretend: installed elsewhere
         with pytest.raises(FileNotFoundError, match="source checkout"):
             bench.find_harness(tmp_path)
     finally:

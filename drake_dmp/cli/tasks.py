@@ -32,8 +32,8 @@ def _source(args, scenario, task):
     """(model, demonstration-like, segments) from --model / --demo, or a recorded scripted demo."""
     from ..demonstrations.io import load_demonstration
     from ..dmp.model import load
-    from .demonstrator import load_segments, record
-    from .runner import learn
+    from ..tasks.demonstrator import load_segments, record
+    from ..tasks.runner import learn
 
     if args.model:
         model = load(args.model)
@@ -47,9 +47,9 @@ def _source(args, scenario, task):
 
 def simulate_command(args) -> int:
     from ..station.scenario import load_scenario
-    from .perturbations import Perturbation
-    from .runner import check_cubes_xy, execute
-    from .scene import scene_geometry, task_scene
+    from ..tasks.perturbations import Perturbation
+    from ..tasks.runner import check_cubes_xy, execute
+    from ..tasks.scene import scene_geometry, task_scene
 
     t0 = time.perf_counter()
     scenario = load_scenario(args.scenario)
@@ -111,9 +111,9 @@ def demo_command(args) -> int:
     from ..reports import task_figures
     from ..reports.replay import new_meshcat, write_diagram, write_html
     from ..station.scenario import load_scenario
-    from .demonstrator import record, save_segments
-    from .perturbations import Perturbation
-    from .runner import execute, learn
+    from ..tasks.demonstrator import record, save_segments
+    from ..tasks.perturbations import Perturbation
+    from ..tasks.runner import execute, learn
 
     task = "push-one"
     out = Path(args.out)
@@ -156,9 +156,9 @@ def demo_command(args) -> int:
 def validate_command(args) -> int:
     from ..demonstrations.io import save_demonstration
     from ..station.scenario import load_scenario
-    from .demonstrator import record, save_segments
-    from .runner import learn
-    from .validate import Case, markdown, plan, run_cases, summarize, write_tables
+    from ..tasks.demonstrator import record, save_segments
+    from ..tasks.runner import learn
+    from ..tasks.validate import Case, markdown, plan, run_cases, summarize, write_tables
 
     out = Path(args.out)
     triples = plan(args.tasks, args.sets, args.seeds)
@@ -184,8 +184,8 @@ def validate_command(args) -> int:
 def teleop_command(args) -> int:
     """``drake-dmp teleop`` with simulate's defaults: the default scene and the arm its tasks use."""
     from ..station.scenario import load_scenario
-    from .demonstrator import task_arm
-    from .teleop import teleop_command as record_by_hand
+    from ..tasks.demonstrator import task_arm
+    from ..tasks.teleop import teleop_command as record_by_hand
 
     name = args.scenario or "default"
     scenario = load_scenario(args.scenario)

@@ -17,7 +17,7 @@ import numpy as np
 from ..dmp import so3
 from ..dmp.rollout import MAX_SAMPLES
 from ..errors import ParameterError, field_error
-from .io import load_demonstration, write_rollout_csv
+from ..demonstrations.io import load_demonstration, write_rollout_csv
 
 log = logging.getLogger(__name__)
 

@@ -12,7 +12,7 @@ import argparse
 import importlib
 import sys
 
-from .errors import DrakeDmpError
+from ..errors import DrakeDmpError
 
 TASKS = ("reach", "push-one", "push-two", "pick-place")
 ROLLOUT_METHODS = ("exact", "etd", "rk4", "thesis", "rk")  # drake_dmp.dmp.rollout.METHODS (a test checks)
@@ -78,7 +78,7 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--regression", choices=("lwr", "global"), default=None,
                    help="weight regression: lwr (thesis 2.28, per basis) or global (joint ridge least "
                         "squares); default: the preset's")
-    f.set_defaults(handler="drake_dmp.demonstrations.commands:fit_command")
+    f.set_defaults(handler="drake_dmp.cli.dmp:fit_command")
 
     r = sub.add_parser("rollout", help="regenerate a motion from a learned model")
     r.add_argument("model", metavar="MODEL.json")
@@ -91,7 +91,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--samples", type=int, default=None, metavar="N")
     r.add_argument("--method", choices=ROLLOUT_METHODS, default=None,
                    help="integrator (default: 'exact' translation, 'etd' orientation; see dmp.rollout)")
-    r.set_defaults(handler="drake_dmp.demonstrations.commands:rollout_command")
+    r.set_defaults(handler="drake_dmp.cli.dmp:rollout_command")
 
     # --- Baxter tasks (handlers: drake_dmp.tasks.commands) ------------------------------------
     s = sub.add_parser("simulate", help="run a task on the simulated Baxter; exit 0 on success, 1 on failure")
@@ -110,12 +110,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print one JSON object with the outcome")
     s.add_argument("--phase-stop", action="store_true",
                    help="couple the tracking error into the DMP's phase (Ijspeert et al. 2013 phase stopping)")
-    s.set_defaults(handler="drake_dmp.tasks.commands:simulate_command")
+    s.set_defaults(handler="drake_dmp.cli.tasks:simulate_command")
 
     d = sub.add_parser("demo", help="the main job: record, learn and replay push-one on the default scene")
     d.add_argument("--out", default="drake_dmp_demo", metavar="DIR")
     d.add_argument("--seed", type=int, default=0)
-    d.set_defaults(handler="drake_dmp.tasks.commands:demo_command")
+    d.set_defaults(handler="drake_dmp.cli.tasks:demo_command")
 
     v = sub.add_parser("validate", help="sweep tasks x perturbations x seeds in parallel")
     v.add_argument("--tasks", nargs="+", choices=TASKS, default=list(TASKS))
@@ -125,7 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--sets", nargs="+", default=None, metavar="SET", help="perturbation sets (default: all)")
     v.add_argument("--out", default="validation", metavar="DIR")
     v.add_argument("--phase-stop", action="store_true", help="run every case with phase stopping (see simulate)")
-    v.set_defaults(handler="drake_dmp.tasks.commands:validate_command")
+    v.set_defaults(handler="drake_dmp.cli.tasks:validate_command")
 
     t = sub.add_parser("teleop", help="record a demonstration by driving the endpoint in Meshcat (sliders, keys, gamepad)")
     t.add_argument("--out", required=True, metavar="FILE", help="demonstration file (.csv or .npz)")
@@ -135,7 +135,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="arm to drive (default: the arm simulate runs the tasks with on that scenario)")
     t.add_argument("--duration", type=float, default=None, help="simulated seconds (default: until stopped)")
     t.add_argument("--html", default=None, metavar="FILE", help="also write a Meshcat HTML replay")
-    t.set_defaults(handler="drake_dmp.tasks.commands:teleop_command")
+    t.set_defaults(handler="drake_dmp.cli.tasks:teleop_command")
 
     # --- artefacts -----------------------------------------------------------------------------
     g = sub.add_parser("diagrams", help="regenerate the block diagrams in diagrams/")
@@ -153,7 +153,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="BLAS threads for every library (default 1; 0 keeps the environment's)")
     b.add_argument("--durations", nargs="+", default=None, metavar="SECONDS",
                    help="time spans of the demonstrations (default 1 and 10 s)")
-    b.set_defaults(handler="drake_dmp.bench:bench_command")
+    b.set_defaults(handler="drake_dmp.cli.bench:bench_command")
     return p
 
 

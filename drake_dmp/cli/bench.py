@@ -18,7 +18,7 @@ HARNESS = Path("tests") / "benchmarks" / "run.py"
 
 def find_harness(cwd: Path | None = None) -> Path:
     """The harness ``run.py``; ``FileNotFoundError`` (one line, saying where it looked) if absent."""
-    candidates = [(cwd or Path.cwd()) / HARNESS, Path(__file__).resolve().parent.parent / HARNESS]
+    candidates = [(cwd or Path.cwd()) / HARNESS, Path(__file__).resolve().parents[2] / HARNESS]
     for path in candidates:
         if path.is_file():
             return path
