@@ -144,6 +144,18 @@ def test_installed_console_script(fitted, tmp_path):
     assert bad.returncode == 2 and len(bad.stderr.splitlines()) == 1 and "--duration=-1.0" in bad.stderr
 
 
+
+def test_fit_and_rollout_do_not_load_pydrake(fitted, tmp_path):
+    """The command groups import the library inside their handlers: fit and rollout stay numpy-only."""
+    _, demo_csv, model = fitted
+    script = ("import sys; from drake_dmp.cli import main; "
+              f"assert main(['fit', {str(demo_csv)!r}, '-o', {str(tmp_path / 'm.json')!r}]) == 0; "
+              f"assert main(['rollout', {str(model)!r}, '-o', {str(tmp_path / 'o.csv')!r}]) == 0; "
+              "print(sorted(m for m in sys.modules if m.split('.')[0] in ('pydrake', 'matplotlib')))")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "[]"
+
 # --- bad input -------------------------------------------------------------------------------
 GOOD_ROWS = "0,0,0,0\n0.5,0.5,0.2,0.1\n1,1,0.3,0.4\n1.5,1.2,0.5,0.9\n"
 BAD_DEMOS = {

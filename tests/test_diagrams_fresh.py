@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from drake_dmp.reports.diagrams import diagram_dot, diagrams_command, export_diagram, reference_diagrams
+from drake_dmp.cli.diagrams import diagrams_command
+from drake_dmp.reports.diagrams import diagram_dot, export_diagram, reference_diagrams
 
 COMMITTED = Path(__file__).resolve().parent.parent / "diagrams"
 
@@ -16,8 +17,7 @@ def references():
     from pydrake.systems.primitives import Adder
 
     [Adder(2, 1) for _ in range(7)]  # shift Drake's global system ids: the DOT must not change
-    diagrams, _ = reference_diagrams()
-    return diagrams
+    return reference_diagrams()
 
 
 def test_committed_diagrams_are_fresh(references, capsys):

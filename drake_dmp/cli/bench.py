@@ -57,3 +57,18 @@ def bench_command(args) -> int:
     sys.modules[spec.name] = module
     spec.loader.exec_module(module)
     return int(module.main(harness_argv(args)) or 0)
+
+
+def add_parsers(sub) -> None:
+    """The ``bench`` sub-command."""
+    b = sub.add_parser("bench", help="benchmarks against pydmps and movement_primitives (needs the [bench] extra)")
+    b.add_argument("--json", default=None, metavar="FILE")
+    b.add_argument("--plots", default=None, metavar="DIR", help="also write figures into DIR")
+    b.add_argument("--quick", action="store_true", help="fewer repeats, for a smoke run")
+    b.add_argument("--only", nargs="+", default=None, help="sections to run")
+    b.add_argument("--repeats", type=int, default=None, metavar="N", help="repeats per measurement (default 20)")
+    b.add_argument("--blas-threads", type=int, default=None, metavar="N",
+                   help="BLAS threads for every library (default 1; 0 keeps the environment's)")
+    b.add_argument("--durations", nargs="+", default=None, metavar="SECONDS",
+                   help="time spans of the demonstrations (default 1 and 10 s)")
+    b.set_defaults(handler=bench_command)

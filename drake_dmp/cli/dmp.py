@@ -1,4 +1,4 @@
-"""Handlers of ``drake-dmp fit`` and ``drake-dmp rollout`` (the CLI contract of issue 2, item 9).
+"""``drake-dmp fit`` and ``drake-dmp rollout``: learn a DMP from demonstration files, regenerate a motion.
 
 Both validate their options here, at the boundary, with typed errors that name the option and
 its value; :func:`drake_dmp.cli.main` turns those into one line on stderr and exit code 2.
@@ -14,12 +14,16 @@ from pathlib import Path
 
 import numpy as np
 
+from ..demonstrations.io import load_demonstration, write_rollout_csv
 from ..dmp import so3
+from ..dmp.learn import fit
+from ..dmp.model import load
 from ..dmp.rollout import MAX_SAMPLES
 from ..errors import ParameterError, field_error
-from ..demonstrations.io import load_demonstration, write_rollout_csv
+from ._args import counts, floats, vector
 
 log = logging.getLogger(__name__)
+ROLLOUT_METHODS = ("exact", "etd", "rk4", "thesis", "rk")  # drake_dmp.dmp.rollout.METHODS (a test checks)
 
 
 def _positive_int(value, option: str) -> int | None:
@@ -59,8 +63,6 @@ def _output(path: str) -> Path:
 
 def fit_command(args) -> int:
     """``drake-dmp fit DEMO -o MODEL.json``: learn a DMP and save it."""
-    import drake_dmp
-
     output = _output(args.output)
     n_basis = _positive_int(args.basis, "--basis")
     rotation_basis = _rotation_basis(args.rotation_basis, args.orientation)
@@ -71,9 +73,8 @@ def fit_command(args) -> int:
         log.info("loaded %r from %s", one, path)
     demo = demos[0] if len(demos) == 1 else demos
     tic = time.perf_counter()
-    model = drake_dmp.fit(demo, n_basis=n_basis, rotation_basis=rotation_basis,
-                          orientation=args.orientation, preset=args.preset,
-                          scaling=args.scaling, smooth=smooth, regression=getattr(args, "regression", None))
+    model = fit(demo, n_basis=n_basis, rotation_basis=rotation_basis, orientation=args.orientation,
+                preset=args.preset, scaling=args.scaling, smooth=smooth, regression=args.regression)
     log.info("fitted in %.3f s", time.perf_counter() - tic)
     path = model.save(output)
     first = demos[0]
@@ -118,14 +119,12 @@ def rollout_command(args) -> int:
     Defaults are the demonstration's own start, goal, duration and sample count (stored in the
     model).
     """
-    import drake_dmp
-
     output = _output(args.output)
     duration = _positive_float(args.duration, "--duration")
     samples = args.samples
     if samples is not None and not 2 <= samples <= MAX_SAMPLES:
         raise field_error(ParameterError, "--samples", samples, f"must be an integer from 2 to {MAX_SAMPLES}")
-    model = drake_dmp.load(args.model)
+    model = load(args.model)
     columns = None if model.translation is None else tuple(model.translation.columns)
     start = _point(args.start, "--start", columns)
     goal = _point(args.goal, "--goal", columns)
@@ -152,3 +151,37 @@ def rollout_command(args) -> int:
     t = np.asarray(traj.t)
     print(f"wrote {path} ({t.size} samples over {t[-1] - t[0]:g} s)")
     return 0
+
+
+def add_parsers(sub) -> None:
+    """The ``fit`` and ``rollout`` sub-commands."""
+    f = sub.add_parser("fit", help="learn a DMP from a demonstration file")
+    f.add_argument("demo", nargs="+", help="demonstration(s): .csv, .npz or a ROS bag (.bag file or ROS 2 bag"
+                   " folder); several files are learned together (LWR over all their samples, thesis 2.9)")
+    f.add_argument("-o", "--output", required=True, metavar="MODEL.json")
+    f.add_argument("--basis", type=int, default=None, help="basis functions per position dimension")
+    f.add_argument("--rotation-basis", type=counts, default=None, metavar="N|A,B,C",
+                   help="basis functions of the orientation DMP (axes: one count or three, alpha,beta,gamma)")
+    f.add_argument("--orientation", choices=("matrix", "axes", "quaternion", "log_quaternion"), default="matrix")
+    f.add_argument("--preset", choices=("default", "thesis"), default="default")
+    f.add_argument("--scaling", choices=("per_axis", "goal_shift", "rotodilation"), default=None)
+    f.add_argument("--topic", default=None, help="PoseStamped topic when DEMO is a bag")
+    f.add_argument("--smooth", type=float, default=None, metavar="SECONDS",
+                   help="Savitzky-Golay window for the derivatives (default: none)")
+    f.add_argument("--regression", choices=("lwr", "global"), default=None,
+                   help="weight regression: lwr (thesis 2.28, per basis) or global (joint ridge least "
+                        "squares); default: the preset's")
+    f.set_defaults(handler=fit_command)
+
+    r = sub.add_parser("rollout", help="regenerate a motion from a learned model")
+    r.add_argument("model", metavar="MODEL.json")
+    r.add_argument("-o", "--output", required=True, metavar="OUT.csv")
+    r.add_argument("--start", type=vector, default=None, metavar="X,Y,Z")
+    r.add_argument("--goal", type=vector, default=None, metavar="X,Y,Z")
+    r.add_argument("--start-quat", type=floats(4), default=None, metavar="W,X,Y,Z")
+    r.add_argument("--goal-quat", type=floats(4), default=None, metavar="W,X,Y,Z")
+    r.add_argument("--duration", type=float, default=None, metavar="SECONDS")
+    r.add_argument("--samples", type=int, default=None, metavar="N")
+    r.add_argument("--method", choices=ROLLOUT_METHODS, default=None,
+                   help="integrator (default: 'exact' translation, 'etd' orientation; see dmp.rollout)")
+    r.set_defaults(handler=rollout_command)

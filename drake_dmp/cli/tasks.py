@@ -1,6 +1,7 @@
-"""CLI handlers of the Baxter tasks: ``simulate``, ``demo`` and ``validate`` (issue 4, item 7).
+"""``drake-dmp simulate``, ``demo`` and ``validate``: the Baxter tasks from the command line.
 
-Each takes the argparse namespace of :mod:`drake_dmp.cli` and returns the exit code.
+``simulate`` runs one task once (exit 1 on failure), ``demo`` records, learns and replays push-one
+with every artefact, ``validate`` sweeps tasks x perturbation sets x seeds.
 """
 
 from __future__ import annotations
@@ -14,8 +15,10 @@ from pathlib import Path
 import numpy as np
 
 from ..fileio import plain
+from ._args import floats
 
 log = logging.getLogger(__name__)
+TASKS = ("reach", "push-one", "push-two", "pick-place")
 DEMO_START_OFFSET = (0.015, -0.01, 0.01, 0.0, 0.0, np.radians(4.0))  # the demo's modified start
 
 
@@ -181,16 +184,37 @@ def validate_command(args) -> int:
     return 0
 
 
-def teleop_command(args) -> int:
-    """``drake-dmp teleop`` with simulate's defaults: the default scene and the arm its tasks use."""
-    from ..station.scenario import load_scenario
-    from ..tasks.demonstrator import task_arm
-    from ..tasks.teleop import teleop_command as record_by_hand
+def add_parsers(sub) -> None:
+    """The ``simulate``, ``demo`` and ``validate`` sub-commands."""
+    s = sub.add_parser("simulate", help="run a task on the simulated Baxter; exit 0 on success, 1 on failure")
+    s.add_argument("task", choices=TASKS)
+    s.add_argument("--scenario", default=None, metavar="FILE")
+    src = s.add_mutually_exclusive_group()
+    src.add_argument("--demo", default=None, metavar="FILE")
+    src.add_argument("--model", default=None, metavar="FILE")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--cube-xy", type=floats(2), action="append", default=None, metavar="X,Y")
+    s.add_argument("--target-xy", type=floats(2), default=None, metavar="X,Y")
+    s.add_argument("--start-offset", type=floats(3, 6), default=None, metavar="DX,DY,DZ[,DROLL,DPITCH,DYAW]")
+    s.add_argument("--html", default=None, metavar="FILE", help="write a Meshcat replay")
+    s.add_argument("--figures", default=None, metavar="DIR",
+                   help="write the thesis's figures of this run (paths.png, monitor.png) into DIR")
+    s.add_argument("--json", action="store_true", help="print one JSON object with the outcome")
+    s.add_argument("--phase-stop", action="store_true",
+                   help="couple the tracking error into the DMP's phase (Ijspeert et al. 2013 phase stopping)")
+    s.set_defaults(handler=simulate_command)
 
-    name = args.scenario or "default"
-    scenario = load_scenario(args.scenario)
-    if args.side is None:
-        args.side = task_arm(scenario)
-    log.info("teleop: scenario %s, %s arm", name, args.side)
-    args.scenario = scenario
-    return record_by_hand(args)
+    d = sub.add_parser("demo", help="the main job: record, learn and replay push-one on the default scene")
+    d.add_argument("--out", default="drake_dmp_demo", metavar="DIR")
+    d.add_argument("--seed", type=int, default=0)
+    d.set_defaults(handler=demo_command)
+
+    v = sub.add_parser("validate", help="sweep tasks x perturbations x seeds in parallel")
+    v.add_argument("--tasks", nargs="+", choices=TASKS, default=list(TASKS))
+    v.add_argument("--workers", type=int, default=None)
+    v.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler (default: local processes)")
+    v.add_argument("--seeds", type=int, default=3)
+    v.add_argument("--sets", nargs="+", default=None, metavar="SET", help="perturbation sets (default: all)")
+    v.add_argument("--out", default="validation", metavar="DIR")
+    v.add_argument("--phase-stop", action="store_true", help="run every case with phase stopping (see simulate)")
+    v.set_defaults(handler=validate_command)

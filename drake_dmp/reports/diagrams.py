@@ -1,10 +1,10 @@
 """Block diagrams of the DMP and the station: DOT always, SVG when Graphviz's ``dot`` is present.
 
-``drake-dmp diagrams [--out DIR] [--check]`` regenerates ``DIR/dmp.dot``, ``DIR/dmp_axes.dot``
-and ``DIR/station.dot`` (+ ``.svg``) from fixed inputs: the DMP fitted on the thesis's 3.1.1
-"nonlinear" position and "euler_nonlinear" orientation demonstrations, and the station of the
-default scenario.  ``--check`` writes nothing and exits 1 naming the stale DOT files (SVG output
-depends on the Graphviz version, so only DOT is compared).
+:func:`reference_diagrams` builds the committed diagrams (``dmp``, ``dmp_axes``, ``station``) from
+fixed inputs: the DMP fitted on the thesis's 3.1.1 "nonlinear" position and "euler_nonlinear"
+orientation demonstrations, and the station of the default scenario.  :func:`stale_files` names
+the DOT files of a folder that differ from them (SVG output depends on the Graphviz version, so
+only DOT is compared); ``drake-dmp diagrams [--check]`` is the command.
 
 Drake names the nodes of a Graphviz string by system id (``s17``, ``cluster17diagram`` ...), and
 ids count every system the process has created, so the raw string depends on what ran before;
@@ -19,8 +19,13 @@ import logging
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
+
+from ..demonstrations.thesis import thesis_demo
+from ..demonstrations.types import Demonstration
+from ..dmp.learn import fit
+from ..station.builder import build_station
+from ..systems.builder import build_dmp_diagram
 
 log = logging.getLogger(__name__)
 
@@ -74,53 +79,22 @@ def export_diagram(diagram, path_stem, max_depth: int | None = None) -> list[Pat
 
 
 def _dmp_model(orientation: str):
-    from ..demonstrations.thesis import thesis_demo
-    from ..demonstrations.types import Demonstration
-    from ..dmp.learn import fit
-
     position = thesis_demo("nonlinear")
     rotation = thesis_demo("euler_nonlinear", n_samples=position.t.size)
     demo = Demonstration(position.t, position.positions, rotation.orientations, position.position_columns)
     return fit(demo, n_basis=20, rotation_basis=20, orientation=orientation)
 
 
-def reference_diagrams() -> tuple[dict[str, tuple[object, int | None]], list[str]]:
-    """``{stem: (diagram, max_depth)}`` of the committed diagrams, and notes on what was skipped."""
-    from ..systems.builder import build_dmp_diagram
-
-    diagrams = {"dmp": (build_dmp_diagram(_dmp_model("matrix"), goal_port=True), None),
-                "dmp_axes": (build_dmp_diagram(_dmp_model("axes"), goal_port=True), None)}
-    notes = []
-    try:
-        from ..station.builder import build_station
-    except ModuleNotFoundError as exc:  # only while the station layer does not exist yet
-        if not (exc.name or "").startswith("drake_dmp.station"):
-            raise
-        notes.append(f"station skipped: {exc.name} is not available yet")
-    else:
-        diagrams["station"] = (build_station(), 1)
-    return diagrams, notes
+def reference_diagrams() -> dict[str, tuple[object, int | None]]:
+    """``{stem: (diagram, max_depth)}`` of the committed diagrams."""
+    return {"dmp": (build_dmp_diagram(_dmp_model("matrix"), goal_port=True), None),
+            "dmp_axes": (build_dmp_diagram(_dmp_model("axes"), goal_port=True), None),
+            "station": (build_station(), 1)}
 
 
-def diagrams_command(args) -> int:
-    """Handler of ``drake-dmp diagrams [--out DIR] [--check]``."""
-    out = Path(args.out)
-    diagrams, notes = reference_diagrams()
-    for note in notes:
-        print(note)
-    if args.check:
-        stale = []
-        for stem, (diagram, depth) in diagrams.items():
-            path = out / f"{stem}.dot"
-            if not path.exists() or path.read_text() != diagram_dot(diagram, depth):
-                stale.append(str(path))
-        if stale:
-            print(f"stale diagrams (run 'drake-dmp diagrams --out {out}'): {', '.join(stale)}",
-                  file=sys.stderr)
-            return 1
-        print(f"diagrams in {out} are up to date ({', '.join(sorted(diagrams))})")
-        return 0
-    for stem, (diagram, depth) in diagrams.items():
-        for path in export_diagram(diagram, out / stem, depth):
-            print(path)
-    return 0
+def stale_files(diagrams: dict[str, tuple[object, int | None]], folder) -> list[Path]:
+    """The ``<stem>.dot`` files in ``folder`` that are missing or differ from ``diagrams``."""
+    folder = Path(folder)
+    return [folder / f"{stem}.dot" for stem, (diagram, depth) in diagrams.items()
+            if not (folder / f"{stem}.dot").exists()
+            or (folder / f"{stem}.dot").read_text() != diagram_dot(diagram, depth)]

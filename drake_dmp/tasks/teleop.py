@@ -368,22 +368,3 @@ class TeleopRecorder:
             self.meshcat.DeleteButton(name)
         self.meshcat.Delete("teleop")
 
-
-def teleop_command(args) -> int:
-    """Handler of ``drake-dmp teleop --out FILE``: record one demonstration by hand in Meshcat."""
-    recorder = TeleopRecorder(args.scenario, TeleopConfig(side=args.side))
-    print(f"open {recorder.meshcat.web_url()} ; press Escape or 'Stop recording' to finish", flush=True)
-    result = recorder.record(args.duration, path=args.out, html=args.html)
-    print(f"wrote {args.out}: {len(result.demo.t)} samples, {result.demo.t[-1]:.2f} s", flush=True)
-    return 0
-
-
-def main(argv=None) -> int:
-    """``python -m drake_dmp.tasks.teleop --out demo.csv`` (same as ``drake-dmp teleop``)."""
-    from ..cli import main as cli_main
-
-    return cli_main(["-v", "teleop", *(argv if argv is not None else __import__("sys").argv[1:])])
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

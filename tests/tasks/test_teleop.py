@@ -152,7 +152,7 @@ def test_errors_name_field_and_value(recorder):
 
 
 def test_command_line_entry_records_a_file(tmp_path, capsys):
-    from drake_dmp.tasks.teleop import main
+    from drake_dmp.cli.teleop import main
 
     out = tmp_path / "teleop.npz"
     assert main(["--out", str(out), "--duration", "0.5", "--html", str(tmp_path / "teleop.html")]) == 0
