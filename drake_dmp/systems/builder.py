@@ -1,4 +1,4 @@
-"""Build a learned DMP into a Drake Diagram, and simulate it.
+"""Build a learned DMP into a Drake Diagram.
 
 :class:`DmpDiagram` (made by :func:`build_dmp_diagram`) wires, per part of the model::
 
@@ -18,13 +18,12 @@ ports (dotted names):
   ``dmp.goal`` and ``dmp.goal_orientation`` (quaternion) so the goal may change while running
   (unconnected: the goal given to the builder).
 
-:func:`simulate_dmp` runs a Diagram in Drake's ``Simulator`` with an integrator chosen through
-``SimulatorConfig``: error-controlled ``"runge_kutta3"`` by default, any other Drake scheme by
-name, or ``"thesis"``: the systems' discrete mode, the fixed-step update 2.13 / 2.21 / 2.23.
+:func:`drake_dmp.systems.simulate.simulate_dmp` runs such a Diagram in Drake's ``Simulator``.
 """
 
 from __future__ import annotations
 
+import dataclasses as dc
 import logging
 
 import numpy as np
@@ -37,6 +36,7 @@ from ..dmp.phase import tau_for
 from ..dmp.rollout import as_rotation, euler_rates_from_omega
 from ..errors import ParameterError, field_error
 from .canonical import CanonicalSystem
+from .common import TransformationDynamics
 from .forcing import ForcingTerm
 from .goals import EulerGoal, euler_near
 from .log_rotation import LogQuaternionCombiner
@@ -47,47 +47,66 @@ from .transformation import TransformationSystem
 log = logging.getLogger(__name__)
 
 
+@dc.dataclass(frozen=True)
+class DmpDiagramOptions:
+    """Where a :class:`DmpDiagram` starts and ends, how long it runs and how it is wired.
+
+    ``None`` for a start, goal or ``duration`` means the demonstration's (stored in the model).
+    """
+
+    start: object = None                   # position of the model's columns
+    goal: object = None
+    start_orientation: object = None       # 3x3 rotation matrix or (w, x, y, z) quaternion
+    goal_orientation: object = None
+    start_velocity: object = None          # default: at rest
+    start_angular_velocity: object = None
+    duration: float | None = None          # rescales time: tau = duration / phase_horizon
+    goal_port: bool = False                # export dmp.goal / dmp.goal_orientation inputs
+    time_step: float | None = None         # None: continuous; dt: the thesis's fixed-step update
+    phase_stop_gain: float = 0.0           # alpha_e of phase stopping (0: off)
+    coupling_size: int = 3                 # size of the dmp.coupling input
+    fixed_position: tuple = (0.0, 0.0, 0.0)  # pose position of the columns the model lacks
+    name: str = "dmp"
+
+
 class DmpDiagram(Diagram):
     """A learned DMP as a Diagram; see the module doc for its ports.
 
-    Attributes kept for :func:`simulate_dmp` and users: ``model``, ``duration``, ``tau``,
-    ``time_step``, ``position_columns``, ``systems`` (name -> subsystem).
+    Attributes kept for :func:`~drake_dmp.systems.simulate.simulate_dmp` and users: ``model``,
+    ``duration``, ``tau``, ``time_step``, ``position_columns``, ``systems`` (name -> subsystem).
     """
 
-    def __init__(self, model, start=None, goal=None, start_orientation=None, goal_orientation=None,
-                 duration=None, goal_port: bool = False, start_velocity=None,
-                 start_angular_velocity=None, time_step: float | None = None,
-                 phase_stop_gain: float = 0.0, coupling_size: int = 3, fixed_position=(0.0, 0.0, 0.0),
-                 name: str = "dmp"):
+    def __init__(self, model, options: DmpDiagramOptions | None = None):
         super().__init__()
         if model.translation is None and model.orientation is None:
             raise field_error(ParameterError, "model", model, "has neither translation nor orientation")
+        o = DmpDiagramOptions() if options is None else options
         self.model = model
-        self.duration = float(model.duration if duration is None else duration)
+        self.duration = float(model.duration if o.duration is None else o.duration)
         if not (np.isfinite(self.duration) and self.duration > 0):
-            raise field_error(ParameterError, "duration", duration, "must be positive")
+            raise field_error(ParameterError, "duration", o.duration, "must be positive")
         self.tau = tau_for(self.duration, model.phase_horizon)
-        self.time_step = time_step
+        self.time_step = o.time_step
         self.position_columns = () if model.translation is None else tuple(model.translation.columns)
         self.systems: dict[str, object] = {}
         self._b = DiagramBuilder()
         self._inputs: set[str] = set()
         self._canonical: dict[float, CanonicalSystem] = {}
-        self._phase_stop = (float(phase_stop_gain), int(coupling_size))
+        self._phase_stop = (float(o.phase_stop_gain), int(o.coupling_size))
         b = self._b
         pose = self._add("pose", PoseAssembler(self.position_columns, model.orientation is not None,
-                                               fixed_position))
+                                               o.fixed_position))
         if model.translation is not None:
             position, velocity, acceleration = self._add_translation(
-                "translation", model.translation, start, goal, start_velocity, goal_port)
+                "translation", model.translation, o.start, o.goal, o.start_velocity, o.goal_port)
             b.Connect(position, pose.position_port)
             b.Connect(velocity, pose.velocity_port)
             b.ExportOutput(position, "dmp.position")
             b.ExportOutput(velocity, "dmp.velocity")
             b.ExportOutput(acceleration, "dmp.acceleration")
         if model.orientation is not None:
-            rot = self._add_orientation(model.orientation, start_orientation, goal_orientation,
-                                        start_angular_velocity, goal_port)
+            rot = self._add_orientation(model.orientation, o.start_orientation, o.goal_orientation,
+                                        o.start_angular_velocity, o.goal_port)
             b.Connect(rot.orientation_port, pose.orientation_port)
             b.Connect(rot.angular_velocity_port, pose.angular_velocity_port)
             b.ExportOutput(rot.orientation_port, "dmp.quaternion")
@@ -98,7 +117,7 @@ class DmpDiagram(Diagram):
         b.ExportOutput(pose.spatial_velocity_port, "dmp.spatial_velocity")
         b.ExportOutput(next(iter(self._canonical.values())).phase_port, "dmp.phase")
         b.BuildInto(self)
-        self.set_name(name)
+        self.set_name(o.name)
         del self._b
 
     # --- wiring helpers -----------------------------------------------------------------------
@@ -107,6 +126,10 @@ class DmpDiagram(Diagram):
         self._b.AddSystem(system)
         self.systems[name] = system
         return system
+
+    def _dynamics(self, gains) -> TransformationDynamics:
+        """A transformation system's gains, with the Diagram's ``tau`` and time mode."""
+        return TransformationDynamics(gains.alpha_y_dot, gains.alpha_y, self.tau, self.time_step)
 
     def _input(self, name: str, port) -> None:
         """Export ``port`` as the diagram input ``name`` (fanning out when it already exists)."""
@@ -154,7 +177,7 @@ class DmpDiagram(Diagram):
             dmp.weights, dmp.basis.centers, dmp.basis.widths,
             lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal), g))
         transformation = self._add(f"{prefix}.transformation", TransformationSystem(
-            y0, g, dmp.gains.alpha_y_dot, dmp.gains.alpha_y, self.tau, start_velocity, self.time_step))
+            y0, g, self._dynamics(dmp.gains), start_velocity))
         self._b.Connect(self._phase(dmp.gains.alpha_x), forcing.phase_port)
         self._b.Connect(forcing.forcing_port, transformation.forcing_port)
         self._input("dmp.temporal_scale", transformation.temporal_scale_port)
@@ -180,8 +203,7 @@ class DmpDiagram(Diagram):
             dmp.weights, dmp.basis.centers, dmp.basis.widths, scaling, q_goal))
         error = "quaternion" if dmp.kind == "quaternion" else "matrix"
         rot = self._add("orientation.transformation", RotationalTransformationSystem(
-            r0, rg, dmp.gains.alpha_y_dot, dmp.gains.alpha_y, self.tau, start_angular_velocity,
-            error, self.time_step, turn=dmp.turn()))
+            r0, rg, self._dynamics(dmp.gains), start_angular_velocity, error, turn=dmp.turn()))
         self._b.Connect(self._phase(dmp.gains.alpha_x), forcing.phase_port)
         self._b.Connect(forcing.forcing_port, rot.forcing_port)
         self._input("dmp.temporal_scale", rot.temporal_scale_port)
@@ -249,17 +271,31 @@ def _vector(field: str, default, value) -> np.ndarray:
 
 def build_dmp_diagram(model, start=None, goal=None, start_orientation=None, goal_orientation=None,
                       duration=None, goal_port: bool = False, **options) -> DmpDiagram:
-    """The Diagram of a learned model (see :class:`DmpDiagram` for ``options``).
+    """The Diagram of a learned model, from a given start to a given goal.
 
-    ``start``/``goal`` are positions of the model's columns, ``start_orientation``/
-    ``goal_orientation`` a 3x3 rotation matrix or a (w, x, y, z) quaternion; defaults are the
-    demonstration's.  ``duration`` rescales time (``tau = duration / phase_horizon``).
+    Parameters
+    ----------
+    model : DmpModel
+        The learned model (``drake_dmp.fit`` or ``drake_dmp.load``).
+    start, goal : array_like, optional
+        Positions of the model's columns; default: the demonstration's.
+    start_orientation, goal_orientation : array_like, optional
+        3x3 rotation matrix or (w, x, y, z) quaternion; default: the demonstration's.
+    duration : float, optional
+        Seconds the motion takes (``tau = duration / phase_horizon``); default: the demonstration's.
+    goal_port : bool
+        Export the inputs ``dmp.goal`` and ``dmp.goal_orientation``, so the goal may move.
+    **options
+        The other fields of :class:`DmpDiagramOptions` (``time_step``, ``phase_stop_gain``, ...).
+
+    Returns
+    -------
+    DmpDiagram
+        The Diagram, its ports named as in the module doc.
     """
-    return DmpDiagram(model, start=start, goal=goal, start_orientation=start_orientation,
-                      goal_orientation=goal_orientation, duration=duration, goal_port=goal_port,
-                      **options)
+    return DmpDiagram(model, DmpDiagramOptions(start=start, goal=goal, start_orientation=start_orientation,
+                                               goal_orientation=goal_orientation, duration=duration,
+                                               goal_port=goal_port, **options))
 
 
-from .simulate import simulate_dmp  # re-exported: build and simulate from one module
-
-__all__ = ["DmpDiagram", "build_dmp_diagram", "simulate_dmp"]
+__all__ = ["DmpDiagram", "DmpDiagramOptions", "build_dmp_diagram"]

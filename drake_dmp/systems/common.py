@@ -4,7 +4,7 @@ Every DMP system runs in one of two modes, fixed at construction:
 
 * ``time_step=None`` (default): continuous state, integrated by whatever integrator the
   :class:`~pydrake.systems.analysis.Simulator` is configured with (error-controlled RK3 by default
-  in :func:`drake_dmp.systems.builder.simulate_dmp`);
+  in :func:`drake_dmp.systems.simulate.simulate_dmp`);
 * ``time_step=dt``: discrete state with a periodic update every ``dt`` that *is* the thesis's
   fixed-step scheme (semi-implicit Euler 2.13 / 2.21, exponential-map step 2.23).  Drake applies
   all periodic updates of a Diagram simultaneously from the state before the step, so each update
@@ -14,9 +14,23 @@ Every DMP system runs in one of two modes, fixed at construction:
 
 from __future__ import annotations
 
+import dataclasses as dc
+
 import numpy as np
 
+from ..dmp.dynamics import check_thesis_step as check_stable_step
 from ..errors import ParameterError, field_error
+
+
+@dc.dataclass(frozen=True)
+class TransformationDynamics:
+    """Gains of a transformation system (2.3 / 2.14), its temporal scale while the
+    ``temporal_scale`` input is unconnected, and its time mode (``time_step``, see above)."""
+
+    alpha_y_dot: float = 25.0
+    alpha_y: float = 4.0
+    tau: float = 1.0
+    time_step: float | None = None
 
 
 def optional_vector(port, context, default: np.ndarray) -> np.ndarray:
@@ -51,10 +65,8 @@ def check_thesis_step(time_step: float | None, tau: float, alpha_y_dot: float, a
     """Refuse a fixed step at which the thesis's update (2.13 / 2.21) diverges: the one check,
     :func:`drake_dmp.dmp.dynamics.check_thesis_step` (Jury's conditions), naming ``time_step``.
     ``tau`` is the constructor's (a ``temporal_scale`` input changes it at run time)."""
-    from ..dmp.dynamics import check_thesis_step as check
-
     if time_step is not None:
-        check(time_step, tau, alpha_y_dot, alpha_y)
+        check_stable_step(time_step, tau, alpha_y_dot, alpha_y)
 
 
 def check_array(name: str, value, shape: tuple) -> np.ndarray:

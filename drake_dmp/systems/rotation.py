@@ -26,6 +26,8 @@ on Euler ZYX angles, A.5) into the same orientation outputs.
 
 from __future__ import annotations
 
+import dataclasses as dc
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
@@ -34,7 +36,14 @@ from ..dmp import so3
 from ..dmp.dynamics import thesis_step, transformation_acceleration
 from ..dmp.rollout import omega_from_euler_rates
 from ..errors import ParameterError, field_error
-from .common import check_array, check_positive, check_thesis_step, check_time_step, optional_tau
+from .common import (
+    TransformationDynamics,
+    check_array,
+    check_positive,
+    check_thesis_step,
+    check_time_step,
+    optional_tau,
+)
 
 ERRORS = ("matrix", "quaternion")
 
@@ -56,14 +65,16 @@ class RotationalTransformationSystem(LeafSystem):
     """Inputs ``goal`` (quaternion w, x, y, z), ``forcing`` (3), ``temporal_scale`` (optional).
 
     ``start`` and ``goal`` are rotation matrices (``goal`` is used while the input is not
-    connected); ``turn`` is the quaternion DMP's demonstrated turn (``OrientationDmp.turn()``).  Outputs ``orientation`` (unit quaternion, ``w >= 0``), ``rotation_matrix``
-    (9, row-major), ``angular_velocity`` (world frame, ``dR/dt = [omega]x R``), ``euler_zyx``
-    (A.7-A.9) and ``angular_acceleration``.
+    connected); ``dynamics`` holds the gains, ``tau`` and the time mode; ``error`` is ``"matrix"``
+    (2.14) or ``"quaternion"`` (Ude et al.); ``turn`` is the quaternion DMP's demonstrated turn
+    (``OrientationDmp.turn()``).  Outputs ``orientation`` (unit quaternion, ``w >= 0``),
+    ``rotation_matrix`` (9, row-major), ``angular_velocity`` (world frame, ``dR/dt = [omega]x R``),
+    ``euler_zyx`` (A.7-A.9) and ``angular_acceleration``.
     """
 
-    def __init__(self, start, goal=None, alpha_y_dot: float = 25.0, alpha_y: float = 4.0,
-                 tau: float = 1.0, start_angular_velocity=None, error: str = "matrix",
-                 time_step: float | None = None, turn=None):
+    def __init__(self, start, goal=None, dynamics: TransformationDynamics | None = None,
+                 start_angular_velocity=None, error: str = "matrix", turn=None):
+        alpha_y_dot, alpha_y, tau, time_step = dc.astuple(dynamics or TransformationDynamics())
         super().__init__()
         r0 = so3.check_rotations(check_array("start_orientation", start, (3, 3)), "start_orientation")
         rg = r0 if goal is None else so3.check_rotations(check_array("goal_orientation", goal, (3, 3)),

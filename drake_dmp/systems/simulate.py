@@ -25,32 +25,49 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from ..dmp.dynamics import check_thesis_samples
+from ..dmp.model import Trajectory
+from ..dmp.phase import tau_for
 from ..errors import ParameterError, field_error
+from .builder import DmpDiagram, build_dmp_diagram
 
 log = logging.getLogger(__name__)
 
 THESIS = "thesis"
-#: Default accuracy of the error-controlled schemes.  Measured (RK3, 500 samples): the rollout
-#: deviates from an independent DOP853 solution by ~1e-2 x accuracy of a ~1 m motion (1e-7 m at
-#: 1e-5, 1e-8 m at 1e-6), far below any fit's imitation error (>= 1e-5 m), and 1e-6 costs twice
-#: the derivative evaluations (pose demo n = 100: 3 990 vs 1 680).
-ACCURACY = 1e-5
+ACCURACY = 1e-5  # of the error-controlled schemes: far below any fit's imitation error
 
 
 def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str = "runge_kutta3",
                  accuracy: float = ACCURACY, max_step_size: float = 0.1, stats: dict | None = None,
                  **build_options):
-    """Simulate a learned model (built with ``build_options``) or a ``DmpDiagram``.
+    """Simulate a learned model, or a ``DmpDiagram``, and sample its outputs.
 
-    Returns the model's ``Trajectory`` (``t``, positions, velocities, accelerations,
-    orientations ``(T, 3, 3)``, angular velocities) with one extra attribute, ``phase`` (T,).
-    ``accuracy`` and ``max_step_size`` configure error-controlled schemes.  ``stats``, if given,
-    receives the integrator's counts (``derivative_evaluations``, ``steps``,
-    ``discrete_updates``) and the wall time of ``AdvanceTo``.
+    Parameters
+    ----------
+    model_or_diagram : DmpModel or DmpDiagram
+        A model is built with ``build_options``; a given Diagram is sampled by stepping, so it
+        stays free to be wired into a station afterwards.
+    duration : float, optional
+        Simulated seconds; default: the Diagram's or the demonstration's.
+    samples : int, optional
+        Samples from 0 to ``duration`` inclusive (>= 2); default: the demonstration's count.
+    integrator : str
+        A Drake ``SimulatorConfig.integration_scheme`` (error-controlled), or ``"thesis"``: the
+        fixed-step update with ``dt = duration / (samples - 1)``.
+    accuracy, max_step_size : float
+        Settings of the error-controlled schemes.
+    stats : dict, optional
+        Receives ``derivative_evaluations``, ``steps``, ``discrete_updates`` and ``wall_time``
+        (seconds of ``AdvanceTo``).
+    **build_options
+        Arguments of :func:`~drake_dmp.systems.builder.build_dmp_diagram` (``start``, ``goal``, ...).
+
+    Returns
+    -------
+    Trajectory
+        ``t``, positions, velocities, accelerations, orientations ``(T, 3, 3)``, angular
+        velocities, and one extra attribute ``phase`` (T,).
     """
-    from ..dmp.model import Trajectory
-    from .builder import DmpDiagram, build_dmp_diagram
-
     if isinstance(model_or_diagram, DmpDiagram):
         diagram = model_or_diagram
         model = diagram.model
@@ -114,9 +131,6 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
 def _check_thesis_samples(model, duration: float, samples: int) -> None:
     """:func:`drake_dmp.dmp.dynamics.check_thesis_samples` for every part of ``model`` (the Diagram's
     ``tau``, ``duration / phase_horizon``): a ParameterError naming ``samples``, not ``time_step``."""
-    from ..dmp.dynamics import check_thesis_samples
-    from ..dmp.phase import tau_for
-
     tau = tau_for(duration, model.phase_horizon)
     parts = [model.translation, model.orientation]
     parts += list(getattr(model.orientation, "axes", None) or ())

@@ -7,11 +7,14 @@
 
 from __future__ import annotations
 
+import dataclasses as dc
+
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..dmp.dynamics import thesis_step, transformation_acceleration
 from .common import (
+    TransformationDynamics,
     check_array,
     check_positive,
     check_thesis_step,
@@ -30,15 +33,14 @@ class TransformationSystem(LeafSystem):
         start: initial position ``y0`` (D,); the movement starts at rest unless
             ``start_velocity`` is given (the thesis's assumption).
         goal: goal used while the ``goal`` input is not connected (default: ``start``).
-        alpha_y_dot, alpha_y: gains of 2.3.
-        tau: temporal scale used while ``temporal_scale`` is not connected.
-        time_step: ``None`` for continuous state; ``dt`` for the thesis's semi-implicit Euler update
-            2.13 (``v <- v + a dt``, then ``y <- y + v dt`` with the *new* ``v``;
+        dynamics: gains ``alpha_y_dot``, ``alpha_y`` of 2.3, ``tau`` and ``time_step``: ``None``
+            for continuous state, ``dt`` for the thesis's semi-implicit Euler update 2.13
+            (``v <- v + a dt``, then ``y <- y + v dt`` with the *new* ``v``;
             :func:`drake_dmp.dmp.dynamics.thesis_step`, as the numpy rollout).
     """
 
-    def __init__(self, start, goal=None, alpha_y_dot: float = 25.0, alpha_y: float = 4.0,
-                 tau: float = 1.0, start_velocity=None, time_step: float | None = None):
+    def __init__(self, start, goal=None, dynamics: TransformationDynamics | None = None, start_velocity=None):
+        alpha_y_dot, alpha_y, tau, time_step = dc.astuple(dynamics or TransformationDynamics())
         super().__init__()
         start = check_array("start", start, (-1,))
         dim = start.size

@@ -122,7 +122,8 @@ def test_log_quaternion_kind_reaches_new_goals_the_demonstrated_way_round():
 
 
 def test_the_drake_diagram_rolls_the_log_quaternion_kind_out_like_the_numpy_rollout():
-    from drake_dmp.systems.builder import build_dmp_diagram, simulate_dmp
+    from drake_dmp.systems.builder import build_dmp_diagram
+    from drake_dmp.systems.simulate import simulate_dmp
 
     t = np.linspace(0.0, 2.0, 100)
     demo = Demonstration.from_euler_zyx(t, positions=np.stack([t, t**2, np.sin(t)], -1),

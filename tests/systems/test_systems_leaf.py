@@ -12,6 +12,7 @@ from drake_dmp.dmp.basis import centers_and_widths
 from drake_dmp.dmp.phase import phase, phase_rate
 from drake_dmp.errors import ParameterError
 from drake_dmp.systems.canonical import CanonicalSystem
+from drake_dmp.systems.common import TransformationDynamics
 from drake_dmp.systems.forcing import ForcingTerm
 from drake_dmp.systems.rotation import RotationalTransformationSystem
 from drake_dmp.systems.transformation import TransformationSystem
@@ -75,7 +76,7 @@ def test_forcing_scaling_is_computed_once_per_goal():
 
 @given(y=vec3, v=vec3, goal=vec3, force=vec3, tau=taus)
 def test_transformation_acceleration_is_dynamics_function(y, v, goal, force, tau):
-    system = TransformationSystem(np.zeros(3), alpha_y_dot=25.0, alpha_y=4.0)
+    system = TransformationSystem(np.zeros(3), dynamics=TransformationDynamics(alpha_y_dot=25.0, alpha_y=4.0))
     context = system.CreateDefaultContext()
     context.SetContinuousState(np.concatenate([y, v]))
     system.goal_port.FixValue(context, goal)
@@ -129,7 +130,7 @@ def test_leaf_systems_reject_bad_parameters():
     with pytest.raises(ParameterError, match="alpha_x"):
         CanonicalSystem(alpha_x=-1.0)
     with pytest.raises(ParameterError, match="time_step"):
-        TransformationSystem(np.zeros(2), time_step=0.0)
+        TransformationSystem(np.zeros(2), dynamics=TransformationDynamics(time_step=0.0))
     with pytest.raises(ParameterError, match="weights"):
         ForcingTerm(np.ones(3), [1.0], [1.0], lambda g: (np.eye(1), np.zeros(1)), [0.0])
     with pytest.raises(ParameterError, match="error"):
@@ -155,8 +156,9 @@ def test_fixed_step_guard_is_the_update_maps_stability(alpha_y_dot, alpha_y, tau
     assume(abs(radius - 1.0) > 1e-9)
     stable = radius < 1.0
     try:
-        TransformationSystem(np.zeros(1), alpha_y_dot=alpha_y_dot, alpha_y=alpha_y, tau=tau, time_step=dt)
-        RotationalTransformationSystem(np.eye(3), alpha_y_dot=alpha_y_dot, alpha_y=alpha_y, tau=tau, time_step=dt)
+        params = TransformationDynamics(alpha_y_dot, alpha_y, tau, dt)
+        TransformationSystem(np.zeros(1), dynamics=params)
+        RotationalTransformationSystem(np.eye(3), dynamics=params)
         refused = False
     except ParameterError as exc:
         assert "time_step" in str(exc)
