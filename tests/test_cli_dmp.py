@@ -1,4 +1,4 @@
-"""`drake-dmp fit` and `drake-dmp rollout`: end to end, and every bad input of issue 2 item 10."""
+"""`drake-dmp fit` and `drake-dmp rollout`: end to end, and each bad input fails in one line, exit 2."""
 
 import csv
 import json

@@ -14,6 +14,7 @@ import logging
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from ..dmp import so3
 from ..errors import ParameterError, field_error
@@ -22,13 +23,6 @@ log = logging.getLogger(__name__)
 
 AXIS_NAMES = ("x", "y", "z")
 EULER_NAMES = ("alpha (z)", "beta (y)", "gamma (x)")
-
-
-def _figure(*args, **kwargs):
-    # a bare Figure (no pyplot): no global state, no GUI; savefig renders with Agg
-    from matplotlib.figure import Figure
-
-    return Figure(*args, **kwargs)
 
 
 def _items(curves) -> list[tuple[str, object]]:
@@ -61,7 +55,7 @@ def _columns(motion) -> tuple[str, ...]:
 
 def path_3d(curves, title: str | None = None, path=None):
     """3-D path of the positions (figs 3.1, 3.3, 3.5, 3.7-3.9)."""
-    fig = _figure(figsize=(5.5, 5))
+    fig = Figure(figsize=(5.5, 5))
     ax = fig.add_subplot(projection="3d")
     for i, (label, m) in enumerate(_items(curves)):
         p = np.asarray(m.positions, float)
@@ -78,7 +72,7 @@ def positions_over_time(curves, title: str | None = None, path=None):
     """Each position coordinate against time (figs 3.2, 3.4, 3.6)."""
     items = _items(curves)
     cols = _columns(items[0][1])
-    fig = _figure(figsize=(6, 2.0 * len(cols) + 0.5))
+    fig = Figure(figsize=(6, 2.0 * len(cols) + 0.5))
     axes = fig.subplots(len(cols), 1, sharex=True, squeeze=False)[:, 0]
     for i, (label, m) in enumerate(items):
         for j, ax in enumerate(axes):
@@ -93,7 +87,7 @@ def positions_over_time(curves, title: str | None = None, path=None):
 def rotation_entries_over_time(curves, title: str | None = None, path=None):
     """The nine entries ``R_ij`` of the rotation matrix against time (figs 3.10-3.13, 3.15 a)."""
     items = _items(curves)
-    fig = _figure(figsize=(9, 6.5))
+    fig = Figure(figsize=(9, 6.5))
     axes = fig.subplots(3, 3, sharex=True)
     for i, (label, m) in enumerate(items):
         r = np.asarray(m.orientations, float)
@@ -119,7 +113,7 @@ def _euler(m) -> np.ndarray:
 def euler_over_time(curves, title: str | None = None, path=None, degrees: bool = False):
     """Euler ZYX angles ``(alpha, beta, gamma)`` (A.7-A.9, unwrapped) against time (figs 3.10-3.15 b)."""
     items = _items(curves)
-    fig = _figure(figsize=(6, 6.5))
+    fig = Figure(figsize=(6, 6.5))
     axes = fig.subplots(3, 1, sharex=True)
     scale = 180.0 / np.pi if degrees else 1.0
     for i, (label, m) in enumerate(items):

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from ..dmp.so3 import matrix_to_euler_zyx
 from ..tasks.operator import nearest_branch
@@ -34,16 +35,6 @@ class Motion:
     positions: np.ndarray
     orientations: np.ndarray
     name: str = ""
-
-
-def _pyplot():
-    import matplotlib
-
-    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):
-        matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def euler(motion, like=None) -> np.ndarray:
@@ -68,8 +59,7 @@ def velocity(motion) -> np.ndarray:
 
 def plot_paths(demo, dmp, path: Path, title: str = "") -> Path:
     """Figure 3.22-style: 3-D path, x/y/z(t), Euler(t) and R entries(t), demonstration vs DMP."""
-    plt = _pyplot()
-    fig = plt.figure(figsize=(13, 9))
+    fig = Figure(figsize=(13, 9))
     ax = fig.add_subplot(2, 2, 1, projection="3d")
     for m, style, label in ((demo, "-", "demonstration"), (dmp, "--", "DMP")):
         p = np.asarray(m.positions)
@@ -108,8 +98,8 @@ def plot_monitor(demo_run, dmp_run, path: Path, title: str = "") -> Path:
     Left column the demonstration's execution, right column the DMP-driven execution; the
     velocities are scaled by their peak speed as the thesis's monitor does ("scaled velocities").
     """
-    plt = _pyplot()
-    fig, axes = plt.subplots(3, 2, figsize=(12, 9), sharex="col")
+    fig = Figure(figsize=(12, 9))
+    axes = fig.subplots(3, 2, sharex="col")
     for col, (m, who) in enumerate(((demo_run, "demonstration (joystick)"), (dmp_run, "DMP"))):
         # the DMP run's Euler angles on the demonstration run's branch, like the paths figure
         p, v, e = np.asarray(m.positions), velocity(m), euler(m, like=demo_run if col else None)
@@ -134,8 +124,5 @@ def _save(fig, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
     log.info("wrote %s", path)
     return path

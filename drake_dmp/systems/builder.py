@@ -153,13 +153,9 @@ class DmpDiagram(Diagram):
         return self._canonical[key].phase_port
 
     def _goal(self, exported: bool, ports, input_name: str) -> None:
-        """Export ``ports`` as the goal input ``input_name``, or leave them unconnected.
-
-        Unconnected, each system uses the goal it was constructed with.  (A
-        ``ConstantVectorSource`` would read the same, but its output depends on the Diagram's
-        parameters, which the simulator invalidates every step: the forcing term's cached
-        ``(S, b)`` would then be recomputed on every derivative evaluation.)
-        """
+        """Export ``ports`` as the goal input ``input_name``, or leave them unconnected: each system
+        then uses the goal it was constructed with, and the forcing term's cached ``(S, b)`` stays
+        valid for the whole simulation."""
         if exported:
             for port in ports:
                 self._input(input_name, port)
