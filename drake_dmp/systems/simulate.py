@@ -68,29 +68,8 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
         ``t``, positions, velocities, accelerations, orientations ``(T, 3, 3)``, angular
         velocities, and one extra attribute ``phase`` (T,).
     """
-    if isinstance(model_or_diagram, DmpDiagram):
-        diagram = model_or_diagram
-        model = diagram.model
-        if integrator == THESIS and diagram.time_step is None:
-            raise field_error(ParameterError, "integrator", integrator,
-                              "needs a DmpDiagram built with time_step (or pass the model)")
-        duration = diagram.duration if duration is None else duration
-    else:
-        model = model_or_diagram
-        duration = model.duration if duration is None else duration
-    samples = model.n_samples if samples is None else samples
-    duration = float(duration)
-    if not (np.isfinite(duration) and duration > 0):
-        raise field_error(ParameterError, "duration", duration, "must be positive")
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-        raise field_error(ParameterError, "samples", samples, "must be an integer >= 2")
+    diagram, model, duration, samples = _diagram(model_or_diagram, duration, samples, integrator, build_options)
     dt = duration / (samples - 1)
-    if not isinstance(model_or_diagram, DmpDiagram):
-        time_step = dt if integrator == THESIS else None
-        if integrator == THESIS:  # the caller chose samples and duration, not a step: name those
-            _check_thesis_samples(model, duration, samples)
-        diagram = build_dmp_diagram(model, duration=duration, time_step=time_step, **build_options)
-
     names = ["dmp.phase"]
     if diagram.position_columns:
         names += ["dmp.position", "dmp.velocity", "dmp.acceleration"]
@@ -126,6 +105,33 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
         traj.angular_velocities = logs["dmp.angular_velocity"]
     traj.phase = logs["dmp.phase"][:, 0]
     return traj
+
+
+def _diagram(model_or_diagram, duration, samples, integrator: str, build_options: dict):
+    """``(diagram, model, duration, samples)`` with the defaults filled in and checked; a model is
+    built into a Diagram (in discrete mode for the thesis's integrator)."""
+    if isinstance(model_or_diagram, DmpDiagram):
+        diagram = model_or_diagram
+        model = diagram.model
+        if integrator == THESIS and diagram.time_step is None:
+            raise field_error(ParameterError, "integrator", integrator,
+                              "needs a DmpDiagram built with time_step (or pass the model)")
+        duration = diagram.duration if duration is None else duration
+    else:
+        model = model_or_diagram
+        duration = model.duration if duration is None else duration
+    samples = model.n_samples if samples is None else samples
+    duration = float(duration)
+    if not (np.isfinite(duration) and duration > 0):
+        raise field_error(ParameterError, "duration", duration, "must be positive")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
+        raise field_error(ParameterError, "samples", samples, "must be an integer >= 2")
+    if not isinstance(model_or_diagram, DmpDiagram):
+        time_step = duration / (samples - 1) if integrator == THESIS else None
+        if integrator == THESIS:  # the caller chose samples and duration, not a step: name those
+            _check_thesis_samples(model, duration, samples)
+        diagram = build_dmp_diagram(model, duration=duration, time_step=time_step, **build_options)
+    return diagram, model, duration, samples
 
 
 def _check_thesis_samples(model, duration: float, samples: int) -> None:
