@@ -26,7 +26,8 @@ __all__ = ["GROUPS", "ROLLOUT_METHODS", "build_parser", "main"]
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``drake-dmp`` parser: ``-v`` and every group's sub-commands."""
-    p = Parser(prog="drake-dmp", description="Dynamic Movement Primitives as Drake systems, on a simulated Baxter.")
+    p = Parser(prog="drake-dmp",
+               description="Dynamic Movement Primitives as Drake systems, on a simulated Baxter.")
     p.add_argument("-v", "--verbose", action="store_true", help="log progress (INFO level)")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for group in GROUPS:

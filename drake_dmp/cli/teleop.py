@@ -6,7 +6,6 @@ It runs with ``simulate``'s defaults: the default scene and the arm its tasks us
 from __future__ import annotations
 
 import logging
-import sys
 
 log = logging.getLogger(__name__)
 
@@ -29,7 +28,8 @@ def teleop_command(args) -> int:
 
 def add_parsers(sub) -> None:
     """The ``teleop`` sub-command."""
-    t = sub.add_parser("teleop", help="record a demonstration by driving the endpoint in Meshcat (sliders, keys, gamepad)")
+    t = sub.add_parser("teleop", help="record a demonstration by driving the endpoint in Meshcat "
+                                      "(sliders, keys, gamepad)")
     t.add_argument("--out", required=True, metavar="FILE", help="demonstration file (.csv or .npz)")
     t.add_argument("--scenario", default=None, metavar="FILE",
                    help="scenario name or YAML file (default: the default scene, as simulate)")
@@ -39,13 +39,3 @@ def add_parsers(sub) -> None:
     t.add_argument("--html", default=None, metavar="FILE", help="also write a Meshcat HTML replay")
     t.set_defaults(handler=teleop_command)
 
-
-def main(argv=None) -> int:
-    """``python -m drake_dmp.cli.teleop --out demo.csv`` (same as ``drake-dmp -v teleop``)."""
-    from . import main as cli_main
-
-    return cli_main(["-v", "teleop", *(sys.argv[1:] if argv is None else argv)])
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

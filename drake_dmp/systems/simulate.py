@@ -68,7 +68,8 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
         ``t``, positions, velocities, accelerations, orientations ``(T, 3, 3)``, angular
         velocities, and one extra attribute ``phase`` (T,).
     """
-    diagram, model, duration, samples = _diagram(model_or_diagram, duration, samples, integrator, build_options)
+    diagram, model, duration, samples = _diagram(model_or_diagram, duration, samples, integrator,
+                                                 build_options)
     dt = duration / (samples - 1)
     names = ["dmp.phase"]
     if diagram.position_columns:

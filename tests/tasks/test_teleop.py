@@ -152,10 +152,11 @@ def test_errors_name_field_and_value(recorder):
 
 
 def test_command_line_entry_records_a_file(tmp_path, capsys):
-    from drake_dmp.cli.teleop import main
+    from drake_dmp.cli import main
 
     out = tmp_path / "teleop.npz"
-    assert main(["--out", str(out), "--duration", "0.5", "--html", str(tmp_path / "teleop.html")]) == 0
+    html = tmp_path / "teleop.html"
+    assert main(["-v", "teleop", "--out", str(out), "--duration", "0.5", "--html", str(html)]) == 0
     demo = load_demonstration(out)
     assert len(demo.t) == 11 and demo.orientations.shape == (11, 3, 3)
     assert (tmp_path / "teleop.html").stat().st_size > 10_000
