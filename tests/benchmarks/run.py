@@ -3,8 +3,8 @@
 Sections (``--only`` picks some; default all): ``translation``, ``pose`` (ours vs pydmps and
 movement_primitives, issue 5 item 1), ``scaling``, ``memory`` (item 2), ``station`` (H5's
 contact options), ``tasks`` (real-time factor per task), ``sweep`` (1 vs 2 workers) (item 3),
-``profile`` (item 5).  Prints the tables and the goals of item 4 marked met / not met, and
-writes everything to ``--json FILE`` if asked.  See ``tests/benchmarks/README.md``.
+``profile`` (item 5), ``lasa`` (the LASA handwriting set, extra ``[lasa]``).  Prints the tables
+and the goals of item 4 marked met / not met, and writes everything to ``--json FILE`` if asked.  See ``tests/benchmarks/README.md``.
 
 Exit code 0 when the run completed (goals not met are reported, not failures); 2 when a needed
 library is missing.
@@ -28,7 +28,7 @@ try:  # the installed package if there is one, else the checkout this harness be
 except ImportError:
     sys.path.insert(1, str(HERE.parent.parent))
 
-SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile")
+SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile", "lasa")
 DURATIONS = (1.0, 10.0)
 log = logging.getLogger("drake_dmp.bench")
 
@@ -116,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     shim = peers.numpy_compat()
     missing = {k: v for k, v in peers.available().items() if v}
     sections = args.only or list(SECTIONS)
-    needs_peers = {"translation", "pose", "scaling"} & set(sections)
+    needs_peers = {"translation", "pose", "scaling", "lasa"} & set(sections)
     if missing and needs_peers:
         print("drake-dmp bench: error: peer libraries missing: "
               + "; ".join(f"{k} ({v})" for k, v in missing.items())
@@ -156,6 +156,10 @@ def main(argv: list[str] | None = None) -> int:
         import bench_profile
 
         _run("profile", lambda: bench_profile.profile(calls=5 if args.quick else 20), results)
+    if "lasa" in sections:
+        import bench_lasa
+
+        _run("lasa", bench_lasa.lasa, results)
 
     results["goals"] = rep.goals(results)
     _print(results, rep)
@@ -210,6 +214,11 @@ def _print(results, rep):
     if "profile" in results:
         for name, text in results["profile"].items():
             print(f"\nprofile, {name} (top by own time):\n{text.rstrip()}")
+    if "lasa" in results:
+        import bench_lasa
+
+        print("\nLASA handwriting, 30 shapes (mean over shapes; 1000 samples each):")
+        print(bench_lasa.table(results["lasa"]))
     for name, why in results.get("not_measured", {}).items():
         print(f"\nsection {name}: not measured ({why})")
     print("\nGoals (issue 5 item 4; ratios ours/peer measured side by side in this run):")
