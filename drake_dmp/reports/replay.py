@@ -2,13 +2,16 @@
 
 A run is visualised with a headless :class:`pydrake.geometry.Meshcat`; its recording (started
 before and published after the simulation) is written with ``Meshcat.StaticHtml()`` so the file
-plays back in any browser without a server.
+plays back in any browser without a server.  What the page shows besides the scene (paths, a
+title, a time link) comes from :mod:`.views`.
 """
 
 from __future__ import annotations
 
 import logging
 from pathlib import Path
+
+from .views import dress_html
 
 log = logging.getLogger(__name__)
 
@@ -20,11 +23,15 @@ def new_meshcat():
     return Meshcat()
 
 
-def write_html(meshcat, path) -> Path:
-    """Write the published recording of ``meshcat`` as one offline HTML file."""
+def write_html(meshcat, path, title: str | None = None, lines=(), legend=()) -> Path:
+    """Write the published recording of ``meshcat`` as one offline HTML file.
+
+    The page plays the recording; ``?t=SECONDS`` after its address pauses it at that time, and
+    ``title``/``lines``/``legend`` fill a title box (see :func:`.views.dress_html`).
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(meshcat.StaticHtml())
+    path.write_text(dress_html(meshcat.StaticHtml(), title, lines, legend))
     log.info("wrote %s", path)
     return path
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
+from .camera import frame_station
+
 log = logging.getLogger(__name__)
 
 
@@ -31,6 +33,7 @@ def add_meshcat(builder, station, meshcat):
     visualizer = MeshcatVisualizer.AddToBuilder(builder, station.scene_graph, meshcat, params)
     visualizer.set_name("meshcat_visualizer")
     station.systems["meshcat_visualizer"] = visualizer
+    frame_station(meshcat, station)
     return visualizer
 
 

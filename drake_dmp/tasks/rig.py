@@ -26,6 +26,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from ..station.builder import add_station
+from ..station.camera import frame_station
 from ..station.ik import solve_arm_ik
 from ..station.logs import add_station_logger
 from .control import GripperSchedule, Shove, TrackingError
@@ -145,6 +146,7 @@ def build_rig(scenario, side: str, command_system=None, gripper=None, shove=None
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
     st = add_station(builder, scenario, meshcat)
+    frame_station(meshcat, st, side)
     if command_system is not None:
         cmd = builder.AddSystem(command_system)
         builder.Connect(cmd.GetOutputPort(_pose_port_name(cmd)), st.input_port(f"baxter.{side}.X_WE_desired"))

@@ -41,6 +41,7 @@ from pydrake.visualization import MeshcatPoseSliders
 
 from ..errors import ParameterError, field_error
 from ..station.builder import add_station
+from ..station.camera import frame_station
 from ..station.controllers import initial_gripper_width
 from ..station.monitor import IK_STATUS_FIELDS
 from ..station.scenario import Scenario, load_scenario
@@ -165,6 +166,7 @@ class TeleopRecorder:
         side, c = self.config.side, self.config
         builder = DiagramBuilder()
         self.station = add_station(builder, self.scenario, meshcat)
+        frame_station(meshcat, self.station, side)
         X0 = self.station.initial_endpoint_pose(side)  # slider ranges are centred here
         centre = np.r_[RollPitchYaw(X0.rotation()).vector(), X0.translation()]
         half = np.r_[[c.angle_range] * 3, [c.position_range] * 3]

@@ -1,0 +1,123 @@
+"""What a replay shows besides the scene: the demonstrated and executed paths, a title, a time link.
+
+* :func:`draw_paths` draws the demonstration's endpoint path next to the DMP's as thin tubes
+  (``Meshcat.SetTriangleMesh``; WebGL draws ``SetLine`` one pixel wide whatever width is asked);
+* :func:`dress_html` adds to a ``Meshcat.StaticHtml()`` page a title box (task, perturbation,
+  outcome and the paths' legend) and a script that honours ``?t=SECONDS`` in the page's address:
+  the animation is paused at that time, so a link (or a headless browser's screenshot) can show
+  one moment of a run.
+
+The camera is framed by :func:`drake_dmp.station.camera.frame_station` when the station is built.
+"""
+
+from __future__ import annotations
+
+import html
+
+import numpy as np
+
+from ..errors import ParameterError, field_error
+
+PATHS = "/drake_dmp/paths"
+#: name -> (RGBA, legend text); the demonstration dark grey, the DMP's executed path cyan.
+PATH_STYLE = {"demonstration": ((0.15, 0.15, 0.15, 1.0), "demonstration"),
+              "dmp": ((0.0, 0.75, 0.95, 1.0), "DMP (executed)")}
+TUBE_RADIUS = 0.003  # m
+TUBE_SIDES = 6
+
+SEEK_SCRIPT = """<script>
+(function () {  // drake-dmp: ?t=SECONDS pauses the recorded animation at that time
+  var query = new URLSearchParams(window.location.search);
+  if (!query.has("t")) { return; }
+  var t = parseFloat(query.get("t"));
+  var timer = setInterval(function () {
+    var animator = window.viewer && window.viewer.animator;
+    if (!animator || animator.actions.length === 0) { return; }
+    clearInterval(timer);
+    animator.pause();
+    var at = isFinite(t) ? Math.max(0, Math.min(t, animator.duration)) : animator.duration;
+    animator.seek(at);
+    animator.display_progress(at);
+  }, 20);
+})();
+</script>
+"""
+TITLE_STYLE = ("position:fixed;left:12px;top:10px;z-index:10;max-width:46vw;padding:6px 10px;"
+               "font:15px/1.4 sans-serif;color:#111;background:rgba(255,255,255,0.82);"
+               "border-radius:4px;pointer-events:none")
+
+
+def tube_mesh(points, radius: float = TUBE_RADIUS, sides: int = TUBE_SIDES) -> tuple[np.ndarray, np.ndarray]:
+    """A tube of ``sides`` faces around the polyline ``points`` (N, 3): ``(vertices (3, N sides),
+    faces (3, 2 (N - 1) sides))``, in the layout ``Meshcat.SetTriangleMesh`` takes."""
+    p = np.asarray(points, dtype=float)
+    keep = np.r_[True, np.linalg.norm(np.diff(p, axis=0), axis=1) > 1e-9]
+    p = p[keep]
+    if p.ndim != 2 or p.shape[1] != 3 or len(p) < 2 or not np.all(np.isfinite(p)):
+        raise field_error(ParameterError, "points", np.shape(points), "need (N >= 2, 3) finite, distinct points")
+    tangent = np.gradient(p, axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+    normals = np.empty_like(p)
+    ref = np.array([0.0, 0.0, 1.0]) if abs(tangent[0, 2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    for i, t in enumerate(tangent):  # carry the normal along the path (no twist where it turns)
+        n = ref - (ref @ t) * t
+        if np.linalg.norm(n) < 1e-6:
+            n = np.cross(t, [1.0, 0.0, 0.0] if abs(t[0]) < 0.9 else [0.0, 1.0, 0.0])
+        normals[i] = ref = n / np.linalg.norm(n)
+    binormals = np.cross(tangent, normals)
+    angles = 2.0 * np.pi * np.arange(sides) / sides
+    ring = np.cos(angles)[None, :, None] * normals[:, None] + np.sin(angles)[None, :, None] * binormals[:, None]
+    vertices = (p[:, None] + radius * ring).reshape(-1, 3)
+    i, k = np.meshgrid(np.arange(len(p) - 1), np.arange(sides), indexing="ij")
+    a, b = i * sides + k, i * sides + (k + 1) % sides
+    c, d = a + sides, b + sides
+    faces = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([b, d, c], -1).reshape(-1, 3)])
+    return np.asfortranarray(vertices.T), np.asfortranarray(faces.T.astype(np.int32))
+
+
+def draw_paths(meshcat, **paths) -> list[str]:
+    """Draw endpoint paths in ``meshcat``: ``demonstration=(T, 3)``, ``dmp=(T, 3)`` (positions in
+    the world frame, metres; ``None`` skips one).  Returns the legend lines for :func:`dress_html`.
+
+    Parameters
+    ----------
+    meshcat : pydrake.geometry.Meshcat
+        The Meshcat that records (or shows) the run.
+    **paths : numpy.ndarray or None
+        Keys of :data:`PATH_STYLE` (``demonstration``, ``dmp``).
+
+    Returns
+    -------
+    list of str
+        One HTML legend entry per drawn path (its colour and name).
+    """
+    from pydrake.geometry import Rgba
+
+    legend = []
+    for name, points in paths.items():
+        if name not in PATH_STYLE:
+            raise field_error(ParameterError, "paths", name, f"must be one of {tuple(PATH_STYLE)}")
+        if points is None:
+            continue
+        rgba, text = PATH_STYLE[name]
+        vertices, faces = tube_mesh(points)
+        meshcat.SetTriangleMesh(f"{PATHS}/{name}", vertices, faces, Rgba(*rgba))
+        colour = "#" + "".join(f"{round(255 * c):02x}" for c in rgba[:3])
+        legend.append(f'<span style="color:{colour}">&#9473;&#9473;</span> {html.escape(text)}')
+    return legend
+
+
+def dress_html(page: str, title: str | None = None, lines=(), legend=()) -> str:
+    """``page`` (a ``Meshcat.StaticHtml()`` text) with the ``?t=`` seek script and, when ``title``
+    or ``lines`` are given, a title box: ``title`` in bold, then ``lines`` and ``legend`` entries
+    (``lines`` are plain text, escaped; ``legend`` entries are HTML from :func:`draw_paths`)."""
+    parts = []
+    if title or lines or legend:
+        rows = ([f"<b>{html.escape(title)}</b>"] if title else []) + [html.escape(str(x)) for x in lines]
+        rows += list(legend)
+        parts.append(f'<div id="drake-dmp-title" style="{TITLE_STYLE}">' + "<br>".join(rows) + "</div>\n")
+    parts.append(SEEK_SCRIPT)
+    end = page.rfind("</body>")
+    if end < 0:
+        raise field_error(ParameterError, "page", page[:40], "is not a Meshcat HTML page (no </body>)")
+    return page[:end] + "".join(parts) + page[end:]

@@ -1,0 +1,134 @@
+"""Replays in a real browser: headless Chromium opens an HTML replay offline and takes screenshots.
+
+The replay is a 1.5-s station run (the left hand moves over the table) with the task camera, the
+paths and a title.  Checked from the pictures: the table and the hand are drawn where the camera
+puts them (pixels there differ from a picture of the empty scene from the same camera), the scene
+fills a good part of the picture, and the pictures at two animation times (``?t=``) differ.
+
+Without Chromium the test skips saying so; under CI (``CI=true``) it fails instead.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+from matplotlib.image import imread
+from pydrake.math import RigidTransform
+
+from drake_dmp.reports import views
+from drake_dmp.reports.replay import new_meshcat, write_html
+from drake_dmp.station.camera import frame_station, project
+from drake_dmp.station.run import StationRun
+
+CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome")
+WIDTH, HEIGHT = 1280, 800
+DURATION = 1.5  # s of simulated motion
+MOVE = np.array([0.05, -0.30, -0.12])  # the left hand's commanded displacement [m]
+CHANGED = 0.06  # a pixel "differs" when a colour channel differs by more than this (of 1)
+#: Measured (default scene, 1280 x 800): the scene differs from the empty view on 35 % of the
+#: picture (the default camera: 4 %), the two times on 9 %.
+MIN_SCENE_FRACTION = 0.2
+MIN_MOTION_FRACTION = 0.02
+
+
+def _chromium() -> str:
+    for name in CHROMIUM_NAMES:
+        path = shutil.which(name)
+        if path:
+            return path
+    why = (f"no Chromium on PATH (looked for {', '.join(CHROMIUM_NAMES)}): the browser test needs the "
+           "'chromium' package (apt-get install chromium)")
+    if os.environ.get("CI", "").lower() == "true":
+        pytest.fail(why + "; under CI it must run, not skip (.ci/run installs it)")
+    pytest.skip(why)
+
+
+def screenshot(chromium: str, url: str, out) -> np.ndarray:
+    """``url`` rendered by headless Chromium with software GL, as an (H, W, 3) float picture."""
+    cmd = [chromium, "--headless=new", "--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader",
+           "--enable-unsafe-swiftshader", "--disable-gpu-sandbox", f"--window-size={WIDTH},{HEIGHT}",
+           "--virtual-time-budget=4000", f"--screenshot={out}", url]
+    subprocess.run(cmd, check=True, capture_output=True, timeout=180)
+    return imread(str(out))[..., :3]
+
+
+def _differs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.abs(a - b).max(axis=-1) > CHANGED
+
+
+def _window(mask: np.ndarray, pixel, half: int = 10) -> np.ndarray:
+    c, r = (round(float(v)) for v in pixel)
+    assert 0 <= c < mask.shape[1] and 0 <= r < mask.shape[0], f"{pixel} is outside the picture"
+    return mask[max(r - half, 0):r + half + 1, max(c - half, 0):c + half + 1]
+
+
+@pytest.fixture(scope="module")
+def shots(tmp_path_factory):
+    chromium = _chromium()
+    folder = tmp_path_factory.mktemp("browser")
+    meshcat = new_meshcat()
+    run = StationRun.make("default", meshcat=meshcat)  # add_station frames the camera on the task
+    X0 = run.station.initial_endpoint_pose("left")
+    meshcat.StartRecording()
+    run.fix("baxter.left.X_WE_desired", RigidTransform(X0.rotation(), X0.translation() + MOVE))
+    run.advance(DURATION)
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    line = X0.translation() + np.linspace(0.0, 1.0, 30)[:, None] * MOVE
+    legend = views.draw_paths(meshcat, demonstration=line, dmp=line + [0.0, 0.0, 0.02])
+    replay = write_html(meshcat, folder / "replay.html", title="browser test",
+                        lines=["perturbation: none", "outcome: the hand moved"], legend=legend)
+    empty = new_meshcat()
+    camera = frame_station(empty, run.station)  # the same camera on an empty scene
+    background = write_html(empty, folder / "empty.html")
+    urls = {"start": f"{replay.as_uri()}?t=0", "end": f"{replay.as_uri()}?t={DURATION}",
+            "empty": background.as_uri()}
+    with ThreadPoolExecutor(2) as pool:
+        jobs = {k: pool.submit(screenshot, chromium, u, folder / f"{k}.png") for k, u in urls.items()}
+        pictures = {k: j.result() for k, j in jobs.items()}
+    keep = os.environ.get("DRAKE_DMP_SHOTS")  # a folder to keep the screenshots in, to look at them
+    if keep:
+        os.makedirs(keep, exist_ok=True)
+        for k in urls:
+            shutil.copy(folder / f"{k}.png", os.path.join(keep, f"replay_{k}.png"))
+    return pictures, camera, run.station, X0.translation(), replay
+
+
+def test_the_replay_draws_the_table_and_the_hand(shots):
+    pictures, (p_WC, p_WT), station, hand, _ = shots
+    assert pictures["start"].shape[:2] == (HEIGHT, WIDTH)
+    drawn = _differs(pictures["start"], pictures["empty"])
+    table = station.scenario.table
+    table_centre = (*table.xy, table.height)
+    for name, point in (("table", table_centre), ("left hand", hand)):
+        pixel = project([point], p_WC, p_WT, WIDTH, HEIGHT)[0]
+        assert _window(drawn, pixel).mean() > 0.5, f"nothing drawn at the {name} ({pixel})"
+    assert drawn.mean() > MIN_SCENE_FRACTION, f"the scene fills only {drawn.mean():.1%} of the picture"
+
+
+def test_two_animation_times_differ_where_the_hand_moved(shots):
+    pictures, (p_WC, p_WT), _, hand, _ = shots
+    moved = _differs(pictures["start"], pictures["end"])
+    assert moved.mean() > MIN_MOTION_FRACTION, f"only {moved.mean():.2%} of the picture changed"
+    assert _window(moved, project([hand], p_WC, p_WT, WIDTH, HEIGHT)[0], half=25).mean() > 0.2
+
+
+def test_the_page_carries_the_title_and_the_time_link(shots):
+    text = shots[-1].read_text()
+    assert 'id="drake-dmp-title"' in text and "browser test" in text and "outcome: the hand moved" in text
+    assert "URLSearchParams" in text and text.rstrip().endswith("</html>")
+
+
+def test_without_chromium_it_skips_saying_why_but_fails_under_ci(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="must run, not skip"):
+        _chromium()
+    monkeypatch.delenv("CI")
+    with pytest.raises(pytest.skip.Exception, match="no Chromium on PATH"):
+        _chromium()
