@@ -121,3 +121,53 @@ def dress_html(page: str, title: str | None = None, lines=(), legend=()) -> str:
     if end < 0:
         raise field_error(ParameterError, "page", page[:40], "is not a Meshcat HTML page (no </body>)")
     return page[:end] + "".join(parts) + page[end:]
+
+
+def describe_perturbation(perturbation) -> str:
+    """One line naming a :class:`~drake_dmp.tasks.perturbations.Perturbation`: its set and what moved."""
+    parts = []
+    offset = np.asarray(perturbation.start_offset, dtype=float)
+    if np.any(offset[:3]):
+        parts.append("start moved by ({:+.1f}, {:+.1f}, {:+.1f}) cm".format(*(100.0 * offset[:3])))
+    if np.any(offset[3:]):
+        parts.append("turned by ({:+.1f}, {:+.1f}, {:+.1f}) deg".format(*np.degrees(offset[3:])))
+    if perturbation.cubes_xy:
+        parts.append("cubes at " + ", ".join(f"({x:.2f}, {y:.2f})" for x, y in perturbation.cubes_xy))
+    if perturbation.target_xy is not None:
+        parts.append("target at ({:.2f}, {:.2f})".format(*perturbation.target_xy))
+    return f"perturbation {perturbation.set}: " + ("; ".join(parts) or "none")
+
+
+def run_caption(outcome, perturbation=None) -> tuple[str, list[str]]:
+    """``(title, lines)`` of a task run's replay: the task, the perturbation and the outcome."""
+    verdict = "success" if outcome.success else f"FAILURE {outcome.reason}".rstrip()
+    cubes = ", ".join(f"{c.name} {1000.0 * c.error_xy:.0f} mm" for c in outcome.cubes if c.error_xy is not None)
+    lines = [] if perturbation is None else [describe_perturbation(perturbation)]
+    lines.append(f"outcome: {verdict}" + (f" (cube to target: {cubes})" if cubes else ""))
+    return outcome.task, lines
+
+
+def dress_run(meshcat, outcome, demonstration=None, perturbation=None) -> dict:
+    """Draw a task run's paths in ``meshcat`` and return the keyword arguments of
+    :func:`drake_dmp.reports.replay.write_html` that caption it.
+
+    Parameters
+    ----------
+    meshcat : pydrake.geometry.Meshcat
+        The Meshcat that recorded the run.
+    outcome : Outcome
+        What :func:`drake_dmp.tasks.runner.execute` returned (its log holds the executed path).
+    demonstration : numpy.ndarray or None
+        The demonstration's endpoint positions ``(T, 3)`` in the world frame.
+    perturbation : Perturbation or None
+        The run's perturbation, named in the title box.
+
+    Returns
+    -------
+    dict
+        ``title``, ``lines`` and ``legend`` for ``write_html``.
+    """
+    executed = None if outcome.log is None else np.asarray(outcome.log.positions)
+    legend = draw_paths(meshcat, demonstration=demonstration, dmp=executed)
+    title, lines = run_caption(outcome, perturbation)
+    return {"title": title, "lines": lines, "legend": legend}

@@ -16,11 +16,11 @@ from ..errors import ParameterError, field_error
 
 FOV_DEG = 75.0  # vertical field of view of Meshcat's perspective camera (three.js PerspectiveCamera)
 ASPECT = 1280 / 800  # width / height the framing is computed for (a typical browser window)
-MARGIN = 1.25  # the framed points fill at most 1 / MARGIN of the view's half-extent
+MARGIN = 1.15  # the framed points fill at most 1 / MARGIN of the view's half-extent
 HAND_REACH = 0.12  # half-size of the box around a hand that the view keeps (the gripper, the wrist) [m]
 #: Direction from the framed points to the camera, per arm: in front of Baxter (+x), raised, and
 #: turned towards the side of the arm (left arm: +y).
-VIEW_DIRECTION = {None: (1.0, 0.0, 1.1), "left": (1.0, 0.25, 1.1), "right": (1.0, -0.25, 1.1)}
+VIEW_DIRECTION = {None: (1.0, 0.0, 1.4), "left": (1.0, 0.25, 1.4), "right": (1.0, -0.25, 1.4)}
 
 
 def camera_pose_for(points, direction, fov_deg: float = FOV_DEG, aspect: float = ASPECT,
@@ -62,10 +62,12 @@ def camera_pose_for(points, direction, fov_deg: float = FOV_DEG, aspect: float =
 
 
 def task_points(scenario, hands=()) -> np.ndarray:
-    """The points a view of ``scenario`` must show: its cubes, its target area, the table's centre
-    and a box of half-size ``HAND_REACH`` around each of ``hands`` (positions, e.g. the endpoints)."""
-    top = float(scenario.table.height)
-    pts = [(*(float(v) for v in scenario.table.xy), top)]
+    """The points a view of ``scenario`` must show: the table top's corners, its cubes, its target
+    area and a box of half-size ``HAND_REACH`` around each of ``hands`` (e.g. the endpoints)."""
+    table = scenario.table
+    top = float(table.height)
+    (cx, cy), (sx, sy) = table.xy, table.size
+    pts = [(cx + ax * sx / 2.0, cy + ay * sy / 2.0, top) for ax in (-1.0, 1.0) for ay in (-1.0, 1.0)]
     for cube in scenario.cubes:
         pts.append((*cube.xy, top + float(cube.size[2])))
     if scenario.target_area is not None:

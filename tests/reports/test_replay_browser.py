@@ -31,7 +31,7 @@ DURATION = 1.5  # s of simulated motion
 MOVE = np.array([0.05, -0.30, -0.12])  # the left hand's commanded displacement [m]
 CHANGED = 0.06  # a pixel "differs" when a colour channel differs by more than this (of 1)
 #: Measured (default scene, 1280 x 800): the scene differs from the empty view on 35 % of the
-#: picture (the default camera: 4 %), the two times on 9 %.
+#: picture (with Meshcat's default camera: 4.8 %), the two times on about 9 %.
 MIN_SCENE_FRACTION = 0.2
 MIN_MOTION_FRACTION = 0.02
 
