@@ -52,3 +52,25 @@ def test_the_page_gets_an_escaped_title_and_the_seek_script_before_body_end():
 def test_unknown_path_names_are_refused():
     with pytest.raises(ParameterError, match="paths='planned'"):
         views.draw_paths(object(), planned=np.zeros((3, 3)))
+
+
+def test_a_run_is_captioned_with_its_task_perturbation_and_outcome():
+    from types import SimpleNamespace
+
+    from drake_dmp.reports.replay import new_meshcat
+    from drake_dmp.tasks.perturbations import Perturbation
+
+    pert = Perturbation("start", 3, start_offset=(0.015, -0.01, 0.0, 0.0, 0.0, np.radians(4.0)),
+                        target_xy=(0.8, -0.3))
+    assert views.describe_perturbation(pert) == ("perturbation start: start moved by (+1.5, -1.0, +0.0) cm; "
+                                                 "turned by (+0.0, +0.0, +4.0) deg; target at (0.80, -0.30)")
+    assert views.describe_perturbation(Perturbation()) == "perturbation nominal: none"
+    path = np.stack([np.linspace(0.5, 0.7, 10), np.zeros(10), np.full(10, 0.9)], axis=1)
+    outcome = SimpleNamespace(task="push-one", success=False, reason="cube short of the target",
+                              cubes=[SimpleNamespace(name="blue", error_xy=0.0123)], log=SimpleNamespace(positions=path))
+    meshcat = new_meshcat()
+    kw = views.dress_run(meshcat, outcome, path + [0.0, 0.0, 0.01], pert)
+    assert kw["title"] == "push-one" and kw["lines"][0].startswith("perturbation start")
+    assert kw["lines"][1] == "outcome: FAILURE cube short of the target (cube to target: blue 12 mm)"
+    assert len(kw["legend"]) == 2 and "demonstration" in kw["legend"][0] and "DMP" in kw["legend"][1]
+    assert meshcat.HasPath(f"{views.PATHS}/demonstration") and meshcat.HasPath(f"{views.PATHS}/dmp")
