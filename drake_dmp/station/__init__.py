@@ -8,29 +8,30 @@ Shared with the task layer: ``geometry.footprint_xy``/``tilt_deg`` (numpy only),
 ``contacts.contact_forces``/``contact_pairs`` (labels ``cube_<name>``, ``world``, link names),
 ``logs.add_station_logger`` (poses, arm angles, contact pairs), ``monitor.IK_STATUS_FIELDS``.
 
-Names are imported lazily, so ``drake_dmp.station.scenario`` can be used without loading pydrake's
-systems.
+Names are imported lazily: ``import drake_dmp.station`` loads no pydrake.
 """
 
 import importlib
 
 _EXPORTS = {
-    "Scenario": "scenario", "load_scenario": "scenario", "scenario_from_yaml": "scenario",
-    "validate_scenario": "scenario",
+    "Scenario": "scenario", "load_scenario": "scenario", "as_scenario": "scenario", "scenario_from_yaml": "scenario",
+    "validate_scenario": "validation",
     "Station": "builder", "add_station": "builder", "build_station": "builder",
     "build_station_with_handle": "builder",
-    "StationRun": "run", "R_WE_DOWN": "run",
+    "StationHarness": "harness", "R_WE_DOWN": "harness", "apply_overrides": "scenario",
+    "placement_overrides": "scenario",
     "solve_arm_ik": "ik",
     "add_station_logger": "logs", "StationLog": "logs",
-    "checks": None, "geometry": None, "contacts": None, "reach": None, "workspace": None, "monitor": None,
+    "geometry": None, "contacts": None, "reach": None, "workspace": None, "monitor": None,
     "IK_STATUS_FIELDS": "monitor", "footprint_xy": "geometry", "tilt_deg": "geometry",
     "contact_forces": "contacts", "contact_pairs": "contacts",
 }
 
 __all__ = [  # noqa: RUF022 - grouped by module
-    "Scenario", "load_scenario", "scenario_from_yaml", "validate_scenario",
+    "Scenario", "load_scenario", "as_scenario", "scenario_from_yaml", "validate_scenario",
     "Station", "add_station", "build_station", "build_station_with_handle",
-    "StationRun", "R_WE_DOWN", "solve_arm_ik", "add_station_logger", "StationLog", "checks",
+    "apply_overrides", "placement_overrides",
+    "StationHarness", "R_WE_DOWN", "solve_arm_ik", "add_station_logger", "StationLog",
     "geometry", "contacts", "reach", "workspace", "monitor", "IK_STATUS_FIELDS", "footprint_xy", "tilt_deg",
     "contact_forces", "contact_pairs",
 ]

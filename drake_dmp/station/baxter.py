@@ -28,29 +28,13 @@ from pydrake.multibody.tree import Frame, Joint, JointActuatorIndex, ModelInstan
 from drake_dmp import paths
 from drake_dmp.errors import ParameterError, field_error
 
-from .facts import FINGER_STROKE, JAW_GAP_CLOSED
+from .facts import ARM_JOINT_SUFFIXES, FINGER_STROKE, JAW_GAP_CLOSED, NAMED_POSES, SIDES
 
 log = logging.getLogger(__name__)
 
 MODEL_URL = "package://drake_dmp/baxter/baxter.urdf"
-SIDES = ("left", "right")
-ARM_JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 HEAD_JOINT = "head_pan"
 BASE_HEIGHT = 0.93  # Rethink's Gazebo spawn height of ``base`` (sheet §2.2)
-
-#: Named joint configurations, order s0 s1 e0 e1 w0 w1 w2 (sheet §5: SDK move_to_neutral,
-#: tuck_arms.py).  The head pan is 0 in all of them.
-NAMED_POSES: dict[str, dict[str, tuple[float, ...]]] = {
-    "zero": {"left": (0.0,) * 7, "right": (0.0,) * 7},
-    "neutral": {"left": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0),
-                "right": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0)},
-    "untucked": {"left": (-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50),
-                 "right": (0.08, -1.0, 1.19, 1.94, -0.67, 1.03, 0.50)},
-    "tucked": {"left": (-1.0, -2.07, 3.0, 2.55, 0.0, 0.01, 0.0),
-               "right": (1.0, -2.07, -3.0, 2.55, -0.0, 0.01, 0.0)},
-}
-
-# Finger stroke and closed jaw gaps (sheet §4) live in facts.py (shared with the scenario check).
 
 
 def _check_side(side: str) -> str:

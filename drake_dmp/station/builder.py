@@ -36,19 +36,24 @@ from __future__ import annotations
 
 import dataclasses as dc
 import logging
+from pathlib import Path
 
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import MatrixGain, StateInterpolatorWithDiscreteDerivative
 
 from ..errors import ParameterError, field_error
 from . import controllers as ctl
 from . import facts, scene
-from .baxter import SIDES, BaxterInstance, add_baxter
-from .scenario import Scenario, load_scenario
+from .baxter import BaxterInstance, add_baxter
+from .facts import SIDES
+from .monitor import ReachabilityMonitor
+from .scenario import Scenario, as_scenario
+from .visualization import add_meshcat, start_meshcat
 
 log = logging.getLogger(__name__)
 
@@ -151,14 +156,29 @@ class Station:
         return q0
 
 
-def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None, meshcat=None) -> Station:
-    """Add the plant (Baxter, table, cubes), SceneGraph and Baxter's controllers to ``builder``."""
-    scenario = load_scenario(scenario)
-    if meshcat is None and scenario.visualization.enabled:
-        from .visualization import start_meshcat
+def add_station(builder: DiagramBuilder, scenario: Scenario | str | Path | None = None, meshcat=None) -> Station:
+    """Add the plant (Baxter, table, cubes), SceneGraph and Baxter's controllers to ``builder``.
 
+    Parameters
+    ----------
+    builder
+        The DiagramBuilder to add to.
+    scenario
+        A :class:`Scenario` (used as given: :func:`load_scenario` validated it), or a shipped
+        scenario name or YAML path, loaded here; ``None`` is ``"default"``.
+    meshcat
+        A Meshcat to visualize in; ``None`` creates one only when
+        ``scenario.visualization.enable_meshcat_creation`` is set.
+
+    Returns
+    -------
+    Station
+        The handle: systems, named ports (see this module's table) and initial conditions.
+    """
+    scenario = as_scenario(scenario)
+    if meshcat is None and scenario.visualization.enable_meshcat_creation:
         meshcat = start_meshcat()
-    plant, scene_graph = AddMultibodyPlant(scene.plant_config(scenario), builder)
+    plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
     plant.set_name("plant")
     scene_graph.set_name("scene_graph")
     baxter = add_baxter(plant, X_WB=RigidTransform([0, 0, scenario.baxter.base_height]))
@@ -166,7 +186,7 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None,
     ctl.configure_actuators(plant, baxter, scenario.control)
     plant.Finalize()
     scene.filter_scene_collisions(scene_graph, handles, scenario.plant.contact_model)
-    scene.configure_finger_pads(plant, scene_graph, baxter, scenario.plant)
+    scene.configure_finger_pads(plant, scene_graph, baxter, scenario)
     for cube in scenario.cubes:
         plant.SetDefaultFloatingBaseBodyPose(handles.cube_bodies[cube.name], scene.cube_initial_pose(scenario, cube))
 
@@ -197,22 +217,7 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None,
         st.inputs[f"baxter.{side}.gripper_width"] = command.width_input(side)
 
     for side in scenario.baxter.active_arms:
-        hold = add(f"baxter.{side}.pose_hold", ctl.PoseHold(st.initial_endpoint_pose(side)))
-        ik = add(f"baxter.{side}.diff_ik", ctl.make_diff_ik(ctrl_plant, ctrl_baxter, side, scenario, q0))
-        monitor = add(f"baxter.{side}.reachability", ctl.ReachabilityMonitor(
-            ctrl_plant, ctrl_baxter, side, scenario.control,
-            ctl.diff_ik_parameters(ctrl_plant, ctrl_baxter, side, scenario.control, q0)))
-        builder.Connect(hold.get_output_port(), ik.GetInputPort("X_AE_desired"))
-        builder.Connect(hold.get_output_port(), monitor.GetInputPort("X_WE_desired"))
-        builder.Connect(ik.get_output_port(), monitor.GetInputPort("q_command"))
-        builder.Connect(endpoints.GetOutputPort(f"{side}.X_WE"), monitor.GetInputPort("X_WE_measured"))
-        builder.Connect(plant.get_state_output_port(baxter.model_instance), monitor.GetInputPort("baxter.state"))
-        builder.Connect(ik.get_output_port(), command.q_input(side))
-        st.inputs[f"baxter.{side}.X_WE_desired"] = hold.get_input_port()
-        st.outputs[f"baxter.{side}.q_command"] = ik.get_output_port()
-        st.outputs[f"baxter.{side}.ik_status"] = monitor.GetOutputPort("ik_status")
-        st.systems.update({f"baxter.{side}.diff_ik": ik, f"baxter.{side}.pose_hold": hold,
-                           f"baxter.{side}.reachability": monitor})
+        _add_arm(builder, st, side, command, endpoints)
 
     for cube in scenario.cubes:
         pick = add(f"cube.{cube.name}.pose", BodyPoseSelector(handles.cube_bodies[cube.name].index()))
@@ -223,12 +228,32 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | None = None,
     st.outputs["query_object"] = scene_graph.get_query_output_port()
 
     if meshcat is not None:
-        from .visualization import add_meshcat
-
         add_meshcat(builder, st, meshcat)
     log.info("station: %d cubes, active arms %s, contact %s, dt %.4f s", len(scenario.cubes),
              scenario.baxter.active_arms, scenario.plant.contact_model, scenario.plant.time_step)
     return st
+
+
+def _add_arm(builder: DiagramBuilder, st: Station, side: str, command, endpoints) -> None:
+    """Pose hold, diff IK and reachability monitor of one active arm, wired and exported."""
+    add, plant, baxter, scenario = builder.AddNamedSystem, st.plant, st.baxter, st.scenario
+    ctrl_plant, ctrl_baxter, q0 = st.controller_plant, st.controller_baxter, st.q0
+    hold = add(f"baxter.{side}.pose_hold", ctl.PoseHold(st.initial_endpoint_pose(side)))
+    ik = add(f"baxter.{side}.diff_ik", ctl.make_diff_ik(ctrl_plant, ctrl_baxter, side, scenario, q0))
+    monitor = add(f"baxter.{side}.reachability", ReachabilityMonitor(
+        ctrl_plant, ctrl_baxter, side, scenario.control,
+        ctl.diff_ik_parameters(ctrl_plant, ctrl_baxter, side, scenario.control, q0)))
+    builder.Connect(hold.get_output_port(), ik.GetInputPort("X_AE_desired"))
+    builder.Connect(hold.get_output_port(), monitor.GetInputPort("X_WE_desired"))
+    builder.Connect(ik.get_output_port(), monitor.GetInputPort("q_command"))
+    builder.Connect(endpoints.GetOutputPort(f"{side}.X_WE"), monitor.GetInputPort("X_WE_measured"))
+    builder.Connect(plant.get_state_output_port(baxter.model_instance), monitor.GetInputPort("baxter.state"))
+    builder.Connect(ik.get_output_port(), command.q_input(side))
+    st.inputs[f"baxter.{side}.X_WE_desired"] = hold.get_input_port()
+    st.outputs[f"baxter.{side}.q_command"] = ik.get_output_port()
+    st.outputs[f"baxter.{side}.ik_status"] = monitor.GetOutputPort("ik_status")
+    st.systems.update({f"baxter.{side}.diff_ik": ik, f"baxter.{side}.pose_hold": hold,
+                       f"baxter.{side}.reachability": monitor})
 
 
 def _checked_arm_q(side: str, q) -> np.ndarray:
@@ -246,7 +271,8 @@ def _set_default_positions(plant: MultibodyPlant, baxter: BaxterInstance, q: np.
     plant.SetDefaultPositions(baxter.model_instance, q)
 
 
-def build_station_with_handle(scenario: Scenario | str | None = None, meshcat=None) -> tuple[Diagram, Station]:
+def build_station_with_handle(scenario: Scenario | str | Path | None = None,
+                              meshcat=None) -> tuple[Diagram, Station]:
     """:func:`build_station` that also returns the :class:`Station` handle."""
     builder = DiagramBuilder()
     st = add_station(builder, scenario, meshcat)
@@ -260,6 +286,24 @@ def build_station_with_handle(scenario: Scenario | str | None = None, meshcat=No
     return diagram, st
 
 
-def build_station(scenario: Scenario | str | None = None, meshcat=None) -> Diagram:
-    """The whole station as one Diagram with the exported, named ports listed in this module."""
+def build_station(scenario: Scenario | str | Path | None = None, meshcat=None) -> Diagram:
+    """The whole station as one Diagram named ``station``.
+
+    Parameters
+    ----------
+    scenario, meshcat
+        As for :func:`add_station`.
+
+    Returns
+    -------
+    Diagram
+        Every input and output of the :class:`Station` exported under its dotted name.
+    """
     return build_station_with_handle(scenario, meshcat)[0]
+
+
+def make_simulator(diagram: Diagram, scenario: Scenario) -> Simulator:
+    """A Simulator of ``diagram`` with the scenario's ``simulator`` config (Drake's SimulatorConfig) applied."""
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(scenario.simulator, simulator)
+    return simulator

@@ -14,12 +14,9 @@ Data path of one arm (``side``)::
   velocity, so it is held still.  The integrator integrates its own command (open loop), as Drake
   recommends against feeding back measured positions (drake#9773).
 * Joint-level control uses the plant's PD-controlled actuators (``JointActuator.set_controller_gains``;
-  SAP treats the PD term implicitly, so stiff gains are stable at a 2 ms step) fed with the desired
-  state.  **Gravity is switched off for Baxter's bodies on purpose** (``plant.set_gravity_enabled(baxter,
-  False)``; the cubes keep it): the real Baxter's controller adds gravity compensation to every
-  command and springs on the shoulders carry the arm's weight, neither of which the model has; with
-  gravity on, s1 would need 50.2 N m just to hold the neutral pose, above its 50 N m effort limit.
-  The actuator effort limits of the model still clamp the PD output.
+  SAP treats the PD term implicitly) fed with the desired state.  Gravity is off for Baxter's
+  bodies (the cubes keep it), as the real robot compensates it (decisions: "No gravity on
+  Baxter's links"); the model's effort limits still clamp the PD output.
 * The gripper command is the inner jaw gap in metres, clipped to the hand's range (a width outside
   it is logged once per hand; ``Station.gripper_closed(side)``/``gripper_open(side)`` give the ends).  Each pad's
   squeezing force is limited to ``control.gripper_force_limit`` (the finger actuator's effort limit
@@ -46,16 +43,13 @@ from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..errors import ParameterError, field_error
-from .baxter import HEAD_JOINT, SIDES, BaxterInstance, add_baxter
-from .scenario import ControlConfig, Scenario
+from .baxter import HEAD_JOINT, BaxterInstance, add_baxter
+from .facts import SIDES
 
 log = logging.getLogger(__name__)
 
-# The reachability/blocked monitor and the ``ik_status`` layout live in monitor.py (re-exported here).
-from .monitor import IK_STATUS_FIELDS, ReachabilityMonitor  # noqa: F401
 
-
-def make_controller_plant(scenario: Scenario) -> tuple[MultibodyPlant, BaxterInstance]:
+def make_controller_plant(scenario) -> tuple[MultibodyPlant, BaxterInstance]:
     """Baxter alone, welded like the station's, for kinematics (diff IK, FK of commands)."""
     plant = MultibodyPlant(time_step=scenario.plant.time_step)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)  # finger coupler
@@ -65,7 +59,7 @@ def make_controller_plant(scenario: Scenario) -> tuple[MultibodyPlant, BaxterIns
     return plant, baxter
 
 
-def initial_arm_positions(scenario: Scenario, baxter: BaxterInstance) -> dict[str, np.ndarray]:
+def initial_arm_positions(scenario, baxter: BaxterInstance) -> dict[str, np.ndarray]:
     """Initial 7 angles per arm: the explicit ``baxter.<side>_q`` or the named pose."""
     b = scenario.baxter
     q = baxter.named_poses[b.initial_pose]
@@ -73,7 +67,7 @@ def initial_arm_positions(scenario: Scenario, baxter: BaxterInstance) -> dict[st
                              dtype=float) for side in SIDES}
 
 
-def initial_gripper_width(scenario: Scenario, baxter: BaxterInstance, side: str) -> float:
+def initial_gripper_width(scenario, baxter: BaxterInstance, side: str) -> float:
     closed, opened = baxter.jaw_gap_range(side)
     w = scenario.baxter.initial_gripper_width
     return opened if w is None else float(np.clip(w, closed, opened))
@@ -95,7 +89,7 @@ def full_positions(ctrl_baxter: BaxterInstance, arms: dict[str, np.ndarray], wid
 
 
 def diff_ik_parameters(ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side: str,
-                       control: ControlConfig, q0: np.ndarray) -> DifferentialInverseKinematicsParameters:
+                       control, q0: np.ndarray) -> DifferentialInverseKinematicsParameters:
     """Diff IK parameters for one arm, with explicit position and velocity limits."""
     nq, nv = ctrl_plant.num_positions(), ctrl_plant.num_velocities()
     params = DifferentialInverseKinematicsParameters(nq, nv)
@@ -125,7 +119,7 @@ def diff_ik_parameters(ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side:
     return params
 
 
-def make_diff_ik(ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side: str, scenario: Scenario,
+def make_diff_ik(ctrl_plant: MultibodyPlant, baxter: BaxterInstance, side: str, scenario,
                  q0: np.ndarray) -> DifferentialInverseKinematicsIntegrator:
     params = diff_ik_parameters(ctrl_plant, baxter, side, scenario.control, q0)
     ik = DifferentialInverseKinematicsIntegrator(ctrl_plant, baxter.gripper_frame(side),
@@ -230,7 +224,7 @@ class EndpointPoses(LeafSystem):
         output.set_value(self._baxter.gripper_frame(side).CalcPoseInWorld(self._context))
 
 
-def configure_actuators(plant: MultibodyPlant, baxter: BaxterInstance, control: ControlConfig) -> None:
+def configure_actuators(plant: MultibodyPlant, baxter: BaxterInstance, control) -> None:
     """PD gains on every Baxter actuator; gripper force limit; gravity off for Baxter.
 
     Gravity off stands for Baxter's own gravity compensation and shoulder springs (see the module

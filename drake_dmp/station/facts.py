@@ -18,6 +18,18 @@ from ..errors import field_error
 SIDES = ("left", "right")
 ARM_JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 
+#: Named joint configurations, order s0 s1 e0 e1 w0 w1 w2 (sheet §5: SDK move_to_neutral,
+#: tuck_arms.py).  The head pan is 0 in all of them.
+NAMED_POSES: dict[str, dict[str, tuple[float, ...]]] = {
+    "zero": {"left": (0.0,) * 7, "right": (0.0,) * 7},
+    "neutral": {"left": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0),
+                "right": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0)},
+    "untucked": {"left": (-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50),
+                 "right": (0.08, -1.0, 1.19, 1.94, -0.67, 1.03, 0.50)},
+    "tucked": {"left": (-1.0, -2.07, 3.0, 2.55, 0.0, 0.01, 0.0),
+               "right": (1.0, -2.07, -3.0, 2.55, -0.0, 0.01, 0.0)},
+}
+
 #: Finger stroke (m) of each finger joint (sheet §4): l finger 0 … +stroke, r finger -stroke … 0.
 FINGER_STROKE = 0.020833
 #: Inner jaw gap (m) with the fingers closed, slot 2, extended narrow fingers (sheet §4, measured on

@@ -18,10 +18,13 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
+from pydrake.geometry import QueryObject
 from pydrake.math import RigidTransform
+from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
-from .baxter import SIDES
+from .contacts import contact_pairs
+from .facts import SIDES
 
 
 def pose_row(X: RigidTransform) -> np.ndarray:
@@ -85,9 +88,6 @@ class StationLogger(LeafSystem):
         self._joint_names = tuple(joint_names)
         self._plant, self._contacts_every = plant, int(contacts_every)
         if self._contacts_every > 0:
-            from pydrake.geometry import QueryObject
-            from pydrake.multibody.plant import ContactResults
-
             self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
             self.DeclareAbstractInputPort("query_object", AbstractValue.Make(QueryObject()))
         self.DeclareVectorInputPort("baxter.state", nx)
@@ -110,8 +110,6 @@ class StationLogger(LeafSystem):
             self._rows.pop()  # a re-initialised simulator publishes t again
         self._rows.append((context.get_time(), x, ends, cubes))
         if self._contacts_every > 0 and (len(self._rows) - 1) % self._contacts_every == 0:
-            from .contacts import contact_pairs
-
             inspector = self.GetInputPort("query_object").Eval(context).inspector()
             self._contacts |= contact_pairs(self._plant, self.GetInputPort("contact_results").Eval(context), inspector)
 

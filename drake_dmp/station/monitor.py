@@ -49,7 +49,7 @@ from pydrake.multibody.inverse_kinematics import (
 )
 from pydrake.systems.framework import LeafSystem
 
-log = logging.getLogger("drake_dmp.station.controllers")
+log = logging.getLogger(__name__)
 
 IK_STATUS_FIELDS = ("unreachable", "position_error", "angle_error", "measured_position_error",
                     "measured_angle_error", "blocked", "diff_ik_status", "velocity_ratio")
@@ -75,13 +75,9 @@ def pose_errors(X_a: RigidTransform, X_b: RigidTransform) -> tuple[float, float]
 class ReachabilityMonitor(LeafSystem):
     """Flags an unreachable target and a blocked arm; see the module docstring for ``ik_status``."""
 
-    def __init__(self, ctrl_plant, baxter, side: str, control, params=None):
+    def __init__(self, ctrl_plant, baxter, side: str, control, params):
+        """``params``: the diff IK parameters of the arm's integrator (``controllers.diff_ik_parameters``)."""
         super().__init__()
-        if params is None:
-            from .controllers import diff_ik_parameters
-
-            params = diff_ik_parameters(ctrl_plant, baxter, side, control, ctrl_plant.GetPositions(
-                ctrl_plant.CreateDefaultContext()))
         params.set_time_step(control.diff_ik_period)
         self._params = params
         self._plant, self._frame, self._side = ctrl_plant, baxter.gripper_frame(side), side

@@ -17,12 +17,16 @@ the left one (the model is symmetric about the xz plane), so only the left arm i
 from __future__ import annotations
 
 import logging
+from dataclasses import dataclass
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 
 from ..errors import UnreachableGoalError
 from . import facts
+from .baxter import add_baxter
+from .ik import solve_arm_ik_on
 
 log = logging.getLogger(__name__)
 
@@ -32,10 +36,6 @@ R_WE_DOWN = RotationMatrix.MakeYRotation(np.pi)
 
 def study_plant(base_height: float = 0.93):
     """Baxter alone (base welded at ``base_height``) in the neutral pose, for IK: (plant, baxter, q0)."""
-    from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
-
-    from .baxter import add_baxter
-
     plant = MultibodyPlant(time_step=0.01)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
     baxter = add_baxter(plant, X_WB=RigidTransform([0, 0, base_height]))
@@ -46,7 +46,7 @@ def study_plant(base_height: float = 0.93):
     return plant, baxter, plant.GetPositions(context).copy()
 
 
-def point_at(side: str, r: float, bearing_deg: float, z: float, base_height: float) -> np.ndarray:
+def point_at(side: str, r: float, bearing_deg: float, z: float) -> np.ndarray:
     """World point at horizontal distance ``r`` from arm ``side``'s s0 axis, at ``bearing_deg``
     (0 = straight ahead, +x; positive towards +y) and height ``z``."""
     c = facts.shoulder_xy(side)
@@ -54,18 +54,27 @@ def point_at(side: str, r: float, bearing_deg: float, z: float, base_height: flo
     return np.array([c[0] + r * np.cos(b), c[1] + r * np.sin(b), z])
 
 
-def max_reach(plant, baxter, q0, side: str, bearing_deg: float, z: float, base_height: float = 0.93,
-              r_start: float = 0.40, r_stop: float = 1.2, step: float = 0.01, gaps: int = 3) -> float:
-    """Largest ``r`` (to ``step``) at which the gripper-down endpoint is reached, marching out from
-    ``r_start``.  Each IK is seeded by the previous solution, then by ``q0`` (IK is non-convex: one
-    seed can miss a reachable point); the march ends after ``gaps`` radii in a row fail (once one solved).  Returns 0
-    when nothing solved."""
-    from .ik import solve_arm_ik_on
+@dataclass(frozen=True)
+class March:
+    """The radii :func:`max_reach` tries: ``r_start`` to ``r_stop`` by ``step`` [m]; it stops after
+    ``gaps`` failures in a row once one radius solved."""
 
+    r_start: float = 0.40
+    r_stop: float = 1.2
+    step: float = 0.01
+    gaps: int = 3
+
+
+def max_reach(plant, baxter, q0, side: str, bearing_deg: float, z: float, march: March = March()) -> float:
+    """Largest radius (to ``march.step``) at which the gripper-down endpoint is reached; 0 when none.
+
+    Each IK is seeded by the previous solution, then by ``q0`` (IK is non-convex: one seed can miss
+    a reachable point).
+    """
     q_seed, r_ok, misses = q0.copy(), 0.0, 0
     idx = baxter.arm_position_indices(side)
-    for r in np.arange(r_start, r_stop + 1e-9, step):
-        X = RigidTransform(R_WE_DOWN, point_at(side, r, bearing_deg, z, base_height))
+    for r in np.arange(march.r_start, march.r_stop + 1e-9, march.step):
+        X = RigidTransform(R_WE_DOWN, point_at(side, r, bearing_deg, z))
         q_arm = None
         for seed in (q_seed, q0):
             try:
@@ -75,7 +84,7 @@ def max_reach(plant, baxter, q0, side: str, bearing_deg: float, z: float, base_h
                 continue
         if q_arm is None:
             misses += 1
-            if misses >= gaps and r_ok > 0:
+            if misses >= march.gaps and r_ok > 0:
                 break
             continue
         misses = 0
@@ -91,7 +100,7 @@ def reach_table(bearings_deg, heights_below_base, base_height: float = 0.93) -> 
     out = np.zeros((len(heights_below_base), len(bearings_deg)))
     for i, dz in enumerate(heights_below_base):
         for j, b in enumerate(bearings_deg):
-            out[i, j] = max_reach(plant, baxter, q0, "left", b, base_height - dz, base_height)
+            out[i, j] = max_reach(plant, baxter, q0, "left", b, base_height - dz)
             log.info("reach: %.2f m below the base, bearing %+.0f deg: r_max = %.2f m", dz, b, out[i, j])
     return out
 

@@ -1,60 +1,63 @@
-"""Scenario of the Baxter station: dataclasses loaded from YAML with ``pydrake.common.yaml``.
+"""The scenario of the Baxter station: one dataclass loaded from YAML, in the style of Drake's
+``examples/hardware_sim``.
 
-In the style of Drake's ``MultibodyPlantConfig`` / ``SimulatorConfig``: every field has a default, a
-YAML file overrides what it names, and an unknown key is an error.  All failures (unknown keys,
-wrong types, negative sizes or masses, cubes overlapping each other or hanging off the table, a
-target area off the table) become :class:`~drake_dmp.errors.ScenarioError` naming the field path,
-e.g. ``cubes[1].size=[0.045, -0.028, 0.045]: sizes must be positive``.
+A :class:`Scenario` holds Drake's own configuration types (``MultibodyPlantConfig``,
+``SimulatorConfig``, ``VisualizationConfig``) beside our scene (table, cubes, target area, Baxter,
+control, logging).  :func:`load_scenario` reads a file with ``yaml_load_typed``, then an override
+text on top of it (``defaults=``), and validates the result once
+(:func:`~drake_dmp.station.validation.validate_scenario`).  A task's perturbation is such an
+override (:func:`placement_overrides`, :func:`apply_overrides`).
 
 Frames: world W is the floor, x forward from Baxter's face, y to its left, z up; Baxter's ``base``
-is welded at (0, 0, ``baxter.base_height``).  Cube poses are given *on the table*: the centre xy in
-world and a yaw about z; the height follows from the table top, so a cube can never start inside
-or above the table.
+is welded at (0, 0, ``baxter.base_height``).  Cubes are placed *on the table*: the centre xy and a
+yaw about z; the height follows from the table top.
 """
 
+import copy
 import dataclasses as dc
-import logging
-import types
-import typing
 from pathlib import Path
+
+from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
+from pydrake.visualization import VisualizationConfig
 
 from ..errors import ScenarioError, field_error
 from ..paths import scenario_path
+from .validation import check_keys, validate_scenario
 
-log = logging.getLogger(__name__)
-
-#: The thesis's cube (section 3.2): "height of 4.5 cm, length of 4.5 cm and width of 2.8 cm".
-#: Stored as (x length, y width, z height); the 2.8 cm width fits the gripper's 57 mm opening.
+#: The thesis's cube (section 3.2), stored as (x length, y width, z height) [m].
 THESIS_CUBE_SIZE = (0.045, 0.028, 0.045)
 
-CONTACT_MODELS = ("hydroelastic", "point")
-APPROXIMATIONS = ("sap", "lagged", "similar")
-NAMED_POSES = ("zero", "neutral", "untucked", "tucked")
-SIDES = ("left", "right")
+
+def _plant_config() -> MultibodyPlantConfig:
+    return MultibodyPlantConfig(time_step=0.01, discrete_contact_approximation="lagged",
+                                contact_model="hydroelastic_with_fallback", contact_surface_representation="polygon")
+
+
+def _visualization_config() -> VisualizationConfig:
+    """Meshcat only when asked for; no proximity, contact or inertia layers in the replays."""
+    return VisualizationConfig(publish_period=0.04, publish_proximity=False, publish_contacts=False,
+                               publish_inertia=False, enable_meshcat_creation=False)
 
 
 @dc.dataclass
-class PlantConfig:
-    """The multibody plant and its contact; converted to Drake's ``MultibodyPlantConfig``.
+class ContactConfig:
+    """Our contact parameters of the scene geometry (the plant's contact model is ``plant.contact_model``).
 
-    ``contact_model`` chooses how cubes touch the table and the fingers:
-    ``"hydroelastic"`` makes cubes, table and finger pads compliant hydroelastic boxes;
-    ``"point"`` gives each cube point contact through spheres at its eight corners against the
-    table (box-on-box point contact rocks between corners) and keeps the box for the fingers.
+    With ``hydroelastic_with_fallback`` cubes and finger pads are compliant hydroelastic boxes;
+    with ``point`` each cube touches the table through spheres at its eight corners.
     """
 
-    time_step: float = 0.01
-    discrete_contact_approximation: str = "lagged"
-    contact_model: str = "hydroelastic"
-    #: Hydroelastic modulus of cubes and finger pads [Pa] (hard plastic / rubber-like pads).
+    #: Hydroelastic modulus of cubes and finger pads [Pa].
     hydroelastic_modulus: float = 5.0e6
-    #: Hydroelastic option: a rigid table top (compliant cubes and pads press into it) or a compliant one.
+    #: A rigid hydroelastic table top (True) or a compliant one.
     rigid_table: bool = True
     #: Hunt-Crossley dissipation [s/m] of all station contact.
     hunt_crossley_dissipation: float = 5.0
     #: Point-contact stiffness [N/m] of the corner spheres.
     point_stiffness: float = 2.0e4
-    #: Radius of the corner spheres of the point-contact cube [m].
+    #: Radius of the corner spheres of a point-contact cube [m].
     corner_sphere_radius: float = 0.002
 
 
@@ -97,9 +100,8 @@ class BaxterConfig:
     """Where Baxter stands and how it starts."""
 
     base_height: float = 0.93
-    #: Named pose of the sheet (zero/neutral/untucked/tucked) used for both arms ...
+    #: Named pose (zero/neutral/untucked/tucked) of both arms, unless ``<side>_q`` gives angles.
     initial_pose: str = "neutral"
-    #: ... unless explicit angles (s0 ... w2) are given per arm.
     left_q: list[float] | None = None
     right_q: list[float] | None = None
     #: Arms driven by differential IK; the others (and the head) are held still.
@@ -110,10 +112,10 @@ class BaxterConfig:
 
 @dc.dataclass
 class ControlConfig:
-    """Differential IK and joint-level control."""
+    """Differential IK, joint-level PD and the reachability monitor's tolerances."""
 
     diff_ik_period: float = 0.01
-    #: Scale on the sheet's joint velocity limits used by diff IK (0, 1].
+    #: Scale on the model's joint velocity limits used by diff IK (0, 1].
     velocity_limit_scale: float = 0.5
     #: Endpoint speed limits of diff IK [m/s] and [rad/s].
     max_endpoint_speed: float = 0.6
@@ -123,39 +125,22 @@ class ControlConfig:
     #: Null-space postures (s0 ... w2) per arm; ``None`` = the initial angles.
     left_posture: list[float] | None = None
     right_posture: list[float] | None = None
-    #: PD gains of the arm joint actuators (SAP implicit PD), per joint: kp [Nm/rad], kd [Nms/rad].
+    #: PD gains of the arm and finger actuators: kp [Nm/rad], kd [Nms/rad].
     arm_kp: float = 1500.0
     arm_kd: float = 80.0
     gripper_kp: float = 2000.0
     gripper_kd: float = 40.0
-    #: Maximum squeezing force of each finger pad [N] (the sheet's 20 N finger effort).
+    #: Maximum squeezing force of each finger pad [N].
     gripper_force_limit: float = 20.0
-    #: Reachability flags (``ik_status``, see ``controllers.ReachabilityMonitor``): the *commanded*
-    #: endpoint further than these from the target ...
+    #: ``ik_status`` "unreachable": the command further than these from the target ...
     unreachable_position_tol: float = 0.005
     unreachable_angle_tol_deg: float = 2.0
-    #: ... for ``unreachable_after`` seconds while diff IK reports "stuck"/"no solution", or while
-    #: the error shrank by less than the fraction ``unreachable_progress`` over that window.
+    #: ... for ``unreachable_after`` s while diff IK is stuck, or progressing by less than this fraction.
     unreachable_after: float = 0.3
     unreachable_progress: float = 0.1
-    #: "blocked": the command has converged but the *measured* endpoint stays further than these.
+    #: ``ik_status`` "blocked": the measured endpoint further than these from the converged command.
     blocked_position_tol: float = 0.01
     blocked_angle_tol_deg: float = 5.0
-
-
-@dc.dataclass
-class SimulatorSettings:
-    """Mirrors the fields of ``pydrake.systems.analysis.SimulatorConfig`` that matter here."""
-
-    target_realtime_rate: float = 0.0
-    publish_every_time_step: bool = False
-
-
-@dc.dataclass
-class VisualizationConfig:
-    enabled: bool = False
-    #: Publish period of Meshcat (and of the recording) [s].
-    publish_period: float = 0.04
 
 
 @dc.dataclass
@@ -165,16 +150,17 @@ class LoggingConfig:
 
 @dc.dataclass
 class Scenario:
-    """Everything needed to build a station."""
+    """Everything needed to build and simulate a station."""
 
-    plant: PlantConfig = dc.field(default_factory=PlantConfig)
+    plant: MultibodyPlantConfig = dc.field(default_factory=_plant_config)
+    contact: ContactConfig = dc.field(default_factory=ContactConfig)
     table: TableConfig = dc.field(default_factory=TableConfig)
     cubes: list[CubeConfig] = dc.field(default_factory=list)
     target_area: TargetAreaConfig | None = dc.field(default_factory=TargetAreaConfig)
     baxter: BaxterConfig = dc.field(default_factory=BaxterConfig)
     control: ControlConfig = dc.field(default_factory=ControlConfig)
-    simulator: SimulatorSettings = dc.field(default_factory=SimulatorSettings)
-    visualization: VisualizationConfig = dc.field(default_factory=VisualizationConfig)
+    simulator: SimulatorConfig = dc.field(default_factory=SimulatorConfig)
+    visualization: VisualizationConfig = dc.field(default_factory=_visualization_config)
     logging: LoggingConfig = dc.field(default_factory=LoggingConfig)
 
     def cube(self, name: str) -> CubeConfig:
@@ -188,148 +174,106 @@ class Scenario:
         return self.table.height + 0.5 * cube.size[2]
 
 
-# --------------------------------------------------------------------------------------------
-# loading
+def load_scenario(filename: str | Path | None = None, *, scenario_name: str | None = None,
+                  overrides: str | None = None) -> Scenario:
+    """Load a scenario file, apply an override text on top of it, and validate the result.
 
-def load_scenario(path_or_name: str | Path | Scenario | None = None) -> Scenario:
-    """Load and validate a scenario: a path to a YAML file, a shipped name ("default"), or ``None``.
+    Parameters
+    ----------
+    filename
+        A YAML file, or the name of a shipped scenario (``"default"``, ``"one_cube"``);
+        ``None`` is ``"default"``.
+    scenario_name
+        The top-level key of the scenario inside ``filename``, for files holding several.
+    overrides
+        YAML text whose keys replace the file's (nested mappings merge, lists are replaced).
 
-    A :class:`Scenario` passed in is validated and returned as is.
+    Returns
+    -------
+    Scenario
+        The validated scenario.
+
+    Raises
+    ------
+    ScenarioError
+        Naming the offending field, e.g. ``cubes[1].size=[0.045, -0.028, 0.045]: sizes must be positive``.
     """
-    if isinstance(path_or_name, Scenario):
-        return validate_scenario(path_or_name)
-    if path_or_name is None:
-        path_or_name = "default"
-    path = Path(path_or_name)
-    if path.suffix not in (".yaml", ".yml") and not path.exists():
-        path = scenario_path(str(path_or_name))
-    if not path.is_file():
-        raise field_error(ScenarioError, "scenario", str(path_or_name), "no such file or shipped scenario")
-    return scenario_from_yaml(path.read_text(), source=str(path))
+    path = _scenario_file("default" if filename is None else filename)
+    base = _load_text(path.read_text(), Scenario(), str(path), scenario_name, check=overrides is None)
+    return base if overrides is None else apply_overrides(base, overrides, source="overrides")
+
+
+def as_scenario(scenario: "Scenario | str | Path | None") -> Scenario:
+    """``scenario`` itself, or the scenario file or shipped name it names, loaded."""
+    return scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
 
 
 def scenario_from_yaml(text: str, source: str = "<string>") -> Scenario:
-    """Parse YAML text into a validated :class:`Scenario` (unknown keys are errors)."""
-    from pydrake.common.yaml import yaml_load, yaml_load_typed
+    """Parse YAML text into a validated :class:`Scenario` (defaults for every key it omits)."""
+    return _load_text(text, Scenario(), source)
 
+
+def apply_overrides(scenario: Scenario, overrides: str, *, check_target: bool = True,
+                    source: str = "overrides") -> Scenario:
+    """``scenario`` with the keys of the YAML text ``overrides`` replaced, validated.
+
+    ``check_target=False`` accepts a target area off the table or out of reach (the tasks judge
+    against it; the station only draws it).
+    """
+    return _load_text(overrides, scenario, source, check_target=check_target)
+
+
+def placement_overrides(scenario: Scenario, cubes_xy=None, target_xy=None) -> str:
+    """The override text that moves the first cubes to ``cubes_xy`` and the target area to ``target_xy``."""
+    cubes = [dc.replace(c) for c in scenario.cubes]
+    if cubes_xy:
+        if len(cubes_xy) > len(cubes):
+            raise field_error(ScenarioError, "cube_xy", [list(c) for c in cubes_xy],
+                              f"{len(cubes_xy)} positions for {len(cubes)} cube(s)")
+        for c, xy in zip(cubes, cubes_xy):
+            c.xy = [float(xy[0]), float(xy[1])]
+    target = scenario.target_area
+    if target_xy is not None:
+        target = dc.replace(target or TargetAreaConfig(), xy=[float(target_xy[0]), float(target_xy[1])])
+    return yaml_dump_typed(_Placement(cubes, target))
+
+
+@dc.dataclass
+class _Placement:
+    """The part of a scenario a placement override writes."""
+
+    cubes: list[CubeConfig] = dc.field(default_factory=list)
+    target_area: TargetAreaConfig | None = None
+
+
+def _scenario_file(filename: str | Path) -> Path:
+    path = Path(filename)
+    if path.suffix not in (".yaml", ".yml") and not path.exists():
+        path = scenario_path(str(filename))
+    if not path.is_file():
+        raise field_error(ScenarioError, "scenario", str(filename), "no such file or shipped scenario")
+    return path
+
+
+def _load_text(text: str, defaults: Scenario, source: str, scenario_name: str | None = None,
+               check: bool = True, check_target: bool = True) -> Scenario:
+    """``yaml_load_typed`` of ``text`` over ``defaults``, after naming unknown keys and bad types
+    by their full path (Drake names only the last key)."""
     try:
         raw = yaml_load(data=text) if text.strip() else {}
     except Exception as exc:  # noqa: BLE001 - any YAML syntax error
         raise ScenarioError(f"{source}: not valid YAML: {exc}") from None
-    if raw is None:
-        raw = {}
+    if scenario_name is not None:
+        if not isinstance(raw, dict) or scenario_name not in raw:
+            raise field_error(ScenarioError, "scenario_name", scenario_name, f"{source}: no such top-level key")
+        raw = raw[scenario_name]
+    raw = {} if raw is None else raw
     if not isinstance(raw, dict):
         raise field_error(ScenarioError, "scenario", raw, f"{source}: top level must be a mapping")
-    _check_keys(raw, Scenario, "")
+    check_keys(raw, Scenario)
     try:
-        scenario = yaml_load_typed(schema=Scenario, data=text) if raw else Scenario()
+        scenario = (yaml_load_typed(schema=Scenario, data=text, child_name=scenario_name, defaults=defaults)
+                    if raw else copy.deepcopy(defaults))
     except Exception as exc:  # noqa: BLE001 - Drake raises RuntimeError/TypeError/ValueError
         raise ScenarioError(f"{source}: {exc}") from None
-    return validate_scenario(scenario)
-
-
-def _check_keys(raw, schema, path: str) -> None:
-    """Report unknown keys with their full path (Drake only names the last key)."""
-    if not dc.is_dataclass(schema) or not isinstance(raw, dict):
-        return
-    fields = {f.name: f for f in dc.fields(schema)}
-    for key, value in raw.items():
-        where = f"{path}.{key}" if path else str(key)
-        if key not in fields:
-            raise field_error(ScenarioError, where, value, f"unknown key; allowed: {sorted(fields)}")
-        annotation = fields[key].type
-        sub = _dataclass_of(annotation)
-        if sub is None:
-            _check_leaf(value, annotation, where)
-            continue
-        if typing.get_origin(annotation) is list:
-            if not isinstance(value, list):
-                raise field_error(ScenarioError, where, value, f"must be a list of mappings ({sub.__name__})")
-            for i, item in enumerate(value):
-                if not isinstance(item, dict):
-                    raise field_error(ScenarioError, f"{where}[{i}]", item, f"must be a mapping ({sub.__name__})")
-                _check_keys(item, sub, f"{where}[{i}]")
-        elif value is None and _optional(annotation):
-            continue
-        elif not isinstance(value, dict):
-            what = "null" if value is None else type(value).__name__
-            raise field_error(ScenarioError, where, value, f"must be a mapping ({sub.__name__}), not {what}")
-        else:
-            _check_keys(value, sub, where)
-
-
-def _optional(annotation) -> bool:
-    return typing.get_origin(annotation) in (typing.Union, types.UnionType) and type(None) in typing.get_args(annotation)
-
-
-def _is_number(value) -> bool:
-    """A YAML scalar that the typed load turns into a float.
-
-    The untyped ``yaml_load`` follows YAML 1.1, where ``5.0e6`` (no sign after the ``e``) is a
-    *string*; ``yaml_load_typed`` reads it as the float the schema asks for, so accept any string
-    that parses as a float here.
-    """
-    if isinstance(value, bool):
-        return False
-    if isinstance(value, (int, float)):
-        return True
-    if isinstance(value, str):
-        try:
-            float(value)
-        except ValueError:
-            return False
-        return True
-    return False
-
-
-def _check_leaf(value, annotation, where: str) -> None:
-    """Name the field of a wrongly typed number or list of numbers (Drake names neither)."""
-    kind = annotation
-    if typing.get_origin(annotation) in (typing.Union, types.UnionType):
-        if value is None:
-            return
-        kind = next(a for a in typing.get_args(annotation) if a is not type(None))
-    if typing.get_origin(kind) is list and typing.get_args(kind) == (float,):
-        if not (isinstance(value, list) and all(_is_number(v) for v in value)):
-            raise field_error(ScenarioError, where, value, "must be a list of numbers")
-    elif kind is float and not _is_number(value):
-        raise field_error(ScenarioError, where, value, "must be a number")
-    elif kind is str and not isinstance(value, str):
-        raise field_error(ScenarioError, where, value, "must be a string")
-
-
-def _dataclass_of(annotation):
-    """The dataclass inside an annotation such as ``list[CubeConfig]`` or ``Optional[X]``."""
-    if dc.is_dataclass(annotation):
-        return annotation
-    for arg in typing.get_args(annotation):
-        found = _dataclass_of(arg)
-        if found is not None:
-            return found
-    return None
-
-
-# --------------------------------------------------------------------------------------------
-# validation (drake_dmp.station.validation; imported late: it reads the dataclasses' constants)
-
-def validate_scenario(s: Scenario) -> Scenario:
-    """Check a scenario's values; raise :class:`ScenarioError` naming the first bad field.
-
-    See :mod:`drake_dmp.station.validation` for what is checked (types, signs, bounds, joint limits,
-    jaw range, cubes and target on the table and within the measured reach of an active arm).
-    """
-    if not isinstance(s, Scenario):
-        raise field_error(ScenarioError, "scenario", type(s).__name__, "must be a Scenario")
-    for f in dc.fields(Scenario):
-        value = getattr(s, f.name)
-        sub = _dataclass_of(f.type)
-        if f.name == "cubes":
-            if not isinstance(value, list) or not all(isinstance(c, CubeConfig) for c in value):
-                raise field_error(ScenarioError, "cubes", value, "must be a list of CubeConfig")
-        elif value is None and f.name == "target_area":
-            continue
-        elif sub is not None and not isinstance(value, sub):
-            raise field_error(ScenarioError, f.name, value, f"must be a {sub.__name__}")
-    from .validation import validate_scenario as _validate
-
-    return _validate(s)
+    return validate_scenario(scenario, check_target=check_target) if check else scenario

@@ -1,50 +1,12 @@
 """The scene around Baxter: a table, free cubes on it and a visual-only target area.
 
-Contact (``PlantConfig.contact_model``):
-
-* ``"hydroelastic"`` - cubes and finger pads are *compliant* hydroelastic (modulus
-  ``hydroelastic_modulus``), the table top is rigid hydroelastic (``plant.rigid_table``, default;
-  or compliant); pairs without hydroelastic properties (Baxter's links) fall back to point contact
-  (``hydroelastic_with_fallback``).  A face-on-face contact then has a pressure
-  field over the whole face, which is what keeps a resting box still; Drake's hydroelastic
-  documentation recommends compliant-compliant or compliant-rigid pairs for exactly this.
-* ``"point"`` - point contact.  Box-on-box point contact only ever finds one deepest point, so a
-  resting box rocks between corners; instead each cube carries eight small spheres at its corners
-  that touch the table, and keeps its box (filtered against the table) for the fingers and the
-  other cubes.
-
-Static geometry (table, target area) is registered on the world body, so it costs no DOFs.
-
-Measured (``tests/benchmarks/bench_station.py --repeats 3``, default scene, rigid table, 2-core
-machine shared with other jobs, Drake 1.51; RTF = simulated / wall or CPU seconds):
-
-============================ ===== ======== ======= ======== ======== ======= ======= ========
-contact / approximation      dt ms RTF wall RTF cpu drift mm track mm lift mm push mm tilt deg
-============================ ===== ======== ======= ======== ======== ======= ======= ========
-hydroelastic / lagged        5     4.10     4.40    0.0000   0.79     60.0    147.2   0.11
-hydroelastic / sap           5     4.03     4.43    0.0026   0.79     59.7    148.7   0.02
-hydroelastic / lagged        10    4.99     6.21    0.0000   0.98     59.7    146.4   0.00
-hydroelastic / sap           10    3.88     5.29    0.0015   0.98     57.2    144.8   0.58
-point spheres / lagged       5     3.23     4.88    0.0000   0.79     59.9    148.5   0.00
-point spheres / sap          5     4.18     5.86    0.0084   0.79     59.9    157.6   0.02
-point spheres / lagged       10    6.71     8.99    0.0000   0.98     59.9    148.2   0.00
-point spheres / sap          10    3.72     5.86    0.0621   0.98     59.3    150.9   0.07
-============================ ===== ======== ======= ======== ======== ======= ======= ========
-
-(drift: largest cube motion over 10 s at rest; track: endpoint error on a 7.9 cm/s circle; lift:
-cube rise when the hand lifts 6 cm (grasp slip 0.04-0.5 mm); push: cube travel for a 15 cm push;
-tilt: cube tilt after it.)  With a *compliant* table the plain "sap" approximation tipped the
-pushed cube over (45 deg at 10 ms); with the rigid table every option passes.  The shipped
-scenarios use hydroelastic + lagged (SAP's lagged Hunt-Crossley model) at 10 ms; point contact
-with corner spheres is the faster alternative with the same results.  Wall-clock figures vary
-by up to 2x with the machine's load.
-
-Reachability: :mod:`drake_dmp.station.reach` measures how far each arm reaches gripper-down
-(table in :mod:`drake_dmp.station.workspace`: 0.79 m from the s0 axis at the cubes' height on the
-default table, hardly depending on the bearing), so cubes on the centre line are reachable up to
-x ~ 0.81 m and the table's far edge (x = 1.0 m) is not; the scenario validation rejects cubes and
-target areas beyond that reach of every active arm.  The table top sits at 0.78 m (15 cm below
-the base) spanning x 0.40 ... 1.00 m.
+Contact follows ``plant.contact_model``: with ``hydroelastic_with_fallback`` cubes and finger pads
+are compliant hydroelastic, the table top rigid (``contact.rigid_table``) or compliant, and
+Baxter's links fall back to point contact; with ``point`` each cube touches the table through
+eight small corner spheres (box-on-box point contact rocks between corners) and keeps its box,
+filtered against the table, for the fingers and the other cubes.  Static geometry is registered
+on the world body, so it costs no DOFs.  The measured comparison of the options is in
+``docs/decisions/scenario.md``.
 """
 
 from __future__ import annotations
@@ -61,13 +23,16 @@ from pydrake.geometry import (
     CollisionFilterDeclaration,
     GeometrySet,
     ProximityProperties,
+    RoleAssign,
     Sphere,
 )
 from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import RigidBody, SpatialInertia
 
-from .scenario import CubeConfig, PlantConfig, Scenario
+from .facts import SIDES
+from .scenario import CubeConfig, Scenario
 
 #: Illustration colours (RGBA).
 WOOD = np.array([0.60, 0.42, 0.24, 1.0])
@@ -77,22 +42,23 @@ TARGET_GREEN = np.array([0.20, 0.75, 0.25, 1.0])
 TARGET_THICKNESS = 0.001
 
 
-def proximity(plant_cfg: PlantConfig, friction: float, compliant: bool, size: float,
+def proximity(scenario: Scenario, friction: float, compliant: bool, size: float,
               rigid: bool = False) -> ProximityProperties:
     """Contact properties of one station geometry (``rigid``: rigid hydroelastic instead of compliant).
 
     ``size`` is the geometry's smallest dimension; it sets the hydroelastic resolution hint (used by
     meshed shapes; boxes have a fixed mesh) so the pressure field has a few elements across it.
     """
+    contact, hydroelastic = scenario.contact, scenario.plant.contact_model != "point"
     props = ProximityProperties()
-    AddContactMaterial(dissipation=plant_cfg.hunt_crossley_dissipation,
-                       point_stiffness=plant_cfg.point_stiffness,
+    AddContactMaterial(dissipation=contact.hunt_crossley_dissipation,
+                       point_stiffness=contact.point_stiffness,
                        friction=CoulombFriction(friction, friction), properties=props)
-    if rigid and plant_cfg.contact_model == "hydroelastic":
+    if rigid and hydroelastic:
         AddRigidHydroelasticProperties(resolution_hint=0.5 * size, properties=props)
-    elif compliant and plant_cfg.contact_model == "hydroelastic":
+    elif compliant and hydroelastic:
         AddCompliantHydroelasticProperties(resolution_hint=0.25 * size,
-                                           hydroelastic_modulus=plant_cfg.hydroelastic_modulus,
+                                           hydroelastic_modulus=contact.hydroelastic_modulus,
                                            properties=props)
     return props
 
@@ -127,8 +93,8 @@ def add_table(plant: MultibodyPlant, scenario: Scenario):
     top = Box(t.size[0], t.size[1], t.thickness)
     X_WTop = RigidTransform([t.xy[0], t.xy[1], t.height - 0.5 * t.thickness])
     gid = plant.RegisterCollisionGeometry(world, X_WTop, top, "table_top",
-                                          proximity(scenario.plant, t.friction, True, t.thickness,
-                                                    rigid=scenario.plant.rigid_table))
+                                          proximity(scenario, t.friction, True, t.thickness,
+                                                    rigid=scenario.contact.rigid_table))
     plant.RegisterVisualGeometry(world, X_WTop, top, "table_top_visual", WOOD)
     leg_h, leg_w = t.height - t.thickness, 0.05
     for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
@@ -155,18 +121,17 @@ def add_cube(plant: MultibodyPlant, scenario: Scenario, cube: CubeConfig) -> tup
     sx, sy, sz = cube.size
     body = plant.AddRigidBody("cube", instance, SpatialInertia.SolidBoxWithMass(cube.mass, sx, sy, sz))
     shape = Box(sx, sy, sz)
-    pc = scenario.plant
     box_id = plant.RegisterCollisionGeometry(body, RigidTransform(), shape, "cube_box",
-                                             proximity(pc, cube.friction, True, min(cube.size)))
+                                             proximity(scenario, cube.friction, True, min(cube.size)))
     plant.RegisterVisualGeometry(body, RigidTransform(), shape, "cube_visual", np.asarray(cube.color))
-    if pc.contact_model == "hydroelastic":
+    if scenario.plant.contact_model != "point":
         return body, [box_id], [box_id]
-    r = pc.corner_sphere_radius
+    r = scenario.contact.corner_sphere_radius
     spheres = []
     for i, (ix, iy, iz) in enumerate(np.ndindex(2, 2, 2)):
         p = [(2 * ix - 1) * (0.5 * sx - r), (2 * iy - 1) * (0.5 * sy - r), (2 * iz - 1) * (0.5 * sz - r)]
         spheres.append(plant.RegisterCollisionGeometry(body, RigidTransform(p), Sphere(r), f"corner_{i}",
-                                                       proximity(pc, cube.friction, False, r)))
+                                                       proximity(scenario, cube.friction, False, r)))
     return body, spheres, [box_id]
 
 
@@ -197,27 +162,25 @@ PAD_FRICTION = 1.0
 def finger_pad_geometries(plant: MultibodyPlant, baxter) -> list:
     """Collision geometries of the four finger tips (the pads that touch a grasped cube)."""
     ids = []
-    for side in ("left", "right"):
+    for side in SIDES:
         for finger in ("l", "r"):
             body = plant.GetBodyByName(f"{side[0]}_gripper_{finger}_finger_tip", baxter.model_instance)
             ids += list(plant.GetCollisionGeometriesForBody(body))
     return ids
 
 
-def configure_finger_pads(plant: MultibodyPlant, scene_graph, baxter, plant_cfg: PlantConfig) -> None:
+def configure_finger_pads(plant: MultibodyPlant, scene_graph, baxter, scenario: Scenario) -> None:
     """Give the finger pads rubber-like friction and, with hydroelastic contact, compliant pads.
 
     The model's geometries carry no contact properties; a grasp is a face-on-face contact, which
     point contact resolves with a single point, so the pads are made compliant hydroelastic (a
     pressure patch) in the hydroelastic option.  Replaced in SceneGraph after Finalize().
     """
-    from pydrake.geometry import RoleAssign
-
     inspector = scene_graph.model_inspector()
     for gid in finger_pad_geometries(plant, baxter):
         shape = inspector.GetShape(gid)
         size = min(shape.size()) if isinstance(shape, Box) else 2.0 * getattr(shape, "radius", lambda: 0.004)()
-        props = proximity(plant_cfg, PAD_FRICTION, True, size)
+        props = proximity(scenario, PAD_FRICTION, True, size)
         scene_graph.AssignRole(plant.get_source_id(), gid, props, RoleAssign.kReplace)
 
 
@@ -228,23 +191,4 @@ def set_cube_poses(plant: MultibodyPlant, plant_context, scenario: Scenario, han
     for cube in scenario.cubes:
         body = handles.cube_bodies[cube.name]
         plant.SetFreeBodyPose(plant_context, body, poses.get(cube.name, cube_initial_pose(scenario, cube)))
-        plant.SetFreeBodySpatialVelocity(plant_context, body, _zero_velocity())
-
-
-def _zero_velocity():
-    from pydrake.multibody.math import SpatialVelocity
-
-    return SpatialVelocity(np.zeros(3), np.zeros(3))
-
-
-def plant_config(scenario: Scenario):
-    """Drake's ``MultibodyPlantConfig`` for a scenario."""
-    from pydrake.multibody.plant import MultibodyPlantConfig
-
-    pc = scenario.plant
-    return MultibodyPlantConfig(
-        time_step=pc.time_step,
-        discrete_contact_approximation=pc.discrete_contact_approximation,
-        contact_model="hydroelastic_with_fallback" if pc.contact_model == "hydroelastic" else "point",
-        contact_surface_representation="polygon",
-    )
+        plant.SetFreeBodySpatialVelocity(plant_context, body, SpatialVelocity(np.zeros(3), np.zeros(3)))

@@ -11,25 +11,28 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
+from pydrake.geometry import StartMeshcat
+from pydrake.lcm import DrakeLcm
+from pydrake.visualization import ApplyVisualizationConfig
+
 log = logging.getLogger(__name__)
 
 
 def start_meshcat():
     """A Meshcat server (headless; no browser is opened)."""
-    from pydrake.geometry import StartMeshcat
-
     meshcat = StartMeshcat()
     log.info("meshcat at %s", meshcat.web_url())
     return meshcat
 
 
 def add_meshcat(builder, station, meshcat):
-    """Illustration visualizer of the station's SceneGraph in ``meshcat``; returns the visualizer."""
-    from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
+    """The scenario's ``visualization`` (Drake's ``VisualizationConfig``) of the station in ``meshcat``.
 
-    params = MeshcatVisualizerParams(publish_period=station.scenario.visualization.publish_period)
-    visualizer = MeshcatVisualizer.AddToBuilder(builder, station.scene_graph, meshcat, params)
-    visualizer.set_name("meshcat_visualizer")
+    Only Meshcat: the LCM messages go to a null bus.  Returns the illustration visualizer.
+    """
+    ApplyVisualizationConfig(station.scenario.visualization, builder, plant=station.plant,
+                             scene_graph=station.scene_graph, meshcat=meshcat, lcm=DrakeLcm("memq://null"))
+    visualizer = builder.GetSubsystemByName("meshcat_visualizer(illustration)")
     station.systems["meshcat_visualizer"] = visualizer
     return visualizer
 

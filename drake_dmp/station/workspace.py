@@ -21,7 +21,7 @@ from . import facts
 REACH_BEARINGS_DEG = (-75.0, -60.0, -45.0, -30.0, -15.0, 0.0, 15.0, 30.0, 45.0, 60.0, 75.0)
 REACH_HEIGHTS_BELOW_BASE = (0.05, 0.15, 0.25, 0.35)
 #: rows: heights below the base; columns: bearings (left arm).
-REACH_RADIUS = np.array([   # measured 2026-12-13, Drake 1.51, our model
+REACH_RADIUS = np.array([
     [0.78, 0.81, 0.81, 0.81, 0.81, 0.81, 0.81, 0.81, 0.81, 0.81, 0.81],
     [0.77, 0.79, 0.79, 0.79, 0.79, 0.79, 0.79, 0.79, 0.79, 0.79, 0.79],
     [0.74, 0.76, 0.76, 0.76, 0.76, 0.76, 0.76, 0.76, 0.76, 0.76, 0.76],

@@ -1,4 +1,4 @@
-"""CLI handlers of the Baxter tasks: ``simulate``, ``demo`` and ``validate`` (issue 4, item 7).
+"""CLI handlers of the Baxter tasks: ``simulate``, ``demo`` and ``validate``.
 
 Each takes the argparse namespace of :mod:`drake_dmp.cli` and returns the exit code.
 """
@@ -33,7 +33,7 @@ def _source(args, scenario, task):
     from ..demonstrations.io import load_demonstration
     from ..dmp.model import load
     from .demonstrator import load_segments, record
-    from .runner import learn
+    from .execution import learn
 
     if args.model:
         model = load(args.model)
@@ -47,8 +47,8 @@ def _source(args, scenario, task):
 
 def simulate_command(args) -> int:
     from ..station.scenario import load_scenario
+    from .execution import check_cubes_xy, execute
     from .perturbations import Perturbation
-    from .runner import check_cubes_xy, execute
     from .scene import scene_geometry, task_scene
 
     t0 = time.perf_counter()
@@ -112,8 +112,8 @@ def demo_command(args) -> int:
     from ..reports.replay import new_meshcat, write_diagram, write_html
     from ..station.scenario import load_scenario
     from .demonstrator import record, save_segments
+    from .execution import execute, learn
     from .perturbations import Perturbation
-    from .runner import execute, learn
 
     task = "push-one"
     out = Path(args.out)
@@ -157,7 +157,7 @@ def validate_command(args) -> int:
     from ..demonstrations.io import save_demonstration
     from ..station.scenario import load_scenario
     from .demonstrator import record, save_segments
-    from .runner import learn
+    from .execution import learn
     from .validate import Case, markdown, plan, run_cases, summarize, write_tables
 
     out = Path(args.out)

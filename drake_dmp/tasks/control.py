@@ -5,7 +5,7 @@
 * :class:`GripperSchedule` - a piecewise-constant jaw-gap command;
 * :class:`TrackingError` - measured minus commanded endpoint position, for phase stopping;
 * :class:`Shove` - an external force on one body during a time window
-  (``ExternallyAppliedSpatialForce``), the "push the arm mid-task" disturbance of issue 4 item 4.
+  (``ExternallyAppliedSpatialForce``), the "push the arm mid-task" disturbance.
 """
 
 from __future__ import annotations

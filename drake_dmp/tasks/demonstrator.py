@@ -1,4 +1,4 @@
-"""Scripted demonstrations (issue 4, item 1b): the joystick operator executed on the station.
+"""Scripted demonstrations: the joystick operator executed on the station.
 
 The operator's commanded poses (``operator.py``) drive the arm through differential IK in a
 full contact simulation; the *executed* endpoint pose is sampled every 50 ms (the thesis's step,
@@ -8,27 +8,26 @@ data from the simulator's monitor.
 
 from __future__ import annotations
 
+import json
 import logging
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
 
-from ..station.baxter import FINGER_STROKE, JAW_GAP_CLOSED
+from ..demonstrations.types import Demonstration
+from ..errors import ScenarioError, UnreachableGoalError, field_error
+from ..station.facts import FINGER_STROKE, JAW_GAP_CLOSED
 from .control import PoseSource
 from .geometry import SceneGeometry
 from .operator import THESIS_STEP, OperatorConfig, OperatorSignal, drive
-from .rig import RunLog, build_rig
+from .rig import TaskLog, build_rig
 from .scene import scene_geometry, task_scene
-from .specs import Tool, task_waypoints
+from .specs import PUSHER_HALF, SHOULDER_XY, Tool, task_waypoints
 
 log = logging.getLogger(__name__)
 SETTLE = 1.0  # s simulated after the operator lets go
-#: How far the finger tips reach along tool x (our model: paddle tips 42 mm long on the left hand,
-#: half-round tips of radius 8 mm on the right).
-PUSHER_HALF = {"left": 0.021, "right": 0.008}
-#: World xy of each arm's s1 axis in the neutral pose (facts sheet, FK).
-SHOULDER_XY = {"left": (0.064, 0.259), "right": (0.064, -0.259)}
 
 
 @dataclass(frozen=True)
@@ -44,7 +43,7 @@ class Segment:
 class Recording:
     demo: object            # Demonstration
     signal: OperatorSignal  # what the operator commanded
-    log: RunLog             # what the station executed
+    log: TaskLog             # what the station executed
     geometry: SceneGeometry
     side: str
     segments: list[Segment]
@@ -65,14 +64,10 @@ def segments_of(signal: OperatorSignal, waypoints) -> list[Segment]:
 
 
 def save_segments(segments: list[Segment], path) -> None:
-    import json
-
     Path(path).write_text(json.dumps([asdict(s) for s in segments]))
 
 
 def load_segments(path) -> list[Segment] | None:
-    import json
-
     p = Path(path)
     return [Segment(**d) for d in json.loads(p.read_text())] if p.exists() else None
 
@@ -97,10 +92,6 @@ def check_reachable(probe, task: str, waypoints) -> None:
     active arms; a task's waypoints (behind a cube, above it) go further.  An unreachable one means
     the task cannot be done with this arm: a :class:`ScenarioError` naming ``baxter.active_arms``.
     """
-    from pydrake.math import RigidTransform, RotationMatrix
-
-    from ..errors import ScenarioError, UnreachableGoalError, field_error
-
     q = None
     for wp in waypoints:
         try:
@@ -114,8 +105,6 @@ def check_reachable(probe, task: str, waypoints) -> None:
 def record(task: str, scenario, seed: int, tool: Tool | None = None, config: OperatorConfig | None = None,
            meshcat=None, recording=False) -> Recording:
     """Record a scripted demonstration of ``task`` on ``scenario`` (different per ``seed``)."""
-    from ..demonstrations.types import Demonstration
-
     scenario = task_scene(task, scenario)
     geometry = scene_geometry(scenario)
     side = task_arm(scenario)

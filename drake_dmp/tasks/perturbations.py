@@ -1,4 +1,4 @@
-"""Perturbation sets of the generalisation experiments (thesis 3.2.3, issue 4 item 3).
+"""Perturbation sets of the generalisation experiments (thesis 3.2.3).
 
 A *set* draws one :class:`Perturbation` per seed (``numpy.random.default_rng(seed)``, so the same
 seed gives the same case):
@@ -41,9 +41,8 @@ TASK_SETS = {
 }
 #: Sets without randomness and their number of distinct cases (seeds ``0 .. n-1``).
 FIXED_CASES = {"corners": 4}
-#: An Euler component whose demonstrated range is below this "barely changes" (3.2.3).  The
-#: operator's tremor alone moves roll and pitch of a gripper-down tool by 5-9 deg (measured on
-#: the scripted demonstrations), the yaw of a push turns by 45-95 deg.
+#: An Euler component whose demonstrated range is below this "barely changes" (3.2.3): above the
+#: operator's tremor in roll and pitch (5-9 deg), below a push's turn in yaw (45-95 deg).
 BARELY_CHANGES_DEG = 15.0
 
 
@@ -61,8 +60,7 @@ class Perturbation:
         return bool(self.cubes_xy) or self.target_xy is not None
 
 
-#: Farthest x (m, world) at which the arm still reaches the table gripper-down: at x = 0.87 the
-#: station's diff IK reports the target unreachable (measured), at 0.80 the push demo works.
+#: Farthest world x [m] of the tasks' workspace (the arm reaches the table gripper-down to ~0.8 m).
 REACH_X = 0.78
 
 

@@ -1,46 +1,42 @@
-"""A task's simulation: the Baxter station (``station.builder.add_station``) with one arm driven.
+"""A task's simulation: the Baxter station with one arm driven by a pose source.
 
 :func:`build_rig` adds the station to a builder and wires a pose source (the operator's signal,
 a numpy rollout or a DMP Diagram's ``dmp.pose``) into ``baxter.<side>.X_WE_desired``, a gripper
 schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling and an
-external shove, and the station's logger (:func:`drake_dmp.station.logs.add_station_logger`,
-contacts every 5th sample); :meth:`Rig.run` simulates and returns a :class:`RunLog` (endpoint pose,
-arm angles, cube poses, contacts of the driven arm) built from that logger's ``StationLog``.
+external shove, and the station's logger (contacts every 5th sample).  :meth:`Rig.run`
+simulates with the scenario's ``simulator`` config and returns a :class:`TaskLog`.
 
-The tasks reach across the front of the table; with the station's default null-space posture
-(the initial angles) the right elbow swings into the torso there (measured: torso/screen contact
-for endpoint targets at y >= -0.1 m).  Unless the scenario sets its own, the rig therefore uses
-:data:`POSTURE` (elbow raised and out) with a joint-centering gain.
+Unless the scenario sets its own, the rig uses :data:`POSTURE` (elbow raised and out) as diff
+IK's null-space posture with a joint-centering gain: with the initial angles as posture the right
+elbow meets the torso when reaching across the front of the table.
 """
 
 from __future__ import annotations
 
-import copy
+import dataclasses as dc
 import logging
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.math import RigidTransform
-from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from ..station.builder import add_station
+from ..station.builder import add_station, make_simulator
 from ..station.ik import solve_arm_ik
 from ..station.logs import add_station_logger
 from .control import GripperSchedule, Shove, TrackingError
 
 log = logging.getLogger(__name__)
 
-#: Null-space posture of diff IK per arm (found by checking IK solutions over the table for
-#: collisions with torso and screen).
+#: Null-space posture of diff IK per arm (IK solutions over the table clear of torso and screen).
 POSTURE = {"right": [0.6, -0.8, 0.8, 1.8, -0.6, 0.8, 2.0],
            "left": [-0.6, -0.8, -0.8, 1.8, 0.6, 0.8, -2.0]}
 CENTERING_GAIN = 2.0  # 1/s
 
 
 @dataclass
-class RunLog:
+class TaskLog:
     """Sampled at ``rate_hz``: ``t`` (T,), ``X_WE`` (T, 4, 4), ``q`` (T, 7), cube poses (T, 4, 4) by name."""
 
     t: np.ndarray
@@ -66,13 +62,16 @@ class RunLog:
 
 
 def task_scenario(scenario, side: str):
-    """``scenario`` with the rig's null-space posture for ``side`` unless it sets one."""
-    s = copy.deepcopy(scenario)
-    if getattr(s.control, f"{side}_posture") is None:
-        setattr(s.control, f"{side}_posture", list(POSTURE[side]))
-        if s.control.joint_centering_gain == 0.0:
-            s.control.joint_centering_gain = CENTERING_GAIN
-    return s
+    """``scenario`` with the rig's null-space posture for ``side`` unless it sets one.
+
+    Not re-validated: :data:`POSTURE` is inside the joint limits (``tests/tasks/test_active_arm.py``).
+    """
+    control = scenario.control
+    if getattr(control, f"{side}_posture") is not None:
+        return scenario
+    gain = CENTERING_GAIN if control.joint_centering_gain == 0.0 else control.joint_centering_gain
+    control = dc.replace(control, joint_centering_gain=gain, **{f"{side}_posture": list(POSTURE[side])})
+    return dc.replace(scenario, control=control)
 
 
 @dataclass
@@ -109,13 +108,13 @@ class Rig:
         """Arm angles placing the endpoint at ``X_WE`` (station IK, within joint limits)."""
         return solve_arm_ik(self.station, self.side, X_WE, q_seed=self.arm_q(q_seed))
 
-    def run(self, duration: float, q_arm0=None, record=None) -> RunLog:
+    def run(self, duration: float, q_arm0=None, record=None) -> TaskLog:
         """Simulate ``duration`` seconds from the arm angles ``q_arm0`` (default: the scenario's).
 
         The samples are the station logger's (the rig's ``rate_hz``, first at t = 0, last at
         ``duration``); contacts are the pairs seen at every 5th sample.
         """
-        sim = Simulator(self.diagram)
+        sim = make_simulator(self.diagram, self.scenario)
         ctx = sim.get_mutable_context()
         self.station.set_initial_conditions(ctx, arm_q=None if q_arm0 is None else {self.side: q_arm0})
         self.logger.clear()
@@ -129,7 +128,7 @@ class Rig:
             record.StopRecording()
             record.PublishRecording()
         slog = self.logger.log()
-        return RunLog(slog.t, slog.poses(self.side), slog.arm_q(self.side),
+        return TaskLog(slog.t, slog.poses(self.side), slog.arm_q(self.side),
                       {n: slog.poses(n) for n in slog.X_WC}, slog.contacts, wall)
 
 

@@ -1,20 +1,22 @@
-"""From a station scenario to the task layer's plain :class:`SceneGeometry` (and back).
+"""The tasks' view of a station scenario: its plain numbers, and a placement as a scenario override.
 
-This is the only place where the tasks read the station's scenario dataclasses; a perturbed
-placement (cubes and target moved) is written back into a copy of the scenario here too.
+:func:`scene_geometry` reads the table, cubes and target area of a scenario into the plain
+:class:`~drake_dmp.tasks.geometry.SceneGeometry` the checks and demonstrators work on (one way:
+nothing is converted back).  A moved scene is an override of the scenario
+(:func:`~drake_dmp.station.scenario.placement_overrides`), validated once where it is made.
 """
 
 from __future__ import annotations
 
-import copy
 import math
 
 from ..errors import ScenarioError, field_error
+from ..station.scenario import Scenario, apply_overrides, placement_overrides
 from .geometry import Rect, SceneGeometry
 
 
-def scene_geometry(scenario) -> SceneGeometry:
-    """The table, cubes and target area of a :class:`drake_dmp.station.scenario.Scenario`."""
+def scene_geometry(scenario: Scenario) -> SceneGeometry:
+    """The table, cubes and target area of ``scenario`` as plain numbers."""
     t = scenario.table
     if not scenario.cubes:
         raise field_error(ScenarioError, "cubes", [], "the tasks need at least one cube")
@@ -35,56 +37,12 @@ def scene_geometry(scenario) -> SceneGeometry:
     )
 
 
-def placed(scenario, cubes_xy=None, target_xy=None, n_cubes: int | None = None):
-    """A validated copy of ``scenario`` with cubes and/or the target moved (and extra cubes dropped).
-
-    The target area may be placed off the table on purpose (the "impossible" check of the tests):
-    that copy is not re-validated for the target, only for the cubes.
-    """
-    from ..station.scenario import validate_scenario
-
-    s = copy.deepcopy(scenario)
-    if n_cubes is not None:
-        s.cubes = s.cubes[:n_cubes]
-    if cubes_xy:
-        if len(cubes_xy) > len(s.cubes):
-            raise field_error(ScenarioError, "cube_xy", list(cubes_xy),
-                              f"{len(cubes_xy)} positions for {len(s.cubes)} cube(s)")
-        for c, xy in zip(s.cubes, cubes_xy):
-            c.xy = [float(xy[0]), float(xy[1])]
-    target = s.target_area
-    if target_xy is not None:
-        s.target_area = None  # validate without it, then put it back where asked
-        validate_scenario(s)
-        target = copy.deepcopy(scenario.target_area)
-        target.xy = [float(target_xy[0]), float(target_xy[1])]
-        s.target_area = target
-        return s
-    return validate_scenario(s)
-
-
-def station_scenario(scenario):
-    """``scenario`` as the station may build it: a target area off the table (only the judge needs
-    it; the station's marking is visual) is dropped from the copy the station sees."""
-    from ..errors import ScenarioError as _Err
-    from ..station.scenario import validate_scenario
-
-    try:
-        return validate_scenario(scenario)
-    except _Err:
-        s = copy.deepcopy(scenario)
-        s.target_area = None
-        return validate_scenario(s)
-
-
-def task_scene(task: str, scenario):
+def task_scene(task: str, scenario: Scenario) -> Scenario:
     """The scene a task is demonstrated and run in: ``scenario``, except for ``push-two``.
 
-    push-two moves both cubes with one arm, pushing each from its far side; a cube on the other
-    half of the table (the default scene's second cube, at y = +0.10 m while the target is at
-    y < 0) would need the pushing arm at y ~ +0.15 m, where the right arm cannot go gripper-down
-    (its elbow meets the torso; measured).  Such a cube is moved to 5 cm nearer the robot and
-    5 cm onto the target's side of the centre line.
+    push-two pushes both cubes with one arm from their far sides; a cube on the other half of the
+    table than the target would need the arm across the centre line, where it cannot go gripper
+    down.  Such a cube is moved 5 cm nearer the robot and 5 cm onto the target's side.
     """
     if task != "push-two" or scenario.target_area is None:
         return scenario
@@ -95,4 +53,4 @@ def task_scene(task: str, scenario):
         if c[1] * side < 0:
             c[0], c[1] = c[0] - 0.05, 0.05 * side
             moved = True
-    return placed(scenario, cubes_xy=xy) if moved else scenario
+    return apply_overrides(scenario, placement_overrides(scenario, cubes_xy=xy)) if moved else scenario

@@ -1,4 +1,4 @@
-"""Sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012; issue 4, item 3).
+"""Sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012).
 
 The thesis learns a complex motion as *one* DMP, which only generalises to a changed start: its
 goal is the demonstration's end, wherever the cube now is.  To place cubes and targets where the
@@ -18,6 +18,8 @@ import logging
 
 import numpy as np
 
+from ..demonstrations.types import Demonstration
+from ..dmp.learn import fit
 from ..errors import ParameterError, field_error
 from .operator import THESIS_STEP
 from .specs import REGRESSION, task_waypoints
@@ -29,8 +31,6 @@ MIN_BASIS = 10
 
 def split(demo, segments):
     """The demonstration cut at the segment ends: a list of Demonstrations, each from t = 0."""
-    from ..demonstrations.types import Demonstration
-
     out, t0 = [], float(demo.t[0])
     for seg in segments:
         k = (demo.t >= t0 - 1e-9) & (demo.t <= seg.t_end + 1e-9)
@@ -49,14 +49,10 @@ def plan_sequence(task: str, demo, segments, geometry, tool, X0, scaling: str = 
     ``X0`` is the robot's start (a RigidTransform); ``cubes`` the indices of the cubes to move.  Raises ParameterError if the new scene needs
     a different number of waypoints than the demonstration had (e.g. a push leg vanished).
     """
-    from ..dmp.learn import fit
-
     waypoints = task_waypoints(task, geometry, tool, cubes)
     if len(waypoints) != len(segments):
         # a push leg the demonstration made can vanish in the new scene (the cube already within
-        # min_leg of the goal along one axis): keep the demonstrated legs, the short one a push of
-        # a few mm, rather than refuse a scene the task handles (measured: placement seed 0 of
-        # push-one and push-two, 5 of 10 and 15 of 20 segments)
+        # min_leg of the goal along one axis): keep it as a push of a few mm
         waypoints = task_waypoints(task, geometry, tool, cubes, min_leg=0.0)
     if len(waypoints) != len(segments):
         raise field_error(ParameterError, "placement", len(waypoints),

@@ -42,11 +42,8 @@ SPECS = {
 }
 
 
-# The task DMPs keep the thesis's LWR (2.28), not the library default's global regression: a
-# recorded demonstration carries the operator's tremor, which the global fit follows more closely
-# (peak acceleration 2x LWR's on a recorded reach), and under a 30 deg start perturbation it
-# drove push-one (start30 seed 3) into right_e1's limit with the cube 291 mm off, where LWR
-# succeeds with 6.6 mm (measured 04:25 UTC, same demonstration, both with the discrete DMP).
+#: The task DMPs keep the thesis's LWR (2.28), not the library default's global regression: the
+#: global fit follows the operator's tremor (decisions: "Task DMPs fit by LWR").
 REGRESSION = "lwr"
 
 
@@ -54,6 +51,13 @@ def spec(name: str) -> TaskSpec:
     if name not in SPECS:
         raise field_error(ParameterError, "task", name, f"must be one of {TASK_NAMES}")
     return SPECS[name]
+
+
+#: How far the finger tips reach along tool x (our model: paddle tips 42 mm long on the left hand,
+#: half-round tips of radius 8 mm on the right).
+PUSHER_HALF = {"left": 0.021, "right": 0.008}
+#: World xy of each arm's s1 axis in the neutral pose (facts sheet, FK).
+SHOULDER_XY = {"left": (0.064, 0.259), "right": (0.064, -0.259)}
 
 
 @dataclass(frozen=True)
@@ -66,13 +70,13 @@ class Tool:
     """
 
     tip_depth: float = 0.0035       # Baxter's extended fingers: tips 3.5 mm past the endpoint
-    pusher_half: float = 0.021      # the finger tips reach +-21 mm along tool x
+    pusher_half: float = PUSHER_HALF["left"]  # the finger tips reach +-21 mm along tool x
     grasp_depth: float = -0.012     # endpoint 12 mm below the cube centre: tips 6 mm above the table
     floor_clearance: float = 0.007  # finger tips above the table while pushing
     open_width: float = 0.057
     closed_width: float = 0.0
     preferred_yaw: float = 0.75 * np.pi  # heading of tool x at the start (right arm, neutral pose)
-    shoulder_xy: tuple[float, float] = (0.064, -0.259)  # the pushing arm's s1 axis (right arm)
+    shoulder_xy: tuple[float, float] = SHOULDER_XY["right"]  # the pushing arm's s1 axis
 
 
 def tool_down(yaw: float) -> np.ndarray:
@@ -101,21 +105,11 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
                    clearance: float = 0.03, lift: float = 0.10, min_leg: float = 0.005) -> list[Waypoint]:
     """Push cube ``cube`` until its centre is at ``goal_xy``, in straight legs along its face normals.
 
-    A push against a face with the finger tips' broad, flat side is stable; a push across a corner
-    spins the box (we saw it do so), so the displacement is split into a leg along the cube's x
-    axis and one along its y axis.  For each leg the tool comes down behind the cube (on the side
-    away from the goal) with the finger tips just above the table, pushes, backs off and lifts.
-
-    Known weakness (push-two, ``start`` set, measured 2/4 on seeds 0-3): the descent behind the
-    first cube (blue, pushed along -y) comes down at x = 0.654 m beside the second cube (red, its
-    +x face at 0.6225 m), about 3 cm away.  The two failing seeds are exactly those whose start
-    is offset by dx = -0.02 m (seeds 0 and 3; seeds 1, 2 have dx = -0.002, +0.016): the
-    whole-demonstration DMP shifts that descent towards -x, the fingers land on red's edge at
-    t = 6.9 s (the monitor flags the arm blocked at 7.3 s) and tip it 90 deg; the second push then
-    moves a lying cube (seed 0: in the target but tilted 90 deg; seed 3: 0.23 m short).  So it
-    is not the second cube's final push.  The fix belongs here, not in the DMP: choose legs whose
-    descent keeps a margin of at least the start perturbation (50 % of the cube size) from every
-    other cube, which changes the demonstrations (not attempted under the time limit).
+    A push against a face is stable, a push across a corner spins the box, so the displacement
+    is split into a leg along the cube's x axis and one along its y axis.  For each leg the tool
+    comes down behind the cube (on the side away from the goal) with the finger tips just above
+    the table, pushes, backs off and lifts.  The descent does not keep a margin from the other
+    cubes (decisions: "push-two's descent beside the other cube").
     """
     p_C = geometry.cube_p(cube)
     yaw = geometry.cubes_yaw[cube]

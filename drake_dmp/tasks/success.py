@@ -1,4 +1,4 @@
-"""Measured success checks (issue 4, item 2): pure functions of logged poses and joint states.
+"""Measured success checks: pure functions of logged poses and joint states.
 
 A task succeeds when every check below passes; each check returns its measured numbers so that
 a failure says *why* (a table row, a JSON field), not just "no".
@@ -10,7 +10,7 @@ a failure says *why* (a table row, a JSON field), not just "no".
 * on the table: the centre at resting height (within ``z_tol``) and over the table top;
 * joint limits: every logged joint position inside ``[lower, upper]`` (plus a numerical ``tol``);
 * contacts: no logged contact between the table and a robot body other than the fingers;
-* reach: the endpoint at a grasp-ready pose over a cube (position within ``pos_tol``, the tool z
+* reach: the endpoint at a grasp-ready pose over a cube (position within ``ReachTolerances.position``, the tool z
   axis pointing down, the fingers' closing direction aligned with a cube face, modulo 90 deg).
 """
 
@@ -107,8 +107,18 @@ def grasp_ready_point(p_WC, geometry: SceneGeometry, height: float) -> np.ndarra
     return np.asarray(p_WC, dtype=float) + np.array([0.0, 0.0, height])
 
 
+@dataclass(frozen=True)
+class ReachTolerances:
+    """Grasp-ready: position within ``position`` [m], tool axis and fingers within ``angle_deg``,
+    the cube pushed by at most ``cube_moved`` [m]."""
+
+    position: float = 0.015
+    angle_deg: float = 10.0
+    cube_moved: float = 0.01
+
+
 def check_reach(X_WE_final, p_WC0, yaw_C, p_WC_final, geometry: SceneGeometry, height: float,
-                pos_tol: float = 0.015, angle_tol_deg: float = 10.0, moved_tol: float = 0.01) -> ReachCheck:
+                tol: ReachTolerances = ReachTolerances()) -> ReachCheck:
     """The endpoint pose ``X_WE_final`` (4x4) is grasp-ready at the cube (thesis 3.2.1)."""
     X = np.asarray(X_WE_final, dtype=float)
     p, R = X[:3, 3], X[:3, :3]
@@ -120,7 +130,7 @@ def check_reach(X_WE_final, p_WC0, yaw_C, p_WC_final, geometry: SceneGeometry, h
     d = (heading - yaw_C) % (np.pi / 2)
     yaw_err = float(np.degrees(min(d, np.pi / 2 - d)))
     moved = float(np.linalg.norm(np.asarray(p_WC_final)[:2] - np.asarray(p_WC0)[:2]))
-    ok = err <= pos_tol and pointing <= angle_tol_deg and yaw_err <= angle_tol_deg and moved <= moved_tol
+    ok = err <= tol.position and pointing <= tol.angle_deg and yaw_err <= tol.angle_deg and moved <= tol.cube_moved
     return ReachCheck(ok=bool(ok), position_error=err, pointing_error_deg=pointing,
                       yaw_error_deg=yaw_err, cube_moved=moved)
 

@@ -1,4 +1,4 @@
-"""Teleoperation recorder (issue 4, item 1a): a person drives Baxter's endpoint in Meshcat.
+"""Teleoperation recorder: a person drives Baxter's endpoint in Meshcat.
 
 The thesis recorded its demonstrations by driving the simulated Baxter's endpoint with a joystick
 and extracting the executed endpoint poses from the simulator at its 50 ms step (3.2).  Here::
@@ -39,11 +39,14 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.visualization import MeshcatPoseSliders
 
+from ..demonstrations.io import save_demonstration
+from ..demonstrations.types import Demonstration
 from ..errors import ParameterError, field_error
 from ..station.builder import add_station
 from ..station.controllers import initial_gripper_width
 from ..station.monitor import IK_STATUS_FIELDS
-from ..station.scenario import Scenario, load_scenario
+from ..station.scenario import Scenario, as_scenario
+from ..station.visualization import save_recording, start_meshcat, start_recording
 from .operator import THESIS_STEP
 
 _UNREACHABLE = IK_STATUS_FIELDS.index("unreachable")
@@ -139,8 +142,6 @@ class TeleopRecording:
 
     def save(self, path):
         """Write the demonstration (``.csv`` or ``.npz``); returns the path."""
-        from ..demonstrations.io import save_demonstration
-
         return save_demonstration(self.demo, path)
 
 
@@ -154,12 +155,10 @@ class TeleopRecorder:
 
     def __init__(self, scenario: Scenario | str | None = "one_cube", config: TeleopConfig | None = None,
                  meshcat=None, arm_q=None, cube_poses=None):
-        self.scenario = load_scenario(scenario)
+        self.scenario = as_scenario(scenario)
         self.config = config or TeleopConfig()
         self.config.validate(self.scenario)
         if meshcat is None:
-            from ..station.visualization import start_meshcat
-
             meshcat = start_meshcat()
         self.meshcat = meshcat
         side, c = self.config.side, self.config
@@ -291,16 +290,12 @@ class TeleopRecorder:
         Ctrl-C ends the recording like the stop button.  Calling ``record`` again continues the same
         simulation from where the last recording stopped (its demonstration starts at ``t = 0`` again).
         """
-        from ..demonstrations.types import Demonstration
-
         c, side = self.config, self.config.side
         if duration is not None and (not np.isfinite(duration) or duration < 2 * c.sample_period):
             raise field_error(ParameterError, "duration", duration,
                               f"must be at least two samples ({2 * c.sample_period} s) or None")
         self.meshcat.AddButton(self.stop_button, STOP_KEY)  # re-adding resets its click count
         if html is not None:
-            from ..station.visualization import start_recording
-
             start_recording(self.meshcat)
         self.simulator.set_target_realtime_rate(c.target_realtime_rate)
         t0, wall0 = self.context.get_time(), time.perf_counter()
@@ -337,8 +332,6 @@ class TeleopRecorder:
         log.info("teleop: %d samples (%.2f s simulated, %.2f s wall), stopped by %s; final error %.1f mm / %.2f deg",
                  len(rows), demo.t[-1], wall, stopped, 1e3 * p_err[-1], np.degrees(a_err[-1]))
         if html is not None:
-            from ..station.visualization import save_recording
-
             save_recording(self.meshcat, html)
         if path is not None:
             result.save(path)

@@ -1,4 +1,4 @@
-"""The validation sweep (issue 4, item 5): task x perturbation set x seed, run in parallel.
+"""The validation sweep: task x perturbation set x seed, run in parallel.
 
 Each case is independent and deterministic (its seed fixes the perturbation, and the
 demonstration of each task is recorded once, with the sweep's ``demo_seed``, before the sweep), so
@@ -71,7 +71,7 @@ def plan(tasks: Iterable[str], sets: Iterable[str] | None, seeds: int) -> list[t
 
 def _run_case(case: Case) -> dict:
     """Run one case in a worker; never raises (a crash is a failed row with its error)."""
-    from .runner import run_case
+    from .execution import run_case
 
     try:
         return run_case(case)

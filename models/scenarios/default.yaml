@@ -1,10 +1,11 @@
 # Default drake-dmp station: Baxter (base welded at 0.93 m as in Rethink's simulator), a table in
 # front of it, the thesis's two cubes (4.5 x 2.8 x 4.5 cm) and a target area, both arms active.
-# Every key is optional; see drake_dmp/station/scenario.py for the meaning and defaults.
+# Every key is optional; see drake_dmp/station/scenario.py for the meaning and defaults
+# (plant, simulator and visualization are Drake's MultibodyPlantConfig, SimulatorConfig, VisualizationConfig).
 plant:
   time_step: 0.01
   discrete_contact_approximation: lagged
-  contact_model: hydroelastic
+  contact_model: hydroelastic_with_fallback
 table:
   size: [0.6, 1.2]
   thickness: 0.04
@@ -24,6 +25,6 @@ baxter:
   initial_pose: neutral
   active_arms: [left, right]
 visualization:
-  enabled: false
+  enable_meshcat_creation: false
 logging:
   rate_hz: 50.0

@@ -2,7 +2,7 @@
 plant:
   time_step: 0.01
   discrete_contact_approximation: lagged
-  contact_model: hydroelastic
+  contact_model: hydroelastic_with_fallback
 table:
   size: [0.6, 1.2]
   height: 0.78

@@ -7,7 +7,7 @@ Run on demand (not collected by pytest), from the repository root::
 Speed: the default scene (Baxter, 2 cubes, diff IK on both arms) while the left endpoint traces a
 5 cm circle (7.9 cm/s); the median real-time factor over ``--repeats`` runs, by wall clock and by
 this process's CPU time (the machine is shared, so the CPU figure is the steadier one).
-Quality (``drake_dmp.station.checks``): cube drift over 10 s at rest, tracking error, grasp lift
+Quality (``tests/station/station_experiments.py``): cube drift over 10 s at rest, tracking error, grasp lift
 and slip, push distance and tilt.  ``main(argv)`` prints the table and returns the rows.
 """
 
@@ -16,12 +16,17 @@ from __future__ import annotations
 import argparse
 import itertools
 import statistics
+import sys
 import time
+from pathlib import Path
 
-from drake_dmp.station import checks, load_scenario
-from drake_dmp.station.run import StationRun
+from drake_dmp.station import load_scenario
+from drake_dmp.station.harness import StationHarness
 
-CONTACT = {"hydroelastic": "hydroelastic", "point (corner spheres)": "point"}
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "station"))
+import station_experiments as checks
+
+CONTACT = {"hydroelastic": "hydroelastic_with_fallback", "point (corner spheres)": "point"}
 
 
 def scenario_for(name: str, contact: str, time_step: float, approximation: str, ik_period: float):
@@ -33,7 +38,7 @@ def scenario_for(name: str, contact: str, time_step: float, approximation: str, 
 
 
 def real_time_factor(scenario, duration: float) -> tuple[float, float]:
-    run = StationRun.make(scenario)
+    run = StationHarness.make(scenario)
     X0 = run.station.initial_endpoint_pose("left")
     t, dt = 0.0, 0.05
     wall, cpu = time.perf_counter(), time.process_time()

@@ -3,8 +3,8 @@
 * ``station``: H5's ``bench_station.py`` (real-time factor of the default scene for each contact
   option), run from here so one command measures everything;
 * ``tasks``: for each task (reach, push-one, push-two, pick-place) record the scripted
-  demonstration (``tasks.demonstrator.record``), learn it (``tasks.runner.learn``) and execute the
-  learned DMP with contact (``tasks.runner.execute``).  The real-time factor is simulated seconds
+  demonstration (``tasks.demonstrator.record``), learn it (``tasks.execution.learn``) and execute the
+  learned DMP with contact (``tasks.execution.execute``).  The real-time factor is simulated seconds
   per wall second of the contact simulation itself (``Simulator.AdvanceTo`` loop, as the task
   layer times it), for the demonstration run and for the DMP run;
 * ``sweep``: the same small validation sweep (``tasks.validate.run_cases``, nominal cases of
@@ -57,7 +57,7 @@ def station_contact(quick: bool) -> dict:
 
 def _one_task(task: str, scenario, seed: int = 0) -> dict:
     from drake_dmp.tasks.demonstrator import record
-    from drake_dmp.tasks.runner import execute, learn
+    from drake_dmp.tasks.execution import execute, learn
 
     rec = record(task, scenario, seed)
     demo_sim, demo_wall = float(rec.log.t[-1]), float(rec.log.wall_seconds)
@@ -105,7 +105,7 @@ def _prepare_cases(task_names, seeds: int, folder: Path):
     from drake_dmp.demonstrations.io import save_demonstration
     from drake_dmp.station.scenario import load_scenario
     from drake_dmp.tasks.demonstrator import record
-    from drake_dmp.tasks.runner import learn
+    from drake_dmp.tasks.execution import learn
     from drake_dmp.tasks.validate import Case, plan
 
     scenario = load_scenario("default")

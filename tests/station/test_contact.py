@@ -1,11 +1,17 @@
 """Contact: cubes rest without creeping, a closed gripper lifts a cube, the endpoint pushes one."""
 
+import sys
+from pathlib import Path
+
 import pytest
 
-from drake_dmp.station import checks, load_scenario
+from drake_dmp.station import load_scenario
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import station_experiments as checks
 
 
-@pytest.mark.parametrize("contact", ["hydroelastic", "point"])
+@pytest.mark.parametrize("contact", ["hydroelastic_with_fallback", "point"])
 def test_cubes_settle_and_stay_for_10_s(contact):
     s = load_scenario("default")
     s.plant.contact_model = contact

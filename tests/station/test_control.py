@@ -1,12 +1,16 @@
 """Diff IK: tracks a moving target, respects joint limits on an unreachable one and reports it."""
 
 import logging
+import sys
+from pathlib import Path
 
 import numpy as np
 from pydrake.math import RigidTransform
 
-from drake_dmp.station import checks
-from drake_dmp.station.run import StationRun
+from drake_dmp.station.harness import StationHarness
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import station_experiments as checks
 
 
 def test_diff_ik_tracks_a_moving_target_within_2_mm():
@@ -18,7 +22,7 @@ def test_diff_ik_tracks_a_moving_target_within_2_mm():
 
 
 def test_unreachable_target_stays_within_limits_and_is_reported(caplog):
-    run = StationRun.make("default")
+    run = StationHarness.make("default")
     X0 = run.station.initial_endpoint_pose("left")
     far = RigidTransform(X0.rotation(), [1.6, 0.9, 1.0])  # 1.5 m from the shoulder
     run.fix("baxter.left.X_WE_desired", far)
@@ -41,7 +45,7 @@ def test_unreachable_target_stays_within_limits_and_is_reported(caplog):
 
 def test_long_feasible_move_is_not_flagged():
     """A 25 cm jump across the table: velocity-limited, takes a while, but makes progress."""
-    run = StationRun.make("default")
+    run = StationHarness.make("default")
     X0 = run.station.initial_endpoint_pose("left")
     target = RigidTransform(X0.rotation(), X0.translation() + [0.0, -0.25, -0.05])
     run.fix("baxter.left.X_WE_desired", target)
@@ -57,12 +61,12 @@ def test_long_feasible_move_is_not_flagged():
 def test_shipped_cubes_and_targets_are_reachable_with_the_gripper_down():
     from drake_dmp.errors import UnreachableGoalError
     from drake_dmp.station import load_scenario
+    from drake_dmp.station.harness import R_WE_DOWN
     from drake_dmp.station.ik import solve_arm_ik
-    from drake_dmp.station.run import R_WE_DOWN
 
     for name in ("default", "one_cube"):
         s = load_scenario(name)
-        probe = StationRun.make(s)
+        probe = StationHarness.make(s)
         points = [(c.xy[0], c.xy[1], s.cube_center_z(c)) for c in s.cubes]
         points.append((*s.target_area.xy, s.table.height + 0.1))
         for p in points:  # by the arm on the same side, or by either arm for points in the middle
@@ -80,10 +84,10 @@ def test_unreachable_ik_goal_is_a_typed_error():
     import pytest
 
     from drake_dmp.errors import UnreachableGoalError
+    from drake_dmp.station.harness import R_WE_DOWN
     from drake_dmp.station.ik import solve_arm_ik
-    from drake_dmp.station.run import R_WE_DOWN
 
-    probe = StationRun.make("one_cube")
+    probe = StationHarness.make("one_cube")
     with pytest.raises(UnreachableGoalError, match="X_WE="):
         solve_arm_ik(probe.station, "left", RigidTransform(R_WE_DOWN, [1.8, 0.0, 0.8]))
 
@@ -103,7 +107,7 @@ def test_joint_centering_moves_the_elbow_in_the_null_space_only():
     s = load_scenario("default")
     s.control.joint_centering_gain = 2.0
     s.control.left_posture = [0.0, -0.55, 0.4, 0.75, 0.0, 1.26, 0.0]   # neutral with e0 turned 0.4 rad
-    run = StationRun.make(s)
+    run = StationHarness.make(s)
     X0 = run.station.initial_endpoint_pose("left")
     run.fix("baxter.left.X_WE_desired", X0)
     run.advance(3.0)
@@ -116,7 +120,7 @@ def test_stuck_creeping_command_is_flagged_within_half_a_second_of_stalling():
     """40 cm below neutral: the command creeps near the joint limits (Drake: "stuck" at ~1.04 s)."""
     from drake_dmp.station.monitor import IK_STATUS_FIELDS
 
-    run = StationRun.make("default")
+    run = StationHarness.make("default")
     X0 = run.station.initial_endpoint_pose("left")
     run.fix("baxter.left.X_WE_desired", RigidTransform(X0.rotation(), X0.translation() + [0, 0, -0.40]))
     run.advance(1.0)
@@ -132,14 +136,14 @@ def test_stuck_creeping_command_is_flagged_within_half_a_second_of_stalling():
 def test_arm_pressed_on_the_table_is_reported_blocked():
     """Gripper down over the table, commanded 6 cm into it: the command converges, the arm cannot."""
     from drake_dmp.station import load_scenario
+    from drake_dmp.station.harness import R_WE_DOWN
     from drake_dmp.station.ik import solve_arm_ik
     from drake_dmp.station.monitor import IK_STATUS_FIELDS
-    from drake_dmp.station.run import R_WE_DOWN
 
     s = load_scenario("one_cube")
     p = np.array([0.6, 0.35, s.table.height + 0.03])
-    q = solve_arm_ik(StationRun.make(s).station, "left", RigidTransform(R_WE_DOWN, p))
-    run = StationRun.make(s, arm_q={"left": q})
+    q = solve_arm_ik(StationHarness.make(s).station, "left", RigidTransform(R_WE_DOWN, p))
+    run = StationHarness.make(s, arm_q={"left": q})
     run.fix("baxter.left.X_WE_desired", RigidTransform(R_WE_DOWN, p - [0, 0, 0.06]))
     run.advance(1.0)
     status = dict(zip(IK_STATUS_FIELDS, run.out("baxter.left.ik_status")))

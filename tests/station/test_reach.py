@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from drake_dmp.station import workspace
-from drake_dmp.station.reach import max_reach, study_plant
+from drake_dmp.station.reach import March, max_reach, study_plant
 
 
 @pytest.fixture(scope="module")
@@ -15,13 +15,13 @@ def plant():
 @pytest.mark.parametrize("bearing, below", [(0.0, 0.15), (-60.0, 0.25), (45.0, 0.05)])
 def test_tabulated_reach_is_the_measured_one(plant, bearing, below):
     p, baxter, q0 = plant
-    measured = max_reach(p, baxter, q0, "left", bearing, 0.93 - below, r_start=0.6)
+    measured = max_reach(p, baxter, q0, "left", bearing, 0.93 - below, March(r_start=0.6))
     assert measured == pytest.approx(workspace.reach_radius("left", bearing, below), abs=0.011)
 
 
 def test_right_arm_is_the_mirror_image(plant):
     p, baxter, q0 = plant
-    assert max_reach(p, baxter, q0, "right", -15.0, 0.78, r_start=0.6) == pytest.approx(
+    assert max_reach(p, baxter, q0, "right", -15.0, 0.78, March(r_start=0.6)) == pytest.approx(
         workspace.reach_radius("right", -15.0, 0.15), abs=0.011)
 
 

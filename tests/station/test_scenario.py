@@ -10,10 +10,12 @@ from drake_dmp.station.scenario import (
     CubeConfig,
     Scenario,
     TableConfig,
+    apply_overrides,
     load_scenario,
+    placement_overrides,
     scenario_from_yaml,
-    validate_scenario,
 )
+from drake_dmp.station.validation import validate_scenario
 
 
 @pytest.mark.parametrize("name", ["default", "one_cube"])
@@ -27,7 +29,7 @@ def test_shipped_scenarios_load(name):
 def test_default_scene_contents():
     s = load_scenario("default")
     assert [c.name for c in s.cubes] == ["red", "blue"]
-    assert s.target_area is not None and s.plant.contact_model == "hydroelastic"
+    assert s.target_area is not None and s.plant.contact_model == "hydroelastic_with_fallback"
 
 
 @pytest.mark.parametrize("text, field", [
@@ -62,11 +64,44 @@ def test_default_scene_contents():
     ("table: null", "table"),
     ("cubes: [{name: a, xy: [0.95, 0.0]}]", "cubes[0].xy"),                     # on the table, out of reach
     ("target_area: {xy: [0.92, 0.0], size: [0.1, 0.1]}", "target_area.xy"),
+    ("plant: {contact_model: hydroelastic}", "plant.contact_model"),            # Drake's name now
+    ("plant: {contact_model: spheres}", "plant.contact_model"),
+    ("contact: {point_stiffness: -1.0}", "contact.point_stiffness"),
 ])
 def test_bad_scenarios_name_the_field(text, field):
     with pytest.raises(ScenarioError) as info:
         scenario_from_yaml(text)
     assert str(info.value).startswith(f"{field}=") or f": {field}" in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("text, new", [
+    ("plant: {hydroelastic_modulus: 1.0e6}", "contact.hydroelastic_modulus"),
+    ("plant: {rigid_table: false}", "contact.rigid_table"),
+    ("visualization: {enabled: true}", "visualization.enable_meshcat_creation"),
+])
+def test_renamed_keys_say_the_new_name(text, new):
+    with pytest.raises(ScenarioError, match=f"renamed: now {new}$"):
+        scenario_from_yaml(text)
+
+
+def test_overrides_apply_on_top_of_the_file():
+    s = load_scenario("one_cube", overrides="baxter: {active_arms: [left, right]}\nplant: {time_step: 0.005}")
+    assert s.baxter.active_arms == ["left", "right"] and s.plant.time_step == 0.005
+    assert s.plant.discrete_contact_approximation == "lagged" and [c.name for c in s.cubes] == ["red"]
+    with pytest.raises(ScenarioError, match=r"^overrides: plant\.time_step=-1\.0|^plant\.time_step="):
+        load_scenario("one_cube", overrides="plant: {time_step: -1.0}")
+
+
+def test_placement_override_moves_cubes_and_target():
+    base = load_scenario("default")
+    s = apply_overrides(base, placement_overrides(base, cubes_xy=[(0.6, 0.05)], target_xy=(0.7, -0.2)))
+    assert s.cubes[0].xy == [0.6, 0.05] and s.cubes[0].color == base.cubes[0].color
+    assert s.cubes[1].xy == base.cubes[1].xy and s.target_area.xy == [0.7, -0.2]
+    assert base.cubes[0].xy == [0.65, 0.10]                      # the loaded scenario is untouched
+    off = placement_overrides(base, target_xy=(0.75, 0.9))       # off the table: only the judge needs it
+    with pytest.raises(ScenarioError, match=r"^target_area\.xy="):
+        apply_overrides(base, off)
+    assert apply_overrides(base, off, check_target=False).target_area.xy == [0.75, 0.9]
 
 
 def test_unknown_file_is_a_scenario_error(tmp_path):
@@ -98,9 +133,9 @@ def test_cube_overlap_agrees_with_distance(x, y, yaw0, yaw1, dist, angle):
 
 def test_scientific_notation_is_a_number():
     """YAML 1.1 reads ``5.0e6`` as a string untyped; the scenario loader must still take it."""
-    s = scenario_from_yaml("plant: {hydroelastic_modulus: 5.0e6, time_step: 1e-2}\n"
+    s = scenario_from_yaml("contact: {hydroelastic_modulus: 5.0e6}\nplant: {time_step: 1e-2}\n"
                            "cubes: [{name: a, size: [4.5e-2, 2.8e-2, 4.5e-2]}]")
-    assert s.plant.hydroelastic_modulus == 5.0e6 and s.plant.time_step == 0.01
+    assert s.contact.hydroelastic_modulus == 5.0e6 and s.plant.time_step == 0.01
     assert s.cubes[0].size == [0.045, 0.028, 0.045]
 
 

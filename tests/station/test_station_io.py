@@ -107,20 +107,20 @@ def test_initial_conditions_outside_the_limits_are_typed_errors():
     import pytest
 
     from drake_dmp.errors import ParameterError
-    from drake_dmp.station.run import StationRun
+    from drake_dmp.station.harness import StationHarness
 
     with pytest.raises(ParameterError, match=r"^arm_q\['left'\]\[1\]=5\.0: left_s1 must be in"):
-        StationRun.make("one_cube", arm_q={"left": [0, 5, 0, 0, 0, 0, 0]})
+        StationHarness.make("one_cube", arm_q={"left": [0, 5, 0, 0, 0, 0, 0]})
     with pytest.raises(ParameterError, match=r"^gripper_widths\['right'\]=0\.15"):
-        StationRun.make("one_cube", gripper_widths={"right": 0.15})
+        StationHarness.make("one_cube", gripper_widths={"right": 0.15})
 
 
 def test_out_of_range_gripper_command_is_clipped_and_reported_once(caplog):
     import logging
 
-    from drake_dmp.station.run import StationRun
+    from drake_dmp.station.harness import StationHarness
 
-    run = StationRun.make("one_cube")
+    run = StationHarness.make("one_cube")
     st = run.station
     assert st.gripper_closed("left") < st.gripper_open("left") < 0.06
     finger = st.controller_baxter.joint("l_gripper_l_finger_joint").position_start()

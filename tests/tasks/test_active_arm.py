@@ -8,7 +8,8 @@ import pytest
 
 from drake_dmp.cli import main
 from drake_dmp.errors import ScenarioError
-from drake_dmp.station.scenario import load_scenario, validate_scenario
+from drake_dmp.station.scenario import load_scenario
+from drake_dmp.station.validation import validate_scenario
 from drake_dmp.tasks.demonstrator import check_reachable, task_arm, task_tool
 from drake_dmp.tasks.operator import Waypoint
 from drake_dmp.tasks.rig import build_rig
@@ -26,6 +27,14 @@ def test_task_arm_is_an_active_arm_chosen_by_geometry_among_them():
     assert task_arm(load_scenario("default")) == "right"             # target on the right (y < 0)
     assert task_arm(_with_arms("one_cube", ["left", "right"])) == "right"
     assert task_arm(load_scenario("one_cube")) == "left"              # active_arms: [left]
+
+
+def test_rig_posture_is_inside_the_joint_limits():
+    from drake_dmp.tasks.rig import task_scenario
+
+    s = load_scenario("default")
+    for side in ("left", "right"):
+        assert validate_scenario(task_scenario(s, side)) is not None
 
 
 def test_unreachable_waypoint_is_a_scenario_error_naming_active_arms():

@@ -9,9 +9,9 @@ import pytest
 from drake_dmp.cli import main
 from drake_dmp.demonstrations.io import load_demonstration
 from drake_dmp.station.scenario import load_scenario
+from drake_dmp.tasks.execution import path_warnings
 from drake_dmp.tasks.perturbations import Perturbation
 from drake_dmp.tasks.rig import build_rig
-from drake_dmp.tasks.runner import path_warnings
 
 
 @pytest.fixture(scope="module")

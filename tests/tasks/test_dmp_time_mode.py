@@ -13,7 +13,7 @@ from drake_dmp.dmp import so3
 from drake_dmp.errors import ParameterError
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.systems.simulate import simulate_dmp
-from drake_dmp.tasks.runner import CONTROL_SUBSTEPS, MAX_STEP_RATIO, command_dmp, dmp_step, learn
+from drake_dmp.tasks.execution import CONTROL_SUBSTEPS, MAX_STEP_RATIO, command_dmp, dmp_step, learn
 
 
 def _demo(duration: float) -> Demonstration:

@@ -8,7 +8,7 @@ import pytest
 
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.tasks.demonstrator import record
-from drake_dmp.tasks.runner import CONTROL_SUBSTEPS, execute, judge, learn
+from drake_dmp.tasks.execution import CONTROL_SUBSTEPS, execute, judge, learn
 from drake_dmp.tasks.scene import scene_geometry
 
 

@@ -5,8 +5,8 @@ import pytest
 from drake_dmp.cli import main
 from drake_dmp.errors import ParameterError
 from drake_dmp.station.scenario import load_scenario
+from drake_dmp.tasks.execution import check_cubes_xy
 from drake_dmp.tasks.perturbations import corners, draw
-from drake_dmp.tasks.runner import check_cubes_xy
 from drake_dmp.tasks.scene import scene_geometry
 from drake_dmp.tasks.validate import plan
 

@@ -4,7 +4,7 @@ import pytest
 
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.tasks.demonstrator import record
-from drake_dmp.tasks.runner import learn
+from drake_dmp.tasks.execution import learn
 from drake_dmp.tasks.validate import Case, markdown, plan, run_cases, summarize, write_tables
 
 

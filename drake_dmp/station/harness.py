@@ -1,6 +1,6 @@
 """A small harness to simulate a built station by hand: fix inputs, advance, read outputs.
 
-    run = StationRun.make("one_cube", arm_q={"left": q})
+    run = StationHarness.make("one_cube", arm_q={"left": q})
     run.fix("baxter.left.X_WE_desired", X_WE); run.advance(1.0)
     X_WC = run.out("cube.red.X_WC")       # a copy (Drake's Eval returns a live cache reference)
 """
@@ -13,26 +13,15 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 
-from .builder import Station, build_station_with_handle
-from .scenario import Scenario, load_scenario
+from .builder import Station, build_station_with_handle, make_simulator
+from .scenario import Scenario, as_scenario
 
 #: Endpoint orientation with the gripper pointing straight down and the fingers closing along world y.
 R_WE_DOWN = RotationMatrix.MakeYRotation(np.pi)
 
 
-def make_simulator(diagram, scenario: Scenario) -> Simulator:
-    """A Simulator with the scenario's ``simulator`` settings applied (Drake's SimulatorConfig)."""
-    from pydrake.systems.analysis import ApplySimulatorConfig, SimulatorConfig
-
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(SimulatorConfig(target_realtime_rate=scenario.simulator.target_realtime_rate,
-                                         publish_every_time_step=scenario.simulator.publish_every_time_step),
-                         simulator)
-    return simulator
-
-
 @dc.dataclass
-class StationRun:
+class StationHarness:
     """A built station diagram, its Station handle and a Simulator."""
 
     diagram: object
@@ -41,8 +30,8 @@ class StationRun:
 
     @classmethod
     def make(cls, scenario: Scenario | str | None = "default", arm_q=None, gripper_widths=None,
-             cube_poses=None, meshcat=None) -> StationRun:
-        scenario = load_scenario(scenario)
+             cube_poses=None, meshcat=None) -> StationHarness:
+        scenario = as_scenario(scenario)
         diagram, station = build_station_with_handle(scenario, meshcat)
         simulator = make_simulator(diagram, scenario)
         station.set_initial_conditions(simulator.get_mutable_context(), arm_q=arm_q,

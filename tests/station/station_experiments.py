@@ -1,9 +1,8 @@
-"""Measured behaviour of the station: settling drift, tracking error, grasp and push results.
+"""Measurement experiments on the station: settling drift, tracking error, grasp and push results.
 
 Each function builds a fresh station from a scenario, runs one short simulation and returns plain
-numbers, so the tests assert thresholds on them and the benchmark prints them per contact option.
-``tilt_deg`` is :func:`drake_dmp.station.geometry.tilt_deg`; ``contact_forces(run)`` wraps
-:func:`drake_dmp.station.contacts.contact_forces`.
+numbers; the station tests assert thresholds on them and ``tests/benchmarks/bench_station.py``
+prints them per contact option.
 """
 
 from __future__ import annotations
@@ -14,12 +13,13 @@ import time
 import numpy as np
 from pydrake.math import RigidTransform
 
-from . import contacts
-from .facts import JAW_GAP_CLOSED
-from .geometry import tilt_deg  # public here too (one formula: geometry.tilt_deg)
-from .ik import solve_arm_ik
-from .run import R_WE_DOWN, StationRun
-from .scenario import Scenario, load_scenario
+from drake_dmp.station import contacts
+from drake_dmp.station.facts import JAW_GAP_CLOSED
+from drake_dmp.station.geometry import tilt_deg
+from drake_dmp.station.harness import R_WE_DOWN, StationHarness
+from drake_dmp.station.ik import solve_arm_ik
+from drake_dmp.station.scenario import Scenario
+from drake_dmp.station.scenario import as_scenario as _scenario
 
 
 def angle_deg(Xa: RigidTransform, Xb: RigidTransform) -> float:
@@ -37,8 +37,8 @@ class Settling:
 
 def settling(scenario: Scenario | str = "default", duration: float = 10.0) -> Settling:
     """Cubes left alone on the table (Baxter holding still) for ``duration`` seconds after 0.5 s."""
-    s = load_scenario(scenario)
-    run = StationRun.make(s)
+    s = _scenario(scenario)
+    run = StationHarness.make(s)
     run.advance(0.5)
     start = {c.name: run.out(f"cube.{c.name}.X_WC") for c in s.cubes}
     t0 = time.perf_counter()
@@ -73,7 +73,7 @@ class Tracking:
 def tracking(scenario: Scenario | str = "default", duration: float = 4.0, settle: float = 1.5,
              step: float = 0.02) -> Tracking:
     """The left endpoint follows :func:`circle_target` (5 cm radius, 7.9 cm/s)."""
-    run = StationRun.make(scenario)
+    run = StationHarness.make(scenario)
     X0 = run.station.initial_endpoint_pose("left")
     errors, flagged, blocked, t = [], False, False, 0.0
     t0 = time.perf_counter()
@@ -96,11 +96,11 @@ def tracking(scenario: Scenario | str = "default", duration: float = 4.0, settle
                     blocked)
 
 
-def _start_at(scenario: Scenario, p_WE: np.ndarray, gripper_width: float | None) -> StationRun:
-    probe = StationRun.make(scenario)
+def _start_at(scenario: Scenario, p_WE: np.ndarray, gripper_width: float | None) -> StationHarness:
+    probe = StationHarness.make(scenario)
     q = solve_arm_ik(probe.station, "left", RigidTransform(R_WE_DOWN, p_WE))
     widths = None if gripper_width is None else {"left": gripper_width}
-    return StationRun.make(scenario, arm_q={"left": q}, gripper_widths=widths)
+    return StationHarness.make(scenario, arm_q={"left": q}, gripper_widths=widths)
 
 
 @dc.dataclass
@@ -113,7 +113,7 @@ class Grasp:
 
 def grasp(scenario: Scenario | str = "one_cube", lift: float = 0.06) -> Grasp:
     """Open gripper around the first cube (pads 1.8 cm above the table), close, lift ``lift`` in 0.5 s."""
-    s = load_scenario(scenario)
+    s = _scenario(scenario)
     cube = s.cubes[0]
     p = np.array([cube.xy[0], cube.xy[1], s.table.height + 0.018])
     run = _start_at(s, p, None)
@@ -143,7 +143,7 @@ class Push:
 
 def push(scenario: Scenario | str = "one_cube", distance: float = 0.15, duration: float = 1.5) -> Push:
     """Closed fingers 2.5 cm behind the first cube push it ``distance`` forward (+x) in ``duration``."""
-    s = load_scenario(scenario)
+    s = _scenario(scenario)
     cube = s.cubes[0]
     start = np.array([cube.xy[0] - 0.5 * cube.size[0] - 0.025, cube.xy[1], s.table.height + 0.02])
     run = _start_at(s, start, JAW_GAP_CLOSED["left"])
@@ -159,7 +159,7 @@ def push(scenario: Scenario | str = "one_cube", distance: float = 0.15, duration
                 time.perf_counter() - t0)
 
 
-def contact_forces(run: StationRun) -> dict[tuple[str, str], float]:
+def contact_forces(run: StationHarness) -> dict[tuple[str, str], float]:
     """|force| [N] of every touching pair now, by labels (cubes as ``cube_<name>``, the table as
     ``world``); see :func:`drake_dmp.station.contacts.contact_forces` for a caller's own diagram."""
     results = run.diagram.GetOutputPort("contact_results").Eval(run.context)
@@ -168,7 +168,7 @@ def contact_forces(run: StationRun) -> dict[tuple[str, str], float]:
 
 def grip_forces(scenario: Scenario | str = "one_cube", hold: float = 1.0) -> tuple[float, float]:
     """Squeezing force [N] of the left hand's two pads on the first cube, closed for ``hold`` s."""
-    s = load_scenario(scenario)
+    s = _scenario(scenario)
     cube = s.cubes[0]
     p = np.array([cube.xy[0], cube.xy[1], s.table.height + 0.018])
     run = _start_at(s, p, None)

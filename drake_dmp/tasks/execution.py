@@ -1,19 +1,16 @@
-"""Execute a learned DMP on the station and decide by measurement (issue 4, items 2-4).
+"""Execute a learned DMP on the station and judge the run by measurement.
 
-The thesis's execution (3.2): one DMP learned on the whole demonstration, its Drake Diagram
-(``systems.builder``) wired with ``dmp.pose`` into the arm's differential IK, simulated with
-contact; the start is the robot's (possibly perturbed) initial endpoint pose, the goal the
-demonstrated one (moved with the cube for ``reach`` at another place).  With ``coupling`` the
-tracking error feeds ``dmp.coupling`` (phase stopping, Ijspeert et al. 2013).
-
-Speed (issue 5 item 5): the DMP runs in the thesis's discrete mode, two steps per diff-IK period
-(:data:`DMP_TIME_STEP`, :data:`CONTROL_SUBSTEPS`: the Simulator has no continuous state to
-integrate between the plant's steps) and only the task arm is active (:data:`TASK_ARM_ONLY`).
+The thesis's execution (3.2): one DMP learned on the whole demonstration, its Drake Diagram wired
+with ``dmp.pose`` into the arm's differential IK, simulated with contact; the start is the robot's
+(possibly perturbed) initial endpoint pose, the goal the demonstrated one (moved with the cube for
+``reach``).  With ``coupling`` the tracking error feeds ``dmp.coupling`` (phase stopping, Ijspeert
+et al. 2013).  A perturbed placement is one override of the scenario; the DMP runs in the thesis's
+discrete mode, two steps per diff-IK period, with only the task arm active.
 """
 
 from __future__ import annotations
 
-import copy
+import dataclasses as dc
 import logging
 import time
 from dataclasses import dataclass, field
@@ -21,14 +18,23 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
+from ..demonstrations.io import load_demonstration
+from ..dmp.learn import fit
+from ..dmp.model import load
+from ..dmp.phase import tau_for
 from ..errors import ParameterError, UnreachableGoalError, field_error
+from ..station.scenario import apply_overrides, load_scenario, placement_overrides
+from ..station.workspace import reach_margin
+from ..systems.builder import build_dmp_diagram
 from . import success
 from .control import PoseSource
-from .demonstrator import open_gripper, task_arm
-from .perturbations import Perturbation
-from .rig import RunLog, build_rig
-from .scene import placed, scene_geometry, station_scenario, task_scene
-from .specs import REGRESSION, Tool, spec, task_cubes
+from .demonstrator import load_segments, open_gripper, task_arm, task_tool
+from .geometry import SceneGeometry
+from .perturbations import Perturbation, draw
+from .rig import TaskLog, build_rig
+from .scene import scene_geometry, task_scene
+from .sequence import plan_sequence
+from .specs import REGRESSION, Tool, spec, target_slots, task_cubes
 
 log = logging.getLogger(__name__)
 SETTLE = 1.5  # s simulated after the DMP's duration
@@ -39,20 +45,14 @@ PHASE_STOP_GAIN = 400.0  # 1/m^2: a 5 cm lag halves the phase speed
 #: solution at its own sample times; ``None`` integrates it as continuous state (error-controlled,
 #: every plant step split into several derivative evaluations); a number is a step in seconds.
 DMP_TIME_STEP = "control"
-#: Thesis steps per diff-IK period.  Measured against the continuous DMP (push-one and push-two,
-#: nominal and the ``start`` set with 2 seeds): one step per period (10 ms, first-order lag
-#: ~1 mm) moved cube errors by up to 2.2 mm and changed push-two's start-set failure (red pushed
-#: flat instead of tipped); two steps (5 ms) stay within 1.3 mm with the same successes and the
-#: same failure (2 ms: within 0.5 mm - the contact's own sensitivity).
+#: Thesis steps per diff-IK period (decisions: "Two DMP steps per diff-IK period").
 CONTROL_SUBSTEPS = 2
 #: Largest ``alpha_y_dot dt / tau`` accepted for the discrete mode (the step is stable below ~1.75
 #: for the default gains, but its first-order lag grows with it); beyond it ``execute`` falls back
 #: to continuous state.
 MAX_STEP_RATIO = 0.2
-#: Run the task with only the task arm active (diff IK and reachability monitor): the idle arm is
-#: held at its initial angles by its joint PD instead of by diff IK at its initial pose - the same
-#: physics for an arm that does not move, without its two Python/QP callbacks every 10 ms
-#: (measured, push-one: cube error identical to 0.01 mm, real-time factor +15-25 %).
+#: Run the task with only the task arm active; the idle arm is held by its joint PD
+#: (decisions: "Only the task arm is active").
 TASK_ARM_ONLY = True
 
 
@@ -67,7 +67,7 @@ class Outcome:
     bad_contacts: list = field(default_factory=list)
     sim_seconds: float = 0.0
     wall_seconds: float = 0.0
-    log: RunLog | None = None
+    log: TaskLog | None = None
     diagram: object = None
     feasible: bool = True
     warnings: list = field(default_factory=list)
@@ -100,22 +100,11 @@ WHOLE_SCALING = "goal_shift"
 def learn(demo, task: str, scaling: str | None = WHOLE_SCALING, thesis_counts: bool = False):
     """Fit the task's whole-demonstration DMP.
 
-    Spatial scaling: the thesis's per-axis ``diag(g - y0)`` (2.4) rescales the whole z profile
-    by the ratio of new to demonstrated start height: a 2 cm higher start (up to 50 % of the cube,
-    3.2.3) drives the pusher 2 cm into the table or over the cube.  Measured on the ``start``
-    set (3 seeds): per-axis 2/3 reach, 2/3 push-one, 1/3 push-two; goal-shift (Hoffmann et al.
-    2009, which the forcing formulas offer) 3/3, 3/3, 2/3.  So goal-shift is the default here;
-    pass ``scaling="per_axis"`` for the thesis's.
-
-    ``thesis_counts=True`` uses the thesis's basis counts verbatim (3.2.1, 3.2.2: N_bfs/N_dbfs =
-    50/50 reach, 50/200 push-one, 500/200 push-two).  Those were chosen for the thesis's demos;
-    our scripted operator's push-one lasts ~40 s with two push legs, and 50 basis functions
-    (one per 0.8 s) round the corners of the push by 2-4 cm, which leaves the cube short of the
-    second leg's line (measured).  By default the counts are therefore the thesis's or
-    ``BASIS_PER_SECOND`` per second of demonstration, whichever is larger.
+    ``scaling`` defaults to goal-shift (Hoffmann et al. 2009); ``"per_axis"`` is the thesis's
+    ``diag(g - y0)`` (2.4).  The basis counts are the thesis's (3.2.1, 3.2.2) or
+    :data:`BASIS_PER_SECOND` per second of demonstration, whichever is larger;
+    ``thesis_counts=True`` takes the thesis's verbatim (decisions: "Task DMP scaling and basis counts").
     """
-    from ..dmp.learn import fit
-
     s = spec(task)
     n, nr = s.n_basis, s.rotation_basis
     if not thesis_counts:
@@ -139,8 +128,6 @@ START_WARN_DISTANCE = 0.10  # m
 
 def start_warnings(demo, X0: RigidTransform, side: str, scenario) -> list[str]:
     """Why the demonstration may not suit arm ``side`` starting at ``X0`` (empty if it does)."""
-    from ..station.workspace import reach_margin
-
     p0 = np.asarray(demo.positions[0], dtype=float)
     out = []
     d = float(np.linalg.norm(p0 - X0.translation()))
@@ -175,8 +162,6 @@ def dmp_step(model, scenario, time_step=DMP_TIME_STEP) -> float | None:
     ``alpha_y_dot dt / tau`` exceeds :data:`MAX_STEP_RATIO` for any part of the model (a short
     demonstration: small ``tau``) falls back to continuous state, with a log line.
     """
-    from ..dmp.phase import tau_for
-
     if time_step is None:
         return None
     if time_step == "control":
@@ -203,86 +188,134 @@ def command_dmp(model, X0: RigidTransform, goal, R_goal, scenario, coupling: boo
                 dmp_time_step=DMP_TIME_STEP):
     """The whole-demonstration DMP's Diagram as ``execute`` wires it: from the endpoint pose ``X0``
     to ``(goal, R_goal)``, phase stopping with ``coupling``, time mode from :func:`dmp_step`."""
-    from ..systems.builder import build_dmp_diagram
-
     return build_dmp_diagram(model, start=X0.translation(), goal=goal, start_orientation=X0.rotation().matrix(),
                              goal_orientation=R_goal, phase_stop_gain=PHASE_STOP_GAIN if coupling else 0.0,
                              time_step=dmp_step(model, scenario, dmp_time_step))
 
 
+@dataclass(frozen=True)
+class ExecutionOptions:
+    """How :func:`execute` runs a task, beside the task, scene, model and perturbation.
+
+    ``shove``: ``(body_name, force_W, t0, t1)``; ``coupling``: phase stopping; ``meshcat`` and
+    ``html``: record the run for a replay; ``segments``: the demonstration's segments (for the
+    sequenced execution); ``dmp_time_step``: see :func:`dmp_step`.
+    """
+
+    shove: tuple | None = None
+    coupling: bool = False
+    meshcat: object = None
+    html: object = None
+    segments: list | None = None
+    dmp_time_step: object = DMP_TIME_STEP
+
+
+@dataclass
+class _Setup:
+    """A task's scene before and after its perturbation, and the arm's start."""
+
+    scenario: object         # the demonstrated scene (push-two's cubes moved, see task_scene)
+    run_scenario: object     # the scene executed and judged: the perturbation as an override
+    geometry0: SceneGeometry
+    geometry: SceneGeometry
+    side: str
+    goal: np.ndarray
+    R_goal: np.ndarray
+
+
 def execute(task: str, scenario, model, demo, perturbation: Perturbation | None = None,
-            shove=None, coupling: bool = False, meshcat=None, html=None, segments=None,
-            dmp_time_step=DMP_TIME_STEP) -> Outcome:
+            options: ExecutionOptions | None = None, **option_fields) -> Outcome:
     """Run ``model`` (learned on ``demo``, recorded on ``scenario``) under ``perturbation``.
 
     With the demonstration's ``segments`` and a moved scene (or for pick-place, whose gripper acts
     between segments) the motion is the sequence of re-targeted segment DMPs of ``sequence.py``;
-    otherwise the whole-demonstration DMP's Diagram, as the thesis does, in the time mode
-    ``dmp_time_step`` (see :func:`dmp_step`).
+    otherwise the whole-demonstration DMP's Diagram, as the thesis does.
+
+    Parameters
+    ----------
+    task, scenario, model, demo
+        The task name, the loaded scenario the demonstration was recorded on, the learned model
+        and the demonstration.
+    perturbation
+        Start offset and placement (default: none).
+    options, option_fields
+        An :class:`ExecutionOptions`, or its fields as keywords.
+
+    Returns
+    -------
+    Outcome
+        The verdict with every check's numbers, the log and the simulated diagram.
     """
+    opts = dc.replace(options or ExecutionOptions(), **option_fields)
     pert = perturbation or Perturbation()
-    scenario = task_scene(task, scenario)
-    geometry0 = scene_geometry(scenario)
-    side = task_arm(scenario)
-    run_scenario = placed(scenario, cubes_xy=_full_cubes(geometry0, task, pert.cubes_xy),
-                          target_xy=pert.target_xy) if pert.moves_scene else scenario
-    geometry = scene_geometry(run_scenario)
-    run_scenario = station_scenario(run_scenario)
-    if TASK_ARM_ONLY and len(run_scenario.baxter.active_arms) > 1:
-        run_scenario = copy.deepcopy(run_scenario)
-        run_scenario.baxter.active_arms = [side]
-    goal = np.asarray(demo.positions[-1], dtype=float)
-    R_goal = np.asarray(demo.orientations[-1], dtype=float)
-    if task == "reach" and pert.cubes_xy:
-        k = task_cubes(task, geometry0)[0]
-        goal = goal + (geometry.cube_p(k) - geometry0.cube_p(k))
-    probe = build_rig(run_scenario, side)
-    q0 = probe.initial_arm()
-    X0 = probe.endpoint_pose()
-    q_start = None
+    setup = _setup(task, scenario, demo, pert)
+    side = setup.side
+    probe = build_rig(setup.run_scenario, side)
+    X0, q_start = probe.endpoint_pose(), None
     if any(pert.start_offset):
-        X0 = offset_pose(X0, pert.start_offset)
         try:
-            q_start = probe.solve_ik(X0, q0)
+            q_start = probe.solve_ik(offset_pose(X0, pert.start_offset), probe.initial_arm())
         except UnreachableGoalError as exc:
             return Outcome(task, False, f"infeasible start: {exc}", feasible=False)
         X0 = probe.endpoint_pose(q_start)
-    gripper = open_gripper(probe, side) if task == "reach" else None
-    sequenced = bool(segments) and (pert.moves_scene or task == "pick-place")
-    warnings = start_warnings(demo, probe.endpoint_pose(), side, scenario)
-    warnings += path_warnings(task, pert, segments, sequenced, coupling)
+    sequenced = bool(opts.segments) and (pert.moves_scene or task == "pick-place")
+    warnings = start_warnings(demo, probe.endpoint_pose(), side, setup.scenario)
+    warnings += path_warnings(task, pert, opts.segments, sequenced, opts.coupling)
     for w in warnings:
         log.warning("%s: %s", task, w)
-    if sequenced:
-        from .demonstrator import task_tool
-        from .sequence import plan_sequence
-
-        t, p, R, (gt, gw) = plan_sequence(task, demo, segments, geometry, task_tool(side, probe.endpoint_pose()), X0,
-                                          cubes=task_cubes(task, geometry0))
-        command = PoseSource(t, p, R)
-        if len(gt):
-            closed = probe.station.gripper_closed(side)
-            gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
-        motion_time = float(t[-1])
-    else:
-        command = command_dmp(model, X0, goal, R_goal, run_scenario, coupling, dmp_time_step)
-        motion_time = model.duration
-    rig = build_rig(run_scenario, side, command, gripper=gripper, shove=shove, meshcat=meshcat, coupling=coupling)
-    duration = motion_time + SETTLE + (3.0 if coupling else 0.0)
-    wall = time.perf_counter()
-    recording = meshcat is not None and html is not None
-    if recording:
-        meshcat.StartRecording()
-    run = rig.run(duration, q_arm0=q_start)
-    if recording:
-        meshcat.StopRecording()
-        meshcat.PublishRecording()
-    wall = time.perf_counter() - wall
-    out = judge(task, run, geometry, rig, side, goal_height=_grasp_height(demo, geometry0, task),
-                cubes=task_cubes(task, geometry0))
+    command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
+    rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
+                    coupling=opts.coupling)
+    run, wall = _simulate(rig, motion_time + SETTLE + (3.0 if opts.coupling else 0.0), q_start,
+                          opts.meshcat if opts.html is not None else None)
+    out = judge(task, run, setup.geometry, rig, side, goal_height=_grasp_height(demo, setup.geometry0, task),
+                cubes=task_cubes(task, setup.geometry0))
     out.sim_seconds, out.wall_seconds, out.log, out.diagram = float(run.t[-1]), wall, run, rig.diagram
     out.warnings = warnings
     return out
+
+
+def _setup(task: str, scenario, demo, pert: Perturbation) -> _Setup:
+    """The perturbed scene as one override of the demonstrated one, and the demonstrated goal."""
+    scenario = task_scene(task, scenario)
+    geometry0 = scene_geometry(scenario)
+    side = task_arm(scenario)
+    overrides = placement_overrides(scenario, cubes_xy=_full_cubes(geometry0, task, pert.cubes_xy),
+                                    target_xy=pert.target_xy) if pert.moves_scene else ""
+    if TASK_ARM_ONLY:
+        overrides += f"\nbaxter: {{active_arms: [{side}]}}\n"
+    run_scenario = apply_overrides(scenario, overrides, check_target=pert.target_xy is None)
+    geometry = scene_geometry(run_scenario)
+    goal = np.asarray(demo.positions[-1], dtype=float)
+    if task == "reach" and pert.cubes_xy:
+        k = task_cubes(task, geometry0)[0]
+        goal = goal + (geometry.cube_p(k) - geometry0.cube_p(k))
+    return _Setup(scenario, run_scenario, geometry0, geometry, side, goal,
+                  np.asarray(demo.orientations[-1], dtype=float))
+
+
+def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, sequenced: bool):
+    """The pose source of the run, its gripper schedule and the motion's duration."""
+    side = setup.side
+    gripper = open_gripper(probe, side) if task == "reach" else None
+    if not sequenced:
+        command = command_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, opts.coupling,
+                              opts.dmp_time_step)
+        return command, gripper, model.duration
+    tool = task_tool(side, probe.endpoint_pose())
+    t, p, R, (gt, gw) = plan_sequence(task, demo, opts.segments, setup.geometry, tool, X0,
+                                      cubes=task_cubes(task, setup.geometry0))
+    if len(gt):
+        closed = probe.station.gripper_closed(side)
+        gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
+    return PoseSource(t, p, R), gripper, float(t[-1])
+
+
+def _simulate(rig, duration: float, q_start, meshcat):
+    """Run the rig for ``duration`` s (recording into ``meshcat`` if given); (log, wall seconds)."""
+    wall = time.perf_counter()
+    run = rig.run(duration, q_arm0=q_start, record=meshcat)
+    return run, time.perf_counter() - wall
 
 
 def check_cubes_xy(task: str, geometry, cubes_xy) -> None:
@@ -309,8 +342,8 @@ def _grasp_height(demo, geometry, task) -> float:
     return float(demo.positions[-1][2] - geometry.cube_p(k)[2])
 
 
-def judge(task: str, run: RunLog, geometry, rig, side: str, goal_height: float, cubes=None) -> Outcome:
-    """All success checks of issue 4 item 2 on a run's log (for the task's ``cubes``, by index)."""
+def judge(task: str, run: TaskLog, geometry, rig, side: str, goal_height: float, cubes=None) -> Outcome:
+    """All success checks on a run's log (for the task's ``cubes``, by index)."""
     ks = task_cubes(task, geometry) if cubes is None else list(cubes)
     cubes = []
     lower, upper = rig.baxter.position_limits(side)
@@ -327,8 +360,6 @@ def judge(task: str, run: RunLog, geometry, rig, side: str, goal_height: float, 
                                     geometry, height=goal_height)
         ok, reason = reach.ok, "" if reach.ok else "endpoint not grasp-ready at the cube"
     else:
-        from .specs import target_slots
-
         target = geometry.target
         for k, _slot in zip(ks, target_slots(geometry, len(ks))):
             X = run.cubes[names[k]][-1]
@@ -344,12 +375,6 @@ def judge(task: str, run: RunLog, geometry, rig, side: str, goal_height: float, 
 
 def run_case(case) -> dict:
     """One validation case (see :mod:`.validate`): load model and demo, perturb, execute, judge."""
-    from ..demonstrations.io import load_demonstration
-    from ..dmp.model import load
-    from ..station.scenario import load_scenario
-    from .demonstrator import load_segments
-    from .perturbations import draw
-
     scenario = task_scene(case.task, load_scenario(case.scenario))
     demo = load_demonstration(case.demo)
     model = load(case.model)
