@@ -287,18 +287,8 @@ def build_station_with_handle(scenario: Scenario | str | Path | None = None,
 
 
 def build_station(scenario: Scenario | str | Path | None = None, meshcat=None) -> Diagram:
-    """The whole station as one Diagram named ``station``.
-
-    Parameters
-    ----------
-    scenario, meshcat
-        As for :func:`add_station`.
-
-    Returns
-    -------
-    Diagram
-        Every input and output of the :class:`Station` exported under its dotted name.
-    """
+    """The whole station as one Diagram named ``station`` (``scenario``, ``meshcat``: as for
+    :func:`add_station`), every port of the :class:`Station` exported under its dotted name."""
     return build_station_with_handle(scenario, meshcat)[0]
 
 

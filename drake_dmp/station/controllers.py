@@ -7,24 +7,14 @@ Data path of one arm (``side``)::
     gripper_width ─────────────────────────────▶ BaxterCommand (all 19 q) ◀───────┘
                        ─▶ StateInterpolatorWithDiscreteDerivative ─▶ [q_d, v_d] ─▶ plant desired state
 
-* Diff IK runs on a *controller plant* of Baxter alone.  Its parameters set the joint position
-  limits and the velocity limits explicitly (``DifferentialInverseKinematicsParameters`` does not read
-  them from the plant): the active arm's joints get the sheet's limits (velocities scaled by
-  ``control.velocity_limit_scale``), every other joint (head, the other arm, fingers) gets zero
-  velocity, so it is held still.  The integrator integrates its own command (open loop), as Drake
-  recommends against feeding back measured positions (drake#9773).
-* Joint-level control uses the plant's PD-controlled actuators (``JointActuator.set_controller_gains``;
-  SAP treats the PD term implicitly) fed with the desired state.  Gravity is off for Baxter's
-  bodies (the cubes keep it), as the real robot compensates it (decisions: "No gravity on
-  Baxter's links"); the model's effort limits still clamp the PD output.
-* The gripper command is the inner jaw gap in metres, clipped to the hand's range (a width outside
-  it is logged once per hand; ``Station.gripper_closed(side)``/``gripper_open(side)`` give the ends).  Each pad's
-  squeezing force is limited to ``control.gripper_force_limit`` (the finger actuator's effort limit
-  is twice that, as the coupler shares the actuator force between the two fingers).
-* An unreachable target: diff IK respects the position limits, so the joints stop at the limits;
-  :class:`~drake_dmp.station.monitor.ReachabilityMonitor` flags it (Drake's diff-IK status and the
-  progress of the command error), and flags a *blocked* arm (measured endpoint away from the
-  command) and joint speeds past the limits; layout of ``ik_status`` in :mod:`.monitor`.
+* Diff IK runs on a *controller plant* of Baxter alone, with explicit limits: the active arm's
+  joints get the model's limits (velocities scaled by ``control.velocity_limit_scale``), every
+  other joint zero velocity, so it is held.  It integrates its own command (open loop, drake#9773).
+* Joints follow the desired state through the plant's PD actuators (implicit in SAP).  Gravity
+  is off for Baxter's bodies, as the real robot compensates it (decisions: "No gravity on
+  Baxter's links").
+* The gripper command is the inner jaw gap [m], clipped to the hand's range (logged once per
+  hand); each pad squeezes with at most ``control.gripper_force_limit``.
 """
 
 from __future__ import annotations

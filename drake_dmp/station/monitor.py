@@ -18,19 +18,13 @@
 
 Criteria (tolerances in :class:`~drake_dmp.station.scenario.ControlConfig`):
 
-* *unreachable*: the command is off target (``unreachable_position_tol`` / ``_angle_tol_deg``) and,
-  for ``unreachable_after`` seconds, either Drake's ``DoDifferentialInverseKinematics`` (same
-  parameters as the integrator) reports "stuck"/"no solution", or - for a target that stayed put
-  that long - the error shrank by less than the fraction ``unreachable_progress``.  A stuck but
-  creeping command (the error falling by a few mm/s: the integrator's velocity scaling near a
-  limit) is thus flagged, while a long velocity-limited move (large relative progress) is not.
-* *blocked*: the measured endpoint differs from the command's FK by more than
-  ``blocked_position_tol`` / ``_angle_tol_deg`` for ``unreachable_after`` seconds (the arm is
-  pressed against the table, a cube or itself; for a converged command that is the measured
-  error staying large).  Diff IK integrates its own command (open loop), so it never sees this.
-* *velocity_ratio* > 1 means the PD tracking drove a joint past the sheet's velocity limit (the
-  plant does not enforce velocity limits; diff IK's command stays below
-  ``control.velocity_limit_scale`` of them); it is logged once per arm.
+* *unreachable*: the command is off target for ``unreachable_after`` seconds while Drake's
+  ``DoDifferentialInverseKinematics`` reports "stuck"/"no solution", or while the error of a
+  target that stayed put shrank by less than the fraction ``unreachable_progress`` (a stuck but
+  creeping command is flagged, a long velocity-limited move is not);
+* *blocked*: the measured endpoint stays away from the command's FK for ``unreachable_after``
+  seconds (pressed against the table, a cube or itself);
+* *velocity_ratio* > 1: the PD tracking drove a joint past its velocity limit (logged once).
 
 Each flag change is logged (warning when raised).
 """

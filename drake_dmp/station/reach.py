@@ -27,6 +27,7 @@ from ..errors import UnreachableGoalError
 from . import facts
 from .baxter import add_baxter
 from .ik import solve_arm_ik_on
+from .workspace import REACH_BEARINGS_DEG, REACH_HEIGHTS_BELOW_BASE
 
 log = logging.getLogger(__name__)
 
@@ -106,10 +107,6 @@ def reach_table(bearings_deg, heights_below_base, base_height: float = 0.93) -> 
 
 
 if __name__ == "__main__":  # pragma: no cover - regenerates the numbers of workspace.py
-    import sys
-
-    logging.basicConfig(level=logging.INFO, stream=sys.stderr)
-    from .workspace import REACH_BEARINGS_DEG, REACH_HEIGHTS_BELOW_BASE
-
+    logging.basicConfig(level=logging.INFO)
     table = reach_table(REACH_BEARINGS_DEG, REACH_HEIGHTS_BELOW_BASE)
     print(np.array2string(table, precision=2, separator=", "))

@@ -6,10 +6,8 @@ gripper down, at a point ``REACH_HEIGHTS_BELOW_BASE`` below the base, along the 
 ``REACH_BEARINGS_DEG`` (0 = straight ahead, positive towards +y); 1 cm resolution.  The right
 arm is the mirror image (bearing -> -bearing).  Pure Python: no pydrake needed.
 
-The reach hardly depends on the bearing (the s0 joint turns the whole arm): 0.81 m at 5 cm below
-the base, 0.79 m at 15 cm (the default table's cube centres), 0.76 m at 25 cm, 0.72 m at 35 cm,
-2-3 cm less at -75 deg (across the body); beyond +-75 deg it is not tabulated (0).  With the default table (top 0.78 m, base 0.93 m) a cube
-on the centre line is reachable up to x ~ 0.81 m; the table's far edge (x = 1.0 m) is not.
+The reach hardly depends on the bearing; with the default table (top 0.78 m, base 0.93 m) a cube
+on the centre line is reachable up to x ~ 0.81 m, the table's far edge (x = 1.0 m) is not.
 """
 
 from __future__ import annotations

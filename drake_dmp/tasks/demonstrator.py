@@ -43,7 +43,7 @@ class Segment:
 class Recording:
     demo: object            # Demonstration
     signal: OperatorSignal  # what the operator commanded
-    log: TaskLog             # what the station executed
+    log: TaskLog            # what the station executed
     geometry: SceneGeometry
     side: str
     segments: list[Segment]

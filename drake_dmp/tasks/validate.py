@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ParameterError, field_error
+from .execution import run_case
 from .perturbations import FIXED_CASES, SETS, TASK_SETS
 
 log = logging.getLogger(__name__)
@@ -71,8 +72,6 @@ def plan(tasks: Iterable[str], sets: Iterable[str] | None, seeds: int) -> list[t
 
 def _run_case(case: Case) -> dict:
     """Run one case in a worker; never raises (a crash is a failed row with its error)."""
-    from .execution import run_case
-
     try:
         return run_case(case)
     except Exception as exc:
