@@ -15,7 +15,7 @@ seed gives the same case):
 ``start30``
     the same with up to 30 deg for the Euler components that barely change in the demonstration
     (ibid.).  Some of these starts are outside the arm's reach (the neutral pose cannot tilt its
-    wrist 30 deg); the runner reports them as infeasible, not as DMP failures.
+    wrist 30 deg); execute reports them as infeasible, not as DMP failures.
 ``placement``
     cubes and target where the demonstration never put them (beyond the thesis), executed by
     sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012) and roto-dilation

@@ -1,6 +1,6 @@
-"""The task runner's DMP in the thesis's discrete mode, two steps per diff-IK period (issue 5 item 5).
+"""The task execution's DMP in the thesis's discrete mode, two steps per diff-IK period.
 
-Budget: a few seconds (no contact simulation: the runner's Diagram is simulated on its own).
+Budget: a few seconds (no contact simulation: the execution's Diagram is simulated on its own).
 """
 
 import numpy as np

@@ -40,7 +40,7 @@ def test_push_one_succeeds_and_off_table_target_fails(push_one, scenario):
     _, _, out = push_one
     assert out.success, out.reason
     assert out.cubes[0].error_xy < 0.03 and out.limits.ok and not out.bad_contacts
-    # the run drives the task arm only (runner.TASK_ARM_ONLY) with the DMP in discrete mode
+    # the run drives the task arm only (execution.TASK_ARM_ONLY) with the DMP in discrete mode
     assert out.diagram.HasSubsystemNamed("baxter.right.diff_ik")
     assert not out.diagram.HasSubsystemNamed("baxter.left.diff_ik")
     assert out.diagram.GetSubsystemByName("dmp").time_step == scenario.control.diff_ik_period / CONTROL_SUBSTEPS
