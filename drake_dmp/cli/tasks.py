@@ -36,7 +36,7 @@ def _source(args, scenario, task):
     from ..demonstrations.io import load_demonstration
     from ..dmp.model import load
     from ..tasks.demonstrator import load_segments, record
-    from ..tasks.runner import learn
+    from ..tasks.execution import learn
 
     if args.model:
         model = load(args.model)
@@ -51,7 +51,7 @@ def _source(args, scenario, task):
 def simulate_command(args) -> int:
     from ..station.scenario import load_scenario
     from ..tasks.perturbations import Perturbation
-    from ..tasks.runner import check_cubes_xy, execute
+    from ..tasks.execution import check_cubes_xy, execute
     from ..tasks.scene import scene_geometry, task_scene
 
     t0 = time.perf_counter()
@@ -116,7 +116,7 @@ def demo_command(args) -> int:
     from ..station.scenario import load_scenario
     from ..tasks.demonstrator import record, save_segments
     from ..tasks.perturbations import Perturbation
-    from ..tasks.runner import execute, learn
+    from ..tasks.execution import execute, learn
 
     task = "push-one"
     out = Path(args.out)
@@ -160,7 +160,7 @@ def validate_command(args) -> int:
     from ..demonstrations.io import save_demonstration
     from ..station.scenario import load_scenario
     from ..tasks.demonstrator import record, save_segments
-    from ..tasks.runner import learn
+    from ..tasks.execution import learn
     from ..tasks.validate import Case, markdown, plan, run_cases, summarize, write_tables
 
     out = Path(args.out)

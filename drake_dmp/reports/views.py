@@ -156,7 +156,7 @@ def dress_run(meshcat, outcome, demonstration=None, perturbation=None) -> dict:
     meshcat : pydrake.geometry.Meshcat
         The Meshcat that recorded the run.
     outcome : Outcome
-        What :func:`drake_dmp.tasks.runner.execute` returned (its log holds the executed path).
+        What :func:`drake_dmp.tasks.execution.execute` returned (its log holds the executed path).
     demonstration : numpy.ndarray or None
         The demonstration's endpoint positions ``(T, 3)`` in the world frame.
     perturbation : Perturbation or None

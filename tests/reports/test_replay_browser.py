@@ -23,7 +23,7 @@ from pydrake.math import RigidTransform
 from drake_dmp.reports import views
 from drake_dmp.reports.replay import new_meshcat, write_html
 from drake_dmp.station.camera import frame_station, project
-from drake_dmp.station.run import StationRun
+from drake_dmp.station.harness import StationHarness
 
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome")
 WIDTH, HEIGHT = 1280, 800
@@ -72,7 +72,7 @@ def shots(tmp_path_factory):
     chromium = _chromium()
     folder = tmp_path_factory.mktemp("browser")
     meshcat = new_meshcat()
-    run = StationRun.make("default", meshcat=meshcat)  # add_station frames the camera on the task
+    run = StationHarness.make("default", meshcat=meshcat)  # add_station frames the camera on the task
     X0 = run.station.initial_endpoint_pose("left")
     meshcat.StartRecording()
     run.fix("baxter.left.X_WE_desired", RigidTransform(X0.rotation(), X0.translation() + MOVE))

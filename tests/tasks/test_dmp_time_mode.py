@@ -1,6 +1,6 @@
-"""The task runner's DMP in the thesis's discrete mode, two steps per diff-IK period (issue 5 item 5).
+"""The task execution's DMP in the thesis's discrete mode, two steps per diff-IK period.
 
-Budget: a few seconds (no contact simulation: the runner's Diagram is simulated on its own).
+Budget: a few seconds (no contact simulation: the execution's Diagram is simulated on its own).
 """
 
 import numpy as np
@@ -13,7 +13,7 @@ from drake_dmp.dmp import so3
 from drake_dmp.errors import ParameterError
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.systems.simulate import simulate_dmp
-from drake_dmp.tasks.runner import CONTROL_SUBSTEPS, MAX_STEP_RATIO, command_dmp, dmp_step, learn
+from drake_dmp.tasks.execution import CONTROL_SUBSTEPS, MAX_STEP_RATIO, command_dmp, dmp_step, learn
 
 
 def _demo(duration: float) -> Demonstration:
