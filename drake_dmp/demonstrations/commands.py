@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..dmp import so3
+from ..dmp import rotations
 from ..dmp.rollout import MAX_SAMPLES
 from ..errors import ParameterError, field_error
 from .io import load_demonstration, write_rollout_csv
@@ -95,7 +95,7 @@ def _quaternion_matrix(q, option: str):
         raise field_error(ParameterError, option, ",".join(map(str, q)), "must be finite")
     if np.linalg.norm(q) < 1e-9:
         raise field_error(ParameterError, option, ",".join(map(str, q)), "quaternion has zero norm")
-    return so3.quat_to_matrix(q / np.linalg.norm(q))
+    return rotations.quat_to_matrix(q)
 
 
 def _point(value, option: str, columns: tuple[str, ...] | None):

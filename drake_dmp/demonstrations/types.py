@@ -10,8 +10,9 @@ naming the field (and the sample index) and the offending value.
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
-from ..dmp import so3
+from ..dmp import rotations
 from ..errors import DemonstrationError, ParameterError, field_error
 
 AXES = ("x", "y", "z")
@@ -123,7 +124,7 @@ class Demonstration:
             if r.shape[0] != n:
                 raise field_error(DemonstrationError, "orientations", f"{r.shape[0]} matrices",
                                   f"length differs from t ({n} samples)")
-            orientations = _frozen(so3.check_rotations(r, "orientations"))
+            orientations = _frozen(rotations.check_rotations(r, "orientations"))
         self._t = _frozen(t)
         self._positions = positions
         self._orientations = orientations
@@ -139,7 +140,7 @@ class Demonstration:
             q = _as_float(quaternions, "quaternions")
             if q.ndim != 2:
                 raise field_error(DemonstrationError, "quaternions", q.shape, "must be (T, 4)")
-            r = so3.quat_to_matrix(so3.check_quaternions(q, "quaternions"))
+            r = rotations.quat_to_matrix(rotations.check_quaternions(q, "quaternions"))
         return cls(t, positions, r, position_columns, name)
 
     @classmethod
@@ -151,7 +152,7 @@ class Demonstration:
             if a.ndim != 2 or a.shape[1] != 3:
                 raise field_error(DemonstrationError, "angles", a.shape, "must be (T, 3)")
             _check_finite(a, "angles")
-            r = so3.euler_zyx_to_matrix(a)
+            r = Rotation.from_euler("ZYX", a).as_matrix()
         return cls(t, positions, r, position_columns, name)
 
     # --- data -----------------------------------------------------------------------------
@@ -184,14 +185,14 @@ class Demonstration:
         """``(T, 4)`` unit quaternions ``(w, x, y, z)`` with continuous signs (``q_i . q_{i-1} >= 0``)."""
         if self._orientations is None:
             return None
-        return so3.sequence_quaternions(self._orientations)
+        return rotations.quaternion_path(self._orientations)
 
     @property
     def euler_zyx(self) -> np.ndarray | None:
         """``(T, 3)`` Euler ZYX angles (A.7-A.9), each unwrapped over time."""
         if self._orientations is None:
             return None
-        return so3.sequence_euler_zyx(self._orientations)
+        return rotations.euler_zyx_path(self._orientations)
 
     # --- derived --------------------------------------------------------------------------
     def resampled(self, n_samples: int | None = None, dt: float | None = None) -> Demonstration:

@@ -63,7 +63,7 @@ def angular_velocity(t, r, smooth: float | None = None) -> tuple[np.ndarray, np.
     t = np.asarray(t, dtype=float)
     r = np.asarray(r, dtype=float)
     dt = np.diff(t)
-    mid = so3.log_so3(r[1:] @ np.swapaxes(r[:-1], -1, -2)) / dt[:, None]
+    mid = so3.rotation_error(r[1:], r[:-1]) / dt[:, None]
     if len(t) == 2:
         omega = np.repeat(mid, 2, axis=0)
     else:

@@ -66,7 +66,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import DemonstrationError, ParameterError, field_error
-from . import dynamics, so3
+from . import dynamics, rotations, so3
 from .basis import time_width
 from .derivatives import angular_velocity, time_derivatives
 from .lwr import GLOBAL_RIDGE, REGRESSIONS, RIDGE, regress
@@ -249,7 +249,7 @@ def _fit_linear(series, columns, n_basis, cfg: Preset, horizon, size, smooth, na
 
 def _continuous_quaternions(r: np.ndarray) -> np.ndarray:
     """The demonstration's quaternion path, continuous in sign, from ``matrix_to_quat(R_0)``."""
-    return so3.quat_continuous(so3.matrix_to_quat(r))
+    return rotations.quaternion_path(r)
 
 
 def _quat_error_series(r: np.ndarray) -> np.ndarray:
@@ -267,7 +267,7 @@ HALF_TURN_MARGIN = np.radians(5.0)  # the matrix DMP fails from ~0.5 deg short o
 #: Ude's "quaternion" kind amplifies errors once |gamma| > pi (.orientation_log); 2-s minimum-jerk
 #: turns (400 samples, max error): 325 deg 0.02, 330 deg 0.14-0.18, 335 deg 4-13, 340 deg 111 deg.
 UDE_TURN_LIMIT = np.radians(330.0)
-#: Both quaternion kinds lose the error's axis at a full turn (q_g * conj(q_0) = -1: quat_log's
+#: Both quaternion kinds lose the error's axis at a full turn (q_g * conj(q_0) = -1: quat_error's
 #: |v| < 1e-12 branch, D -> 0); "log_quaternion" measured fine at 360 - 1e-7 deg, 21-149 deg off at
 #: 360 - 1e-9 deg.  A demonstration this close to a full turn from its goal is refused.
 FULL_TURN_MARGIN = 1e-6  # rad
@@ -277,7 +277,7 @@ def _turn_angles(r: np.ndarray) -> np.ndarray:
     """``|2 log(q_g * conj(q(t)))|`` on the continuous quaternion path, in ``[0, 2 pi]``, computed as
     ``2 atan2(|v|, w)`` so that it stays right at a full turn (where the log's vector is lost)."""
     q = _continuous_quaternions(r)
-    p = so3.quat_multiply(q[-1], so3.quat_conjugate(q))
+    p = so3.relative_quaternion(q[-1], q)
     return 2.0 * np.arctan2(np.linalg.norm(p[:, 1:], axis=-1), p[:, 0])
 
 
@@ -346,7 +346,7 @@ def _fit_axes(series, rotation_basis, cfg: Preset, horizon, smooth) -> Orientati
     if len(counts) != 3:
         raise field_error(ParameterError, "rotation_basis", rotation_basis, "needs one count or three")
     counts = [_count(c, "rotation_basis", cfg.rotation_basis) for c in counts]
-    angles = [(t, np.unwrap(so3.matrix_to_euler_zyx(r), axis=0)) for t, r in series]
+    angles = [(t, rotations.euler_zyx_path(r)) for t, r in series]
     size = float(np.ptp(angles[0][1], axis=0).max())
     axes = tuple(_fit_linear([(t, a[:, [j]]) for t, a in angles], (EULER_COLUMNS[j],), counts[j], cfg,
                              horizon, size, smooth, "rotation_basis") for j in range(3))
@@ -406,7 +406,7 @@ def fit(demo_or_demos, n_basis=None, rotation_basis=None, orientation: str = "ma
         model.translation = _fit_linear(list(zip(times, pos)), cols, n_basis, cfg, horizon, size, smooth)
     if rot[0] is not None:
         for i, r in enumerate(rot):
-            so3.check_rotations(r, f"demos[{i}].orientations")
+            rotations.check_rotations(r, f"demos[{i}].orientations")
         series = list(zip(times, rot))
         if orientation == "axes":
             model.orientation = _fit_axes(series, rotation_basis if rotation_basis is not None else cfg.rotation_basis,

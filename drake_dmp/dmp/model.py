@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import ModelFileError, field_error
 from ..fileio import atomic_output, plain
-from . import dynamics, so3
+from . import dynamics, rotations, so3
 from .basis import PLACEMENTS, centers_and_widths
 
 FORMAT = "drake-dmp-model"
@@ -123,14 +123,14 @@ class OrientationDmp:
         """The demonstrated turn ``q_g * conj(q_0)`` on S^3 (quaternion kind with a stored goal)."""
         if self.kind not in QUATERNION_KINDS or self.goal_quaternion is None:
             return None
-        return so3.quat_multiply(self.goal_quaternion, so3.quat_conjugate(so3.matrix_to_quat(self.start)))
+        return so3.relative_quaternion(self.goal_quaternion, rotations.matrix_to_quat(self.start))
 
     def quaternions(self, start_r=None, goal_r=None) -> tuple[np.ndarray, np.ndarray]:
         """``(q_0, q_g)`` of a movement: ``q_0`` with ``w >= 0``, ``q_g`` signed by :func:`.so3.goal_quaternion`."""
         r0 = self.start if start_r is None else np.asarray(start_r, float)
         rg = self.goal if goal_r is None else np.asarray(goal_r, float)
-        q0 = so3.matrix_to_quat(r0)
-        return q0, so3.goal_quaternion(q0, so3.matrix_to_quat(rg), self.turn())
+        q0 = rotations.matrix_to_quat(r0)
+        return q0, so3.goal_quaternion(q0, rotations.matrix_to_quat(rg), self.turn())
 
     def displacement(self, start_r=None, goal_r=None) -> np.ndarray:
         """The initial error of a movement, the ``D`` of 2.15: ``log(R_g R_0^T)`` (norm <= pi), or
@@ -167,14 +167,14 @@ class Trajectory:
         """``(T, 4)`` unit quaternions ``(w, x, y, z)`` with continuous signs."""
         if self.orientations is None:
             return None
-        return so3.sequence_quaternions(self.orientations)
+        return rotations.quaternion_path(self.orientations)
 
     @property
     def euler_zyx(self) -> np.ndarray | None:
         """``(T, 3)`` Euler ZYX angles ``(alpha, beta, gamma)`` (A.7-A.9), unwrapped in time."""
         if self.orientations is None:
             return None
-        return so3.sequence_euler_zyx(self.orientations)
+        return rotations.euler_zyx_path(self.orientations)
 
 
 # --------------------------------------------------------------------------------------------
@@ -387,7 +387,7 @@ def _orientation_from(r: _Reader) -> OrientationDmp:
     basis = _basis_from(r.sub("basis"))
     start, goal = r.array("start", (3, 3)), r.array("goal", (3, 3))
     for name, mat in (("start", start), ("goal", goal)):
-        if so3.orthonormality_error(mat) > 1e-6 or np.linalg.det(mat) < 0:
+        if rotations.orthonormality_error(mat) > 1e-6 or np.linalg.det(mat) < 0:
             raise field_error(ModelFileError, r.prefix + name, mat.round(4).tolist(), "is not a rotation matrix")
     axes = None
     if kind == "axes":
@@ -399,7 +399,7 @@ def _orientation_from(r: _Reader) -> OrientationDmp:
     goal_q = None  # optional: files written before it existed take the shortest way (w >= 0)
     if kind in QUATERNION_KINDS and r.data.get("goal_quaternion") is not None:
         goal_q = r.array("goal_quaternion", (4,))
-        if abs(np.linalg.norm(goal_q) - 1.0) > 1e-6 or not np.allclose(so3.quat_to_matrix(goal_q), goal, atol=1e-6):
+        if abs(np.linalg.norm(goal_q) - 1.0) > 1e-6 or not np.allclose(rotations.quat_to_matrix(goal_q), goal, atol=1e-6):
             raise field_error(ModelFileError, r.prefix + "goal_quaternion", goal_q.tolist(),
                               "must be a unit quaternion of the goal rotation")
     return OrientationDmp(kind, _gains_from(r.sub("gains")), basis, r.array("weights", (basis.size, 3)),

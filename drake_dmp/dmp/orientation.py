@@ -38,9 +38,10 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.signal import lfilter
+from scipy.spatial.transform import Rotation
 
 from ..errors import ParameterError, field_error
-from . import dynamics, so3
+from . import dynamics, rotations, so3
 from .basis import time_width
 from .phase import phase
 from .translation import (
@@ -123,7 +124,7 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="etd", substeps=None, fine
             fine_forcing = None
         if z is None:
             raise _full_turn_error(o, r0, rg, method, n_sub)
-        return so3.exp_so3(z[:, :3]) @ rg, z[:, 3:6]  # R = exp(-[gamma]x) R_g, e = -gamma
+        return Rotation.from_rotvec(z[:, :3]).as_matrix() @ rg, z[:, 3:6]  # R = exp(-[gamma]x) R_g, e = -gamma
     if method == "rk4":
         kk, dd, uu = _linear_coefficients(tau, gains)  # omega' = kk gamma - dd omega + uu F
         n_sub = substeps or _rk4_substeps(t[1] - t[0], kk, dd)
@@ -136,7 +137,7 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="etd", substeps=None, fine
         except _FullTurn:
             raise _full_turn_error(o, r0, rg, method, n_sub) from None
         gamma, omega = gam[:, :3], gam[:, 3:]
-        r = so3.exp_so3(-gamma) @ rg
+        r = Rotation.from_rotvec(-gamma).as_matrix() @ rg
         return r, omega
     if method == "thesis":
         dt = t[1] - t[0]
@@ -160,7 +161,7 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="etd", substeps=None, fine
                 q, omega[i] = dynamics.thesis_step(q, omega[i - 1], acc, dt, so3.advance_quaternion)
                 quats[i] = q
         if not wrap:
-            r[1:] = so3.quat_to_matrix(quats[1:])
+            r[1:] = rotations.quat_to_matrix(quats[1:])
         return r, omega
     if method == "rk":
         return _rk_reference(o, t, tau, r0, rg, w0, force)
@@ -404,23 +405,18 @@ def _rk_reference(o, t, tau, r0, rg, w0, force):
         else:
             r = s[:9].reshape(3, 3)
             err = so3.rotation_error(rg, r)
-            head = (so3.hat(w) @ r).reshape(-1)
+            head = np.cross(w, r.T).T.reshape(-1)  # [omega]x R, column by column
         acc = dynamics.transformation_acceleration(err, w, f, tau, gains.alpha_y_dot, gains.alpha_y)
         return np.concatenate([head, acc])
 
     s0 = np.concatenate([q0 if quat else r0.reshape(-1), w0])
     sol = solve_ivp(rhs, (t[0], t[-1]), s0, method="DOP853", t_eval=t, rtol=1e-11, atol=1e-12)
     if quat:
-        r = so3.quat_to_matrix(sol.y[:4].T)
+        r = rotations.quat_to_matrix(sol.y[:4].T)
     else:
         u, _, vt = np.linalg.svd(sol.y[:9].T.reshape(-1, 3, 3))
         r = u @ vt  # nearest rotation (the ODE drifts off SO(3) by ~rtol)
     return r, sol.y[-3:].T
-
-
-def _near(angle: float, ref: float) -> float:
-    """``angle + 2 pi n`` closest to ``ref``."""
-    return angle + 2.0 * math.pi * round((ref - angle) / (2.0 * math.pi))
 
 
 def axes_rollout(o, t, tau, r0, rg, w0, method, substeps):
@@ -430,15 +426,15 @@ def axes_rollout(o, t, tau, r0, rg, w0, method, substeps):
     rates0 = euler_rates_from_omega(e0, w0)
     angles, rates = [], []
     for j, axis in enumerate(o.axes):
-        a0 = _near(float(e0[j]), float(axis.start[0]))
-        ag = _near(float(eg[j]), a0 + float(axis.goal[0] - axis.start[0]))
+        a0 = float(rotations.nearest_branch(e0[j], axis.start[0]))
+        ag = float(rotations.nearest_branch(eg[j], a0 + axis.goal[0] - axis.start[0]))
         S, b = axis.scaling_terms([a0], [ag])
         y, v, _ = translation_rollout(axis, t, tau, np.array([a0]), np.array([ag]), np.array([rates0[j]]),
                                       S, b, tmethod, substeps)
         angles.append(y[:, 0])
         rates.append(v[:, 0])
     angles, rates = np.stack(angles, -1), np.stack(rates, -1)
-    return so3.euler_zyx_to_matrix(angles), omega_from_euler_rates(angles, rates)
+    return Rotation.from_euler("ZYX", angles).as_matrix(), omega_from_euler_rates(angles, rates)
 
 
 def omega_from_euler_rates(angles, rates) -> np.ndarray:

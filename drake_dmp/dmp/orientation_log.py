@@ -26,6 +26,7 @@ demonstration's ``omega``.  The Drake Diagram builds it the same way: a Transfor
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from . import so3
 from .translation import translation_rollout
@@ -42,7 +43,7 @@ def log_quaternion_rollout(o, t, tau, r0, rg, w0, method="exact", substeps=None,
     S, b = view.scaling_terms(y0, np.zeros(3))
     y, v, _ = translation_rollout(view, t, tau, y0, np.zeros(3), v0, S, b, method, substeps,
                                   fine_forcing=fine_forcing)
-    return so3.exp_so3(y) @ rg, so3.omega_from_log_error_rate(-y, -v)
+    return Rotation.from_rotvec(y).as_matrix() @ rg, so3.omega_from_log_error_rate(-y, -v)
 
 
 def log_state(o, r0, rg, w0) -> tuple[np.ndarray, np.ndarray]:

@@ -60,7 +60,7 @@ import math
 import numpy as np
 
 from ..errors import DemonstrationError, ParameterError, field_error
-from . import dynamics, so3
+from . import dynamics, rotations
 from .orientation import (  # noqa: F401 (API)
     ORIENTATION_METHODS,
     axes_rollout,
@@ -202,9 +202,9 @@ def as_rotation(value, name: str) -> np.ndarray:
     arr = np.asarray(value, dtype=float)
     try:
         if arr.shape == (4,):
-            return so3.quat_to_matrix(so3.check_quaternions(arr, name))
+            return rotations.quat_to_matrix(rotations.check_quaternions(arr, name))
         if arr.shape == (3, 3):
-            return so3.check_rotations(arr, name)
+            return rotations.check_rotations(arr, name)
     except DemonstrationError as exc:  # the shared checks raise DemonstrationError: re-type it
         raise ParameterError(str(exc)) from None
     raise field_error(ParameterError, name, arr.shape, "must be a 3x3 rotation matrix or a (w,x,y,z) quaternion")

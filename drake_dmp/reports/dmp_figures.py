@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..dmp import so3
+from ..dmp import rotations
 from ..errors import ParameterError, field_error
 
 log = logging.getLogger(__name__)
@@ -112,7 +112,7 @@ def rotation_entries_over_time(curves, title: str | None = None, path=None):
 def _euler(m) -> np.ndarray:
     e = getattr(m, "euler_zyx", None)
     if e is None:
-        e = np.unwrap(so3.matrix_to_euler_zyx(np.asarray(m.orientations, float)), axis=0)
+        e = rotations.euler_zyx_path(np.asarray(m.orientations, float))
     return np.asarray(e, float)
 
 

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..dmp.rotations import nearest_branch
 from ..dmp.so3 import matrix_to_euler_zyx
-from ..tasks.operator import nearest_branch
 
 log = logging.getLogger(__name__)
 

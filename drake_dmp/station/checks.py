@@ -14,6 +14,7 @@ import time
 import numpy as np
 from pydrake.math import RigidTransform
 
+from ..dmp.rotations import rotation_angle
 from . import contacts
 from .facts import JAW_GAP_CLOSED
 from .geometry import tilt_deg  # public here too (one formula: geometry.tilt_deg)
@@ -24,7 +25,7 @@ from .scenario import Scenario, load_scenario
 
 def angle_deg(Xa: RigidTransform, Xb: RigidTransform) -> float:
     """Angle of the relative rotation between two poses [deg]."""
-    return float(np.degrees(Xa.rotation().InvertAndCompose(Xb.rotation()).ToAngleAxis().angle()))
+    return float(np.degrees(rotation_angle(Xa.rotation().matrix(), Xb.rotation().matrix())))
 
 
 @dc.dataclass

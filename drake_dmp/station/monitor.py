@@ -38,7 +38,6 @@ Each flag change is logged (warning when raised).
 from __future__ import annotations
 
 import logging
-import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -48,6 +47,8 @@ from pydrake.multibody.inverse_kinematics import (
     DoDifferentialInverseKinematics,
 )
 from pydrake.systems.framework import LeafSystem
+
+from ..dmp.rotations import rotation_angle
 
 log = logging.getLogger("drake_dmp.station.controllers")
 
@@ -68,8 +69,7 @@ def pose_errors(X_a: RigidTransform, X_b: RigidTransform) -> tuple[float, float]
     below any tolerance here; cheaper than an angle-axis conversion at every diff-IK step).
     """
     dp = float(np.linalg.norm(X_a.translation() - X_b.translation()))
-    c = 0.5 * (float(np.sum(X_a.rotation().matrix() * X_b.rotation().matrix())) - 1.0)
-    return dp, math.acos(min(1.0, max(-1.0, c)))
+    return dp, float(rotation_angle(X_a.rotation().matrix(), X_b.rotation().matrix()))
 
 
 class ReachabilityMonitor(LeafSystem):

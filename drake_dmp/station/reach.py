@@ -19,15 +19,13 @@ from __future__ import annotations
 import logging
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 
 from ..errors import UnreachableGoalError
 from . import facts
+from .run import R_WE_DOWN
 
 log = logging.getLogger(__name__)
-
-#: Endpoint orientation with the gripper pointing straight down and the fingers closing along world y.
-R_WE_DOWN = RotationMatrix.MakeYRotation(np.pi)
 
 
 def study_plant(base_height: float = 0.93):

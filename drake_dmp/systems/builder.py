@@ -28,6 +28,8 @@ from __future__ import annotations
 import logging
 
 import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, Multiplexer
 
@@ -171,10 +173,10 @@ class DmpDiagram(Diagram):
             return self._add_log_quaternion(dmp, r0, rg, start_angular_velocity, goal_port)
         if dmp.kind not in ("matrix", "quaternion"):
             raise field_error(ParameterError, "orientation.kind", dmp.kind, "has no Drake system")
-        q_goal = so3.matrix_to_quat(rg)
+        q_goal = RotationMatrix(rg).ToQuaternion().wxyz()
 
         def scaling(q):  # the given goal matrix itself, not its round trip through a quaternion
-            return dmp.scaling_terms(r0, rg if np.array_equal(q, q_goal) else so3.quat_to_matrix(q))
+            return dmp.scaling_terms(r0, rg if np.array_equal(q, q_goal) else RotationMatrix(Quaternion(q / np.linalg.norm(q))).matrix())
 
         forcing = self._add("orientation.forcing", ForcingTerm(
             dmp.weights, dmp.basis.centers, dmp.basis.widths, scaling, q_goal))

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
-from ..dmp import so3
+from ..dmp import rotations, so3
 
 
 def euler_near(rotation, reference) -> np.ndarray:
@@ -13,8 +15,7 @@ def euler_near(rotation, reference) -> np.ndarray:
     nearest ``reference`` (the per-axis DMP learns unwrapped angles, so a rotation is read on the
     branch the model expects; the rule of :mod:`drake_dmp.dmp.rollout`'s per-axis rollout)."""
     angles = so3.matrix_to_euler_zyx(np.asarray(rotation, dtype=float))
-    reference = np.asarray(reference, dtype=float)
-    return angles + 2.0 * np.pi * np.round((reference - angles) / (2.0 * np.pi))
+    return rotations.nearest_branch(angles, reference)
 
 
 class EulerGoal(LeafSystem):
@@ -27,5 +28,5 @@ class EulerGoal(LeafSystem):
         self.euler_port = self.DeclareVectorOutputPort("euler_zyx", 3, self._calc)
 
     def _calc(self, context, output):
-        q = so3.check_quaternions(self.quaternion_port.Eval(context), "goal_orientation")
-        output.SetFromVector(euler_near(so3.quat_to_matrix(q), self.reference))
+        q = rotations.check_quaternions(self.quaternion_port.Eval(context), "goal_orientation")
+        output.SetFromVector(euler_near(RotationMatrix(Quaternion(q)).matrix(), self.reference))

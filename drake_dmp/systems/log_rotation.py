@@ -28,7 +28,7 @@ class LogQuaternionCombiner(LeafSystem):
         _declare_orientation_outputs(self, self.rotation, self.angular_velocity, {self.all_input_ports_ticket()})
 
     def rotation(self, context) -> np.ndarray:
-        return so3.exp_so3(self.log_port.Eval(context)) @ self._goal
+        return so3.advance_rotation(self._goal, self.log_port.Eval(context))
 
     def angular_velocity(self, context) -> np.ndarray:
         return so3.omega_from_log_error_rate(-self.log_port.Eval(context), -self.log_rate_port.Eval(context))

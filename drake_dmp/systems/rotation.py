@@ -27,10 +27,12 @@ on Euler ZYX angles, A.5) into the same orientation outputs.
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
+from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from ..dmp import so3
+from ..dmp import rotations, so3
 from ..dmp.dynamics import thesis_step, transformation_acceleration
 from ..dmp.rollout import omega_from_euler_rates
 from ..errors import ParameterError, field_error
@@ -42,7 +44,7 @@ ERRORS = ("matrix", "quaternion")
 def _declare_orientation_outputs(system, rotation_of, omega_of, prerequisites):
     """The four orientation outputs shared by both systems below, from two context functions."""
     system.orientation_port = system.DeclareVectorOutputPort(
-        "orientation", 4, lambda c, o: o.SetFromVector(so3.matrix_to_quat(rotation_of(c))), prerequisites)
+        "orientation", 4, lambda c, o: o.SetFromVector(RotationMatrix(rotation_of(c)).ToQuaternion().wxyz()), prerequisites)
     system.rotation_matrix_port = system.DeclareVectorOutputPort(
         "rotation_matrix", 9, lambda c, o: o.SetFromVector(rotation_of(c).reshape(9)), prerequisites)
     system.angular_velocity_port = system.DeclareVectorOutputPort(
@@ -65,8 +67,8 @@ class RotationalTransformationSystem(LeafSystem):
                  tau: float = 1.0, start_angular_velocity=None, error: str = "matrix",
                  time_step: float | None = None, turn=None):
         super().__init__()
-        r0 = so3.check_rotations(check_array("start_orientation", start, (3, 3)), "start_orientation")
-        rg = r0 if goal is None else so3.check_rotations(check_array("goal_orientation", goal, (3, 3)),
+        r0 = rotations.check_rotations(check_array("start_orientation", start, (3, 3)), "start_orientation")
+        rg = r0 if goal is None else rotations.check_rotations(check_array("goal_orientation", goal, (3, 3)),
                                                           "goal_orientation")
         omega0 = np.zeros(3) if start_angular_velocity is None else check_array(
             "start_angular_velocity", start_angular_velocity, (3,))
@@ -81,8 +83,8 @@ class RotationalTransformationSystem(LeafSystem):
         self.tau = check_positive("tau", tau)
         self.time_step = check_time_step(time_step)
         check_thesis_step(self.time_step, self.tau, self.alpha_y_dot, self.alpha_y)
-        self._q0 = so3.matrix_to_quat(r0)
-        self.default_goal = so3.matrix_to_quat(rg)
+        self._q0 = RotationMatrix(r0).ToQuaternion().wxyz()
+        self.default_goal = RotationMatrix(rg).ToQuaternion().wxyz()
         self._goal_matrix = rg
         self.goal_port = self.DeclareVectorInputPort("goal", 4)
         self.forcing_port = self.DeclareVectorInputPort("forcing", 3)
@@ -116,7 +118,7 @@ class RotationalTransformationSystem(LeafSystem):
     def quaternion(self, context) -> np.ndarray:
         """The unit quaternion of the state (continuous mode stores it unnormalised)."""
         if self._matrix_state:
-            return so3.matrix_to_quat(self.rotation(context))
+            return RotationMatrix(self.rotation(context)).ToQuaternion().wxyz()
         q = self._state(context)[:4]
         return q / np.linalg.norm(q)
 
@@ -124,7 +126,7 @@ class RotationalTransformationSystem(LeafSystem):
         if self._matrix_state:
             value.set_value(self._state(context)[:9].reshape(3, 3))
         else:
-            value.set_value(so3.quat_to_matrix(self.quaternion(context)))
+            value.set_value(RotationMatrix(Quaternion(self.quaternion(context))).matrix())
 
     def rotation(self, context) -> np.ndarray:
         return self._rotation_cache.Eval(context)
@@ -135,8 +137,8 @@ class RotationalTransformationSystem(LeafSystem):
     # --- dynamics -----------------------------------------------------------------------------
     def _calc_goal(self, context, value):
         if self.goal_port.HasValue(context):
-            q = so3.check_quaternions(self.goal_port.Eval(context), "goal_orientation")
-            matrix = so3.quat_to_matrix(q)
+            q = rotations.check_quaternions(self.goal_port.Eval(context), "goal_orientation")
+            matrix = RotationMatrix(Quaternion(q)).matrix()
         else:  # the constructor's matrix itself, not its round trip through a quaternion
             q, matrix = self.default_goal, self._goal_matrix
         q = so3.goal_quaternion(self._q0, q, self.turn)  # Ude's error on S^3: which way round
@@ -193,7 +195,7 @@ class EulerAxesCombiner(LeafSystem):
         _declare_orientation_outputs(self, self.rotation, self.angular_velocity, prerequisites)
 
     def rotation(self, context) -> np.ndarray:
-        return so3.euler_zyx_to_matrix(self.angles_port.Eval(context))
+        return RollPitchYaw(self.angles_port.Eval(context)[::-1]).ToRotationMatrix().matrix()
 
     def angular_velocity(self, context) -> np.ndarray:
         return omega_from_euler_rates(self.angles_port.Eval(context), self.rates_port.Eval(context))

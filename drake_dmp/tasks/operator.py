@@ -22,8 +22,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from pydrake.math import RollPitchYaw
 
-from ..dmp.so3 import euler_zyx_to_matrix, exp_so3, log_so3, matrix_to_euler_zyx
+from ..dmp.rotations import nearest_branch
+from ..dmp.so3 import advance_rotation, matrix_to_euler_zyx, rotation_error
 from ..errors import ParameterError, field_error
 
 THESIS_STEP = 0.05  # s, the thesis's sampling/simulation step (3.2)
@@ -89,7 +91,7 @@ def drive(start_p, start_R, waypoints: list[Waypoint], seed: int,
         """One operator sample at time t: the current position and Euler angles."""
         ts.append(t)
         ps.append(p.copy())
-        rs.append(euler_zyx_to_matrix(euler))
+        rs.append(RollPitchYaw(euler[::-1]).ToRotationMatrix().matrix())
         wps.append(k)
         grips.append(grip)
 
@@ -102,9 +104,9 @@ def drive(start_p, start_R, waypoints: list[Waypoint], seed: int,
         speed = cfg.careful_speed if wp.careful else cfg.speed
         jitter = cfg.jitter * (0.3 if wp.careful else 1.0)
         while True:
-            R = euler_zyx_to_matrix(euler)
+            R = RollPitchYaw(euler[::-1]).ToRotationMatrix().matrix()
             e_p = goal_p - p
-            e_w = log_so3(goal_R @ R.T)          # world-frame rotation error
+            e_w = rotation_error(goal_R, R)          # world-frame rotation error
             if np.linalg.norm(e_p) < cfg.reach_tol and np.linalg.norm(e_w) < cfg.turn_tol:
                 break
             if t > cfg.max_time:
@@ -127,7 +129,7 @@ def drive(start_p, start_R, waypoints: list[Waypoint], seed: int,
             # the joystick gives differences of coordinates and Euler angles (thesis 3.2);
             # a world-frame rotation increment is converted to Euler increments by composing.
             p = p + dp
-            euler = matrix_to_euler_zyx(exp_so3(dw) @ R)
+            euler = matrix_to_euler_zyx(advance_rotation(R, dw))
             euler = nearest_branch(euler, matrix_to_euler_zyx(R))
             t += cfg.dt
             emit(t, k, grip)
@@ -139,8 +141,3 @@ def drive(start_p, start_R, waypoints: list[Waypoint], seed: int,
             emit(t, k, grip)
     return OperatorSignal(t=np.array(ts), p=np.array(ps), R=np.array(rs), waypoint=np.array(wps),
                           gripper=np.array(grips, dtype=float))
-
-
-def nearest_branch(angles, reference) -> np.ndarray:
-    """Shift each angle by multiples of 2 pi to the branch nearest ``reference``."""
-    return reference + (np.asarray(angles) - reference + np.pi) % (2 * np.pi) - np.pi

@@ -16,8 +16,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from pydrake.math import RollPitchYaw
 
-from ..dmp.so3 import euler_zyx_to_matrix
+from ..dmp.rotations import wrap_angle
 from ..errors import ParameterError, field_error
 from .geometry import SceneGeometry
 from .operator import Waypoint
@@ -77,7 +78,7 @@ class Tool:
 
 def tool_down(yaw: float) -> np.ndarray:
     """``R_WE`` of a tool pointing straight down (E's z = -W's z), its x axis at heading ``yaw``."""
-    return euler_zyx_to_matrix(np.array([yaw, 0.0, np.pi]))
+    return RollPitchYaw(np.pi, 0.0, yaw).ToRotationMatrix().matrix()
 
 
 def _wp(p, R, **kw) -> Waypoint:
@@ -90,7 +91,7 @@ def reach_waypoints(geometry: SceneGeometry, tool: Tool, cube: int = 0) -> list[
     # the open jaw (57 mm) fits either side of the cube: take the heading that turns the wrist least
     yaw = geometry.cubes_yaw[cube]
     yaw = min((yaw + k * np.pi / 2 for k in range(4)),
-              key=lambda a: abs((a - tool.preferred_yaw + np.pi) % (2 * np.pi) - np.pi))
+              key=lambda a: abs(wrap_angle(a - tool.preferred_yaw)))
     R = tool_down(float(yaw))
     ready = p_C + np.array([0, 0, tool.grasp_depth])
     return [_wp(ready + [0, 0, 0.10], R, label="above"),
@@ -172,8 +173,8 @@ def _farthest_behind(xy, axes, lengths, order, geometry, tool, clearance) -> flo
 
 def _nearest_yaw(yaw: float, preferred: float) -> float:
     """``yaw`` or ``yaw + pi`` (same pushing face for a symmetric tool), nearest to ``preferred``."""
-    best = min((yaw, yaw + np.pi), key=lambda a: abs((a - preferred + np.pi) % (2 * np.pi) - np.pi))
-    return float((best + np.pi) % (2 * np.pi) - np.pi)
+    best = min((yaw, yaw + np.pi), key=lambda a: abs(wrap_angle(a - preferred)))
+    return float(wrap_angle(best))
 
 
 def target_slots(geometry: SceneGeometry, n: int) -> list[np.ndarray]:

@@ -39,6 +39,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.visualization import MeshcatPoseSliders
 
+from ..dmp.rotations import rotation_angle
 from ..errors import ParameterError, field_error
 from ..station.builder import add_station
 from ..station.controllers import initial_gripper_width
@@ -133,9 +134,7 @@ class TeleopRecording:
     def tracking_error(self) -> tuple[np.ndarray, np.ndarray]:
         """Per sample: position error [m] and angle error [rad] of the executed pose vs the target."""
         p_err = np.linalg.norm(self.demo.positions - self.targets[:, :3, 3], axis=1)
-        R_rel = np.einsum("tji,tjk->tik", self.targets[:, :3, :3], self.demo.orientations)
-        cos = np.clip((np.trace(R_rel, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
-        return p_err, np.arccos(cos)
+        return p_err, rotation_angle(self.targets[:, :3, :3], self.demo.orientations)
 
     def save(self, path):
         """Write the demonstration (``.csv`` or ``.npz``); returns the path."""

@@ -24,6 +24,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 log = logging.getLogger("drake_dmp.bench")
 
@@ -43,9 +44,8 @@ def thesis_positions(t) -> np.ndarray:
 def thesis_rotations(t) -> np.ndarray:
     """The analytic Euler-nonlinear orientation of 3.1.1 at times ``t``: ``(T, 3, 3)`` (A.5)."""
     from drake_dmp.demonstrations.thesis import thesis_function
-    from drake_dmp.dmp.so3 import euler_zyx_to_matrix
-
-    return euler_zyx_to_matrix(thesis_function("euler_nonlinear", t))
+    
+    return Rotation.from_euler("ZYX", thesis_function("euler_nonlinear", t)).as_matrix()
 
 
 @dataclass(frozen=True)
@@ -69,11 +69,11 @@ def translation_demo(n_samples: int = N_SAMPLES, duration: float | None = None) 
 
 def pose_demo(n_samples: int = N_SAMPLES, duration: float | None = None) -> DemoArrays:
     """Positions of the nonlinear function with the Euler-nonlinear orientation, as quaternions too."""
-    from drake_dmp.dmp.so3 import matrix_to_quat, quat_continuous
+    from drake_dmp.dmp.rotations import quaternion_path
 
     t = np.linspace(0.0, _duration(duration), n_samples)
     r = thesis_rotations(t)
-    return DemoArrays(t, thesis_positions(t), r, quat_continuous(matrix_to_quat(r)))
+    return DemoArrays(t, thesis_positions(t), r, quaternion_path(r))
 
 
 @dataclass
@@ -141,7 +141,7 @@ def rotation_errors(t_out, r_out, duration: float | None = None) -> dict:
 
 
 def quats_to_matrices(q) -> np.ndarray:
-    from drake_dmp.dmp.so3 import quat_to_matrix
+    from drake_dmp.dmp.rotations import quat_to_matrix
 
     return quat_to_matrix(np.asarray(q, dtype=float))
 

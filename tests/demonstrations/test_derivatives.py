@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations import Demonstration
-from drake_dmp.dmp import so3
 from drake_dmp.errors import DemonstrationError, ParameterError
 
 T = np.linspace(0.0, 2.0, 401)
@@ -38,7 +38,7 @@ def test_smoothing_tames_joystick_spikes():
 
 def test_angular_velocity_of_a_constant_rate_rotation():
     axis = np.array([0.0, 0.6, 0.8])
-    d = Demonstration(T, orientations=so3.exp_so3(1.7 * T[:, None] * axis))
+    d = Demonstration(T, orientations=Rotation.from_rotvec(1.7 * T[:, None] * axis).as_matrix())
     np.testing.assert_allclose(d.angular_velocities(), np.tile(1.7 * axis, (T.size, 1)), atol=1e-9)
     np.testing.assert_allclose(d.angular_velocities(smooth=0.1), np.tile(1.7 * axis, (T.size, 1)), atol=1e-9)
 

@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations import thesis_cases, thesis_demo
-from drake_dmp.dmp import so3
 from drake_dmp.errors import ParameterError
 
 
@@ -40,7 +40,7 @@ def test_translational_values_follow_the_printed_formulas():
 def test_euler_demos_are_the_same_functions_as_angles(name):
     d = thesis_demo("euler_" + name, n_samples=50)
     p = thesis_demo(name, n_samples=50).positions
-    np.testing.assert_allclose(d.orientations, so3.euler_zyx_to_matrix(p), atol=1e-15)
+    np.testing.assert_allclose(d.orientations, Rotation.from_euler("ZYX", p).as_matrix(), atol=1e-15)
     # on [0, 1] s every beta stays below pi/2, so the Euler angles come back unchanged
     np.testing.assert_allclose(d.euler_zyx, p, atol=1e-12)
     assert thesis_demo("euler_" + name, n_samples=50, duration=2.0).duration == 2.0

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations import Demonstration
-from drake_dmp.dmp import so3
+from drake_dmp.dmp import rotations
 from drake_dmp.errors import DemonstrationError, ParameterError
 
 T = np.linspace(0.0, 1.0, 11)
@@ -104,11 +104,11 @@ def test_resampling_reproduces_cubics_exactly(coef, n):
 def test_slerp_resampling_of_a_constant_rate_rotation_is_exact():
     axis = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
     t = np.array([0.0, 0.2, 0.5, 0.55, 1.0])
-    d = Demonstration(t, orientations=so3.exp_so3(2.5 * t[:, None] * axis))
+    d = Demonstration(t, orientations=Rotation.from_rotvec(2.5 * t[:, None] * axis).as_matrix())
     r = d.resampled(dt=0.01)
     assert r.n_samples == 101
-    np.testing.assert_allclose(r.orientations, so3.exp_so3(2.5 * r.t[:, None] * axis), atol=1e-12)
-    assert so3.orthonormality_error(r.orientations) < 1e-12
+    np.testing.assert_allclose(r.orientations, Rotation.from_rotvec(2.5 * r.t[:, None] * axis).as_matrix(), atol=1e-12)
+    assert rotations.orthonormality_error(r.orientations) < 1e-12
     assert r.positions is None
 
 

@@ -4,9 +4,10 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_demo
-from drake_dmp.dmp import dynamics
+from drake_dmp.dmp import dynamics, rotations
 from drake_dmp.dmp.learn import fit
 
 finite = st.floats(-10, 10)
@@ -76,13 +77,13 @@ _QUAT = fit(_EULER, rotation_basis=40, orientation="quaternion")
 def test_quaternion_and_matrix_dmps_agree_for_any_start_and_goal(start, goal):
     from drake_dmp.dmp import so3
 
-    r0, rg = so3.euler_zyx_to_matrix(start), so3.euler_zyx_to_matrix(goal)
+    r0, rg = Rotation.from_euler("ZYX", start).as_matrix(), Rotation.from_euler("ZYX", goal).as_matrix()
     if np.linalg.norm(so3.rotation_error(rg, r0)) > 3.0:  # near pi the two errors may pick other ways round
         return
     a = _MATRIX.rollout(start_orientation=r0, goal_orientation=rg)
-    b = _QUAT.rollout(start_orientation=so3.matrix_to_quat(r0), goal_orientation=so3.matrix_to_quat(rg))
+    b = _QUAT.rollout(start_orientation=rotations.matrix_to_quat(r0), goal_orientation=rotations.matrix_to_quat(rg))
     np.testing.assert_allclose(a.orientations, b.orientations, atol=1e-8)
-    assert so3.orthonormality_error(b.orientations) < 1e-9
+    assert rotations.orthonormality_error(b.orientations) < 1e-9
 
 
 @given(st.lists(st.sampled_from(["move", "flat", "return"]), min_size=1, max_size=3),

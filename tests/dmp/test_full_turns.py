@@ -10,9 +10,10 @@ from functools import cache
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.types import Demonstration
-from drake_dmp.dmp import so3
+from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
 from drake_dmp.errors import DemonstrationError, ParameterError
 
@@ -24,7 +25,7 @@ def turn_demo(degrees: float, samples: int = 400) -> Demonstration:
     t = np.linspace(0.0, 2.0, samples)
     s = t / 2.0
     angle = np.radians(degrees) * (10 * s**3 - 15 * s**4 + 6 * s**5)
-    return Demonstration(t, None, so3.exp_so3(angle[:, None] * AXIS) @ so3.euler_zyx_to_matrix([0.3, -0.2, 0.5]))
+    return Demonstration(t, None, Rotation.from_rotvec(angle[:, None] * AXIS).as_matrix() @ Rotation.from_euler("ZYX", [0.3, -0.2, 0.5]).as_matrix())
 
 
 @cache
@@ -39,7 +40,7 @@ def finite_or_typed(model, **kwargs):
     except ParameterError as exc:  # anything else (ValueError: math domain error) fails the test
         assert "goal_orientation" in str(exc) and "orientation='log_quaternion'" in str(exc), exc
         return None
-    assert np.all(np.isfinite(traj.orientations)) and so3.orthonormality_error(traj.orientations) < 1e-9
+    assert np.all(np.isfinite(traj.orientations)) and rotations.orthonormality_error(traj.orientations) < 1e-9
     return traj.orientations
 
 
@@ -59,7 +60,7 @@ def test_given_substeps_that_reach_a_full_turn_raise_naming_the_goal():
 
 def test_a_goal_358_deg_away_from_a_300_deg_model():
     model = fit(turn_demo(300.0, 200), orientation="quaternion")
-    goal = so3.exp_so3(math.radians(358.0) * AXIS) @ model.orientation.start
+    goal = Rotation.from_rotvec(math.radians(358.0) * AXIS).as_matrix() @ model.orientation.start
     out = finite_or_typed(model, goal_orientation=goal)
     assert out is not None and np.degrees(np.linalg.norm(so3.rotation_error(goal, out[-1]))) < 0.1
 

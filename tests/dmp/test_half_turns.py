@@ -9,6 +9,7 @@ import logging
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import so3
@@ -24,8 +25,8 @@ def turn_demo(degrees: float, samples: int = 200) -> Demonstration:
     t = np.linspace(0.0, 2.0, samples)
     s = t / 2.0
     angle = np.radians(degrees) * (10 * s**3 - 15 * s**4 + 6 * s**5)
-    r0 = so3.euler_zyx_to_matrix([0.3, -0.2, 0.5])
-    return Demonstration(t, None, so3.exp_so3(angle[:, None] * AXIS) @ r0)
+    r0 = Rotation.from_euler("ZYX", [0.3, -0.2, 0.5]).as_matrix()
+    return Demonstration(t, None, Rotation.from_rotvec(angle[:, None] * AXIS).as_matrix() @ r0)
 
 
 def angle_deg(a, b) -> np.ndarray:
@@ -51,11 +52,11 @@ def test_new_goal_near_a_long_demonstrated_turn_is_reached_the_same_way_round():
     model = fit(turn_demo(300.0), orientation="quaternion")
     r0 = model.orientation.start
     for degrees in (280.0, 320.0):
-        goal = so3.exp_so3(np.radians(degrees) * AXIS) @ r0
+        goal = Rotation.from_rotvec(np.radians(degrees) * AXIS).as_matrix() @ r0
         traj = model.rollout(goal_orientation=goal)
         assert angle_deg(goal, traj.orientations[-1]) < 0.1
         q = traj.quaternions  # continuous: its total turn is the angle actually travelled
-        travelled = np.linalg.norm(so3.quat_log(so3.quat_multiply(q[-1], so3.quat_conjugate(q[0])), shortest=False))
+        travelled = np.linalg.norm(so3.quat_error(q[-1], q[0]))
         assert np.degrees(travelled) == pytest.approx(degrees, abs=0.5)
 
 
@@ -63,7 +64,7 @@ def test_short_demonstrations_keep_the_shortest_way_to_any_goal():
     """Below a half turn nothing changed: a new goal is reached the short way (as by the matrix DMP)."""
     model = fit(turn_demo(90.0), orientation="quaternion")
     r0 = model.orientation.start
-    goal = so3.exp_so3(np.radians(-100.0) * AXIS) @ r0
+    goal = Rotation.from_rotvec(np.radians(-100.0) * AXIS).as_matrix() @ r0
     assert np.degrees(np.linalg.norm(model.orientation.displacement(r0, goal))) == pytest.approx(100.0)
 
 

@@ -4,6 +4,7 @@ import logging
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
@@ -38,8 +39,8 @@ def test_smoothing_removes_spikes():
 def test_angular_velocity_world_frame():
     t = np.linspace(0, 1, 101) ** 1.2  # non-uniform
     w = np.array([0.3, -0.5, 0.9])
-    r0 = so3.euler_zyx_to_matrix([0.4, 0.2, -0.1])
-    r = so3.exp_so3(t[:, None] * w) @ r0  # R' = [w]x R with constant world omega
+    r0 = Rotation.from_euler("ZYX", [0.4, 0.2, -0.1]).as_matrix()
+    r = Rotation.from_rotvec(t[:, None] * w).as_matrix() @ r0  # R' = [w]x R with constant world omega
     omega, omega_dot = angular_velocity(t, r)
     np.testing.assert_allclose(omega, np.broadcast_to(w, omega.shape), atol=1e-9)
     np.testing.assert_allclose(omega_dot, 0.0, atol=1e-6)
@@ -113,7 +114,7 @@ def test_learning_is_consistent_with_the_rollout():
 
 def test_quaternion_and_matrix_dmps_agree():
     demo = thesis_demo("euler_nonlinear")
-    rg = so3.euler_zyx_to_matrix([0.3, -0.6, 1.1])
+    rg = Rotation.from_euler("ZYX", [0.3, -0.6, 1.1]).as_matrix()
     a = fit(demo, rotation_basis=60, orientation="matrix").rollout(goal_orientation=rg)
     b = fit(demo, rotation_basis=60, orientation="quaternion").rollout(goal_orientation=rg)
     np.testing.assert_allclose(a.orientations, b.orientations, atol=1e-9)

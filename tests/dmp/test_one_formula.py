@@ -3,31 +3,14 @@
 import numpy as np
 from hypothesis import assume, given
 from hypothesis import strategies as st
-from scipy.spatial.transform import Rotation
 
-from drake_dmp.dmp import dynamics, so3
+from drake_dmp.dmp import dynamics, rotations, so3
 from drake_dmp.dmp.translation import _thesis_map, linear_recursion
 
 finite = st.floats(-3.0, 3.0)
 vec3 = st.tuples(finite, finite, finite).map(np.array)
 quat = st.tuples(finite, finite, finite, finite).map(np.array).filter(lambda q: np.linalg.norm(q) > 1e-3)
 positive = st.floats(0.05, 5.0)
-
-
-@given(quat, quat, vec3)
-def test_single_quaternion_paths_equal_the_vectorised_ones(p, q, w):
-    np.testing.assert_allclose(so3.quat_multiply(p, q), so3.quat_multiply(p[None], q[None])[0], atol=1e-12)
-    np.testing.assert_allclose(so3.quat_conjugate(q), so3.quat_conjugate(q[None])[0])
-    np.testing.assert_allclose(so3.quat_exp(w), so3.quat_exp(w[None])[0], atol=1e-13)
-    u = q / np.linalg.norm(q)
-    for shortest in (True, False):
-        np.testing.assert_allclose(so3.quat_log(u, shortest), so3.quat_log(u[None], shortest)[0], atol=1e-12)
-    r = so3.quat_to_matrix(q)
-    np.testing.assert_allclose(r, Rotation.from_quat(q[[1, 2, 3, 0]]).as_matrix(), atol=1e-12)
-    back = so3.matrix_to_quat(r)
-    assert back[0] >= 0 and abs(abs(back @ u) - 1.0) < 1e-9
-    if back[0] > 1e-6:  # the sign convention w >= 0 is ambiguous only at w = 0
-        np.testing.assert_allclose(back, so3.matrix_to_quat(r[None])[0], atol=1e-12)
 
 
 @given(quat, vec3)
@@ -37,8 +20,8 @@ def test_quat_rate_is_the_derivative_of_the_thesis_rotation_step(q, w):
     numeric = (so3.advance_quaternion(u, h * w) - u) / h
     np.testing.assert_allclose(so3.quat_rate(u, w), numeric, atol=1e-5)
     # both are the quaternion of dR/dt = [omega]x R, advance_rotation's step
-    np.testing.assert_allclose(so3.quat_to_matrix(so3.advance_quaternion(u, 0.3 * w)),
-                               so3.advance_rotation(so3.quat_to_matrix(u), 0.3 * w), atol=1e-12)
+    np.testing.assert_allclose(rotations.quat_to_matrix(so3.advance_quaternion(u, 0.3 * w)),
+                               so3.advance_rotation(rotations.quat_to_matrix(u), 0.3 * w), atol=1e-12)
 
 
 @given(finite, finite, finite, positive, positive, positive)
@@ -73,7 +56,7 @@ def test_goal_quaternion_picks_a_sign_only(q0, qg, turn):
     np.testing.assert_array_equal(so3.goal_quaternion(q0, qg, np.abs(turn)), short)  # turn <= half: same
     long = so3.goal_quaternion(q0, qg, -np.abs(turn))  # a demonstrated turn beyond a half turn
     assert abs(abs(long @ qg) - 1.0) < 1e-12
-    assert so3.quat_multiply(long, so3.quat_conjugate(q0)) @ -np.abs(turn) >= 0  # nearest to it on S^3
+    assert so3.relative_quaternion(long, q0) @ -np.abs(turn) >= 0  # nearest to it on S^3
 
 
 turn_vec = st.tuples(finite, finite, finite).map(np.array).map(
@@ -83,7 +66,7 @@ turn_vec = st.tuples(finite, finite, finite).map(np.array).map(
 @given(turn_vec, vec3, st.floats(1e-4, 1e-2))
 def test_scalar_jr_inverse_copies_equal_log_error_rate(gamma, w, h):
     """The plain-float loops of orientation.py inline c(|gamma|) of J_r^-1 (for speed): pinned here to
-    so3.log_error_rate, the vectorised formula (QA F1 item 8)."""
+    so3.log_error_rate, the vectorised formula."""
     from drake_dmp.dmp import orientation
 
     e = -gamma  # _etd_gamma's state: its row 0 holds n = J_r^-1(gamma) omega... in e: e' = omega + n

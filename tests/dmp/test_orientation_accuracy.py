@@ -10,10 +10,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from pydrake.common.eigen_geometry import Quaternion
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_cases, thesis_demo, thesis_function
 from drake_dmp.demonstrations.types import Demonstration
-from drake_dmp.dmp import so3
+from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
 from drake_dmp.dmp.model import load
 from drake_dmp.errors import ParameterError
@@ -27,7 +29,7 @@ def turn_demo(degrees: float, samples: int = 200) -> Demonstration:
     t = np.linspace(0.0, 2.0, samples)
     s = t / 2.0
     angle = np.radians(degrees) * (10 * s**3 - 15 * s**4 + 6 * s**5)
-    return Demonstration(t, None, so3.exp_so3(angle[:, None] * AXIS) @ so3.euler_zyx_to_matrix([0.3, -0.2, 0.5]))
+    return Demonstration(t, None, Rotation.from_rotvec(angle[:, None] * AXIS).as_matrix() @ Rotation.from_euler("ZYX", [0.3, -0.2, 0.5]).as_matrix())
 
 
 def angle_deg(a, b) -> np.ndarray:
@@ -49,8 +51,9 @@ def test_log_error_rate_is_the_derivative_of_the_quaternion_error(direction, ome
     """``gamma' = -J_r^-1 omega`` on either side of pi, and ``omega_from_log_error_rate`` inverts it."""
     n = np.linalg.norm(direction)
     gamma = angle * direction / n if n > 1e-3 else np.zeros(3)
-    q_goal = so3.quat_exp(np.array([0.3, -0.2, 0.5]))
-    q = so3.quat_multiply(so3.quat_conjugate(so3.quat_exp(gamma)), q_goal)  # so quat_error(q_goal, q) = gamma
+    q_goal = Rotation.from_rotvec([0.3, -0.2, 0.5]).as_quat(scalar_first=True)
+    e = Quaternion(Rotation.from_rotvec(gamma).as_quat(scalar_first=True))  # exp(gamma / 2), sign kept
+    q = e.inverse().multiply(Quaternion(q_goal)).wxyz()  # so quat_error(q_goal, q) = gamma
     np.testing.assert_allclose(so3.quat_error(q_goal, q), gamma, atol=1e-9)
     h = 1e-6
     fd = (so3.quat_error(q_goal, so3.advance_quaternion(q, h * omega))
@@ -107,17 +110,17 @@ def test_log_quaternion_kind_reaches_new_goals_the_demonstrated_way_round():
     model = fit(turn_demo(300.0), orientation="log_quaternion")
     r0 = model.orientation.start
     for degrees in (280.0, 320.0):
-        goal = so3.exp_so3(np.radians(degrees) * AXIS) @ r0
+        goal = Rotation.from_rotvec(np.radians(degrees) * AXIS).as_matrix() @ r0
         traj = model.rollout(goal_orientation=goal, start_angular_velocity=[0.01, 0.0, -0.02])
         assert angle_deg(goal, traj.orientations[-1]) < 0.1
         q = traj.quaternions
-        travelled = np.linalg.norm(so3.quat_log(so3.quat_multiply(q[-1], so3.quat_conjugate(q[0])), shortest=False))
+        travelled = np.linalg.norm(so3.quat_error(q[-1], q[0]))
         assert np.degrees(travelled) == pytest.approx(degrees, abs=0.5)
     # the start angular velocity is the one given, and the output's omega is that of R(t)
     traj = model.rollout(start_angular_velocity=[0.1, -0.2, 0.3], samples=2001)
     np.testing.assert_allclose(traj.angular_velocities[0], [0.1, -0.2, 0.3], atol=1e-12)
     dt = traj.t[1] - traj.t[0]
-    mid = so3.log_so3(traj.orientations[2:] @ np.swapaxes(traj.orientations[:-2], -1, -2)) / (2 * dt)
+    mid = so3.rotation_error(traj.orientations[2:], traj.orientations[:-2]) / (2 * dt)
     np.testing.assert_allclose(mid, traj.angular_velocities[1:-1], atol=2e-3 * np.abs(mid).max())
 
 
@@ -128,8 +131,8 @@ def test_the_drake_diagram_rolls_the_log_quaternion_kind_out_like_the_numpy_roll
     demo = Demonstration.from_euler_zyx(t, positions=np.stack([t, t**2, np.sin(t)], -1),
                                         angles=thesis_function("euler_nonlinear", 3 * t))  # 227 deg from its goal at most
     model = fit(demo, n_basis=30, rotation_basis=30, orientation="log_quaternion")
-    options = {"start_orientation": so3.exp_so3([0.0, 0.1, 0.2]) @ model.orientation.start,
-               "goal_orientation": so3.exp_so3([0.3, 0.0, -0.2]) @ model.orientation.goal,
+    options = {"start_orientation": Rotation.from_rotvec([0.0, 0.1, 0.2]).as_matrix() @ model.orientation.start,
+               "goal_orientation": Rotation.from_rotvec([0.3, 0.0, -0.2]).as_matrix() @ model.orientation.goal,
                "start_angular_velocity": [0.2, -0.1, 0.0]}
     for integrator, method, tol in (("runge_kutta3", None, 2e-3), ("thesis", "thesis", 1e-9)):
         traj = simulate_dmp(model, samples=100, integrator=integrator, **options)
@@ -143,7 +146,7 @@ def test_the_drake_diagram_rolls_the_log_quaternion_kind_out_like_the_numpy_roll
 def test_the_log_view_has_the_orientation_dmps_scaling():
     model = fit(turn_demo(250.0, samples=60), orientation="log_quaternion", rotation_basis=20)
     o = model.orientation
-    goal = so3.exp_so3([0.2, -0.3, 0.1]) @ o.goal
+    goal = Rotation.from_rotvec([0.2, -0.3, 0.1]).as_matrix() @ o.goal
     for scaling in ("per_axis", "goal_shift", "rotodilation"):
         o.scaling = scaling
         s, b = o.log_view().scaling_terms(-o.displacement(o.start, goal), np.zeros(3))
@@ -160,8 +163,8 @@ LONG_TURN = fit(turn_demo(200.0, samples=100), orientation="log_quaternion", rot
 def test_log_quaternion_rollout_reaches_any_goal_and_agrees_with_solve_ivp(goal, start, omega):
     """New starts and goals (up to ~100 deg away from the demonstrated ones) and start rates."""
     o = LONG_TURN.orientation
-    r0 = so3.exp_so3(1.0 * start) @ o.start
-    rg = so3.exp_so3(0.8 * goal) @ o.goal
+    r0 = Rotation.from_rotvec(1.0 * start).as_matrix() @ o.start
+    rg = Rotation.from_rotvec(0.8 * goal).as_matrix() @ o.goal
     kwargs = {"start_orientation": r0, "goal_orientation": rg, "start_angular_velocity": omega, "samples": 150}
     exact = LONG_TURN.rollout(**kwargs)
     ref = LONG_TURN.rollout(method="rk", **kwargs)
@@ -194,8 +197,8 @@ def q_space_reference(model, t, r0, rg, w0):
         for k in range(3):
             d = np.zeros(3)
             d[k] = 1e-6
-            plus = so3.quat_multiply(so3.quat_exp(d), q)
-            minus = so3.quat_multiply(so3.quat_exp(-d), q)
+            plus = so3.advance_quaternion(q, d)
+            minus = so3.advance_quaternion(q, -d)
             cols.append((so3.quat_error(qg, plus) - so3.quat_error(qg, minus)) / 2e-6)
         return np.stack(cols, -1)
 
@@ -203,8 +206,7 @@ def q_space_reference(model, t, r0, rg, w0):
         q, ydot = state[:4] / np.linalg.norm(state[:4]), state[4:]
         y = -so3.quat_error(qg, q)
         w = np.linalg.solve(jac(q), -ydot)
-        wq = np.concatenate([[0.0], w])
-        qdot = 0.5 * so3.quat_multiply(wq, q)
+        qdot = so3.quat_rate(q, w)
         f = dynamics.forcing(phase(time, tau, g.alpha_x), o.weights, o.basis.centers, o.basis.widths, s, b)
         return np.concatenate([qdot, (g.alpha_y_dot * (g.alpha_y * -y - tau * ydot) + f) / tau**2])
 
@@ -212,14 +214,14 @@ def q_space_reference(model, t, r0, rg, w0):
     sol = solve_ivp(rhs, (t[0], t[-1]), state0, method="DOP853", t_eval=t, rtol=1e-10, atol=1e-11)
     q = sol.y[:4].T / np.linalg.norm(sol.y[:4].T, axis=-1, keepdims=True)
     omega = np.array([np.linalg.solve(jac(qi), -yd) for qi, yd in zip(q, sol.y[4:].T)])
-    return so3.quat_to_matrix(q), omega
+    return rotations.quat_to_matrix(q), omega
 
 
 @pytest.mark.parametrize("turn,w0", [((0.3, -0.2, 0.4), (0.1, -0.2, 0.3)), ((-0.5, 0.1, 0.0), (0.0, 0.0, 0.0))])
 def test_log_quaternion_rollout_agrees_with_an_independent_q_space_reference(turn, w0):
     """Not two integrations of one linear system: the reference integrates q itself (QA F1 item 7)."""
     o = LONG_TURN.orientation
-    r0, rg = so3.exp_so3(np.array(turn)) @ o.start, so3.exp_so3(0.5 * np.array(turn)) @ o.goal
+    r0, rg = Rotation.from_rotvec(np.array(turn)).as_matrix() @ o.start, Rotation.from_rotvec(0.5 * np.array(turn)).as_matrix() @ o.goal
     t = np.linspace(0.0, LONG_TURN.duration, 120)
     traj = LONG_TURN.rollout(start_orientation=r0, goal_orientation=rg, start_angular_velocity=w0, samples=120)
     r_ref, w_ref = q_space_reference(LONG_TURN, t, r0, rg, w0)

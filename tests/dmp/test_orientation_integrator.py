@@ -8,11 +8,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.cli import ROLLOUT_METHODS, main
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
-from drake_dmp.dmp import orientation, so3, translation
+from drake_dmp.dmp import orientation, rotations, so3, translation
 from drake_dmp.dmp.learn import fit
 from drake_dmp.dmp.rollout import METHODS, rollout
 from drake_dmp.errors import ParameterError
@@ -33,7 +34,7 @@ def long_turn_model():
     t = np.linspace(0.0, 2.0, 200)
     s = t / 2.0
     angle = np.radians(300.0) * (10 * s**3 - 15 * s**4 + 6 * s**5)
-    r = so3.exp_so3(angle[:, None] * AXIS) @ so3.euler_zyx_to_matrix([0.3, -0.2, 0.5])
+    r = Rotation.from_rotvec(angle[:, None] * AXIS).as_matrix() @ Rotation.from_euler("ZYX", [0.3, -0.2, 0.5]).as_matrix()
     return fit(Demonstration(t, None, r), orientation="quaternion")
 
 
@@ -54,14 +55,14 @@ def test_etd_matches_the_solve_ivp_reference(kind, start, goal, turn, w0, sample
     """Random starts, goals up to ~172 deg from them and start rates: the default stays on SO(3)
     and within 1e-5 rad of DOP853 (rtol 1e-11) on the whole motion."""
     m = model(kind)
-    r0 = so3.exp_so3(np.array(start))
+    r0 = Rotation.from_rotvec(np.array(start)).as_matrix()
     g = np.array(goal) / np.linalg.norm(goal)
-    rg = so3.exp_so3(turn * g) @ r0
+    rg = Rotation.from_rotvec(turn * g).as_matrix() @ r0
     kw = {"start_orientation": r0, "goal_orientation": rg, "start_angular_velocity": w0, "samples": samples}
     ref, etd = m.rollout(method="rk", **kw), m.rollout(**kw)
     assert angles(ref.orientations, etd.orientations).max() < 1e-5
     assert np.abs(ref.angular_velocities - etd.angular_velocities).max() < 1e-3 * (1 + np.abs(ref.angular_velocities).max())
-    assert so3.orthonormality_error(etd.orientations) < 1e-9
+    assert rotations.orthonormality_error(etd.orientations) < 1e-9
 
 
 @pytest.mark.parametrize("degrees", [181.0, 250.0, 330.0])
@@ -69,12 +70,12 @@ def test_etd_follows_a_quaternion_turn_beyond_a_half_turn(degrees):
     """The quaternion kind's error is continuous (may exceed pi); the default keeps it so."""
     m = long_turn_model()
     r0 = m.orientation.start
-    rg = so3.exp_so3(np.radians(degrees) * AXIS) @ r0
+    rg = Rotation.from_rotvec(np.radians(degrees) * AXIS).as_matrix() @ r0
     kw = {"goal_orientation": rg, "start_angular_velocity": [0.3, -0.2, 0.1]}
     ref, etd = m.rollout(method="rk", **kw), m.rollout(**kw)
     assert angles(ref.orientations, etd.orientations).max() < 1e-5
     q = etd.quaternions  # the way round is the long one, as demonstrated by the goal's turn
-    travelled = np.linalg.norm(so3.quat_log(so3.quat_multiply(q[-1], so3.quat_conjugate(q[0])), shortest=False))
+    travelled = np.linalg.norm(so3.quat_error(q[-1], q[0]))
     assert math.degrees(travelled) == pytest.approx(degrees, abs=0.5)
 
 
@@ -82,7 +83,7 @@ def test_etd_rewraps_the_matrix_error_like_rk4():
     """A matrix-kind goal just short of a half turn: gamma crosses pi and jumps to the antipode."""
     m = model("matrix")
     r0 = m.orientation.start
-    rg = so3.exp_so3((math.pi - 1e-3) * np.array([0.0, 0.0, 1.0])) @ r0
+    rg = Rotation.from_rotvec((math.pi - 1e-3) * np.array([0.0, 0.0, 1.0])).as_matrix() @ r0
     kw = {"goal_orientation": rg, "start_angular_velocity": [0.0, 0.0, 2.0], "samples": 300}
     etd, rk4 = m.rollout(**kw), m.rollout(method="rk4", **kw)
     assert angles(rk4.orientations, etd.orientations).max() < 1e-5

@@ -2,10 +2,11 @@
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
-from drake_dmp.dmp import so3
+from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.derivatives import angular_velocity, time_derivatives
 from drake_dmp.dmp.learn import fit
 
@@ -35,14 +36,14 @@ def test_exact_translation_matches_solve_ivp(preset):
 def test_orientation_integrators_match_solve_ivp(pose_model, kind, method):
     model = pose_model if kind == "matrix" else fit(thesis_demo("euler_nonlinear", 200), rotation_basis=60,
                                                       orientation="quaternion")
-    rg = so3.euler_zyx_to_matrix([-1.0, 0.7, 2.5])
+    rg = Rotation.from_euler("ZYX", [-1.0, 0.7, 2.5]).as_matrix()
     kw = {"goal_orientation": rg, "start_angular_velocity": [0.5, -0.2, 0.1]}
     ref, fast = model.rollout(method="rk", **kw), model.rollout(method=method, **kw)
     np.testing.assert_allclose(fast.orientations, ref.orientations, atol=1e-6)
     np.testing.assert_allclose(fast.angular_velocities, ref.angular_velocities, atol=3e-5)
-    assert so3.orthonormality_error(fast.orientations) < 1e-9
+    assert rotations.orthonormality_error(fast.orientations) < 1e-9
     thesis = model.rollout(method="thesis", **kw)
-    assert so3.orthonormality_error(thesis.orientations) < 1e-9
+    assert rotations.orthonormality_error(thesis.orientations) < 1e-9
     assert np.abs(thesis.orientations - ref.orientations).max() < 5e-2
     # omega is the world-frame rate of the rotations returned
     fine = model.rollout(samples=1000, **kw)
@@ -55,18 +56,18 @@ def test_matrix_kind_takes_the_short_way_through_pi():
     demo = Demonstration.from_euler_zyx(t, angles=np.stack([np.sin(t), 0 * t, 0 * t], -1))  # about z
     model = fit(demo, rotation_basis=20)
     assert model.orientation.unit_axes.tolist() == [True, True, False]
-    rg = so3.exp_so3([0.0, 0.0, np.pi - 1e-3]) @ model.orientation.start  # nearly a half turn away
+    rg = Rotation.from_rotvec([0.0, 0.0, np.pi - 1e-3]).as_matrix() @ model.orientation.start  # nearly a half turn away
     for method in ("etd", "rk4", "rk", "thesis"):
         traj = model.rollout(goal_orientation=rg, method=method, samples=400)
         assert np.linalg.norm(so3.rotation_error(rg, traj.orientations[-1])) < 0.05
-        assert so3.orthonormality_error(traj.orientations) < 1e-9
+        assert rotations.orthonormality_error(traj.orientations) < 1e-9
 
 
 def test_axes_kind_outputs_consistent_rates():
     demo = thesis_demo("euler_nonlinear", 200)
     model = fit(demo, rotation_basis=(40, 60, 80), orientation="axes")
     assert [a.basis.size for a in model.orientation.axes] == [40, 60, 80]
-    traj = model.rollout(goal_orientation=so3.euler_zyx_to_matrix([0.5, -0.3, 0.8]), samples=1000)
+    traj = model.rollout(goal_orientation=Rotation.from_euler("ZYX", [0.5, -0.3, 0.8]).as_matrix(), samples=1000)
     w, _ = angular_velocity(traj.t, traj.orientations)  # finite differences: coarse where omega jumps
     np.testing.assert_allclose(w[5:-5], traj.angular_velocities[5:-5], atol=2e-3 * np.abs(w).max())
     q = traj.quaternions

@@ -2,10 +2,11 @@
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
-from drake_dmp.dmp import so3
+from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
 
 
@@ -55,20 +56,20 @@ def test_fig_3_13_orientation_scaled_in_time(euler_nonlinear):
         e_base, e = base.euler_zyx, traj.euler_zyx
         for j in range(3):
             np.testing.assert_allclose(e[:, j], np.interp(traj.t, base.t, e_base[:, j]), atol=2e-3)
-        assert so3.orthonormality_error(traj.orientations) < 1e-9
+        assert rotations.orthonormality_error(traj.orientations) < 1e-9
 
 
 @pytest.mark.parametrize("goal", [(1.0, 1.0, 1.0), (-1.0, -1.0, -1.0)])
 def test_fig_3_14_3_15_orientation_new_start_and_goal(euler_nonlinear, goal):
-    rg = so3.euler_zyx_to_matrix(goal)
+    rg = Rotation.from_euler("ZYX", goal).as_matrix()
     traj = euler_nonlinear.rollout(start_orientation=np.eye(3), goal_orientation=rg, samples=500)
     assert np.degrees(np.linalg.norm(so3.rotation_error(rg, traj.orientations[-1]))) < 1.0
     np.testing.assert_allclose(traj.orientations[0], np.eye(3), atol=1e-12)
     # quaternion input gives the same rollout
-    q = so3.matrix_to_quat(rg)
+    q = rotations.matrix_to_quat(rg)
     again = euler_nonlinear.rollout(start_orientation=[1, 0, 0, 0], goal_orientation=q, samples=500)
     np.testing.assert_allclose(again.orientations, traj.orientations, atol=1e-10)
-    assert so3.orthonormality_error(traj.orientations) < 1e-9
+    assert rotations.orthonormality_error(traj.orientations) < 1e-9
 
 
 @pytest.mark.parametrize("duration, n", [(2.0, 200), (60.0, 1200)])
@@ -81,7 +82,7 @@ def test_short_and_long_demos_converge_by_the_end(duration, n):
     demo = Demonstration.from_euler_zyx(t, positions=pos, angles=angles)
     model = fit(demo, n_basis=60, rotation_basis=60)
     goal = pos[-1] + [0.2, -0.1, 0.3]
-    rg = so3.euler_zyx_to_matrix(angles[-1] + 0.2)
+    rg = Rotation.from_euler("ZYX", angles[-1] + 0.2).as_matrix()
     traj = model.rollout(goal=goal, goal_orientation=rg)
     assert np.abs(traj.positions[-1] - goal).max() < 1e-2
     mean_speed = np.abs(goal - pos[0]).max() / duration
@@ -97,9 +98,9 @@ def test_orientation_scalings_reach_new_goals(scaling, kind):
     demo = thesis_demo("euler_nonlinear")
     model = fit(demo, rotation_basis=50, orientation=kind, scaling=scaling)
     same = model.rollout()
-    err = np.linalg.norm(so3.log_so3(same.orientations @ np.swapaxes(demo.orientations, -1, -2)), axis=-1)
+    err = np.linalg.norm(so3.rotation_error(same.orientations, demo.orientations), axis=-1)
     assert np.degrees(err.max()) < 2.0  # the demonstrated movement is reproduced by every scaling
-    rg = so3.euler_zyx_to_matrix([0.2, -0.4, 0.9])
+    rg = Rotation.from_euler("ZYX", [0.2, -0.4, 0.9]).as_matrix()
     traj = model.rollout(start_orientation=np.eye(3), goal_orientation=rg)
     assert np.degrees(np.linalg.norm(so3.rotation_error(rg, traj.orientations[-1]))) < 1.0
-    assert so3.orthonormality_error(traj.orientations) < 1e-9
+    assert rotations.orthonormality_error(traj.orientations) < 1e-9

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from drake_dmp.demonstrations.thesis import thesis_cases, thesis_demo
-from drake_dmp.dmp import so3
+from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
 
 log = logging.getLogger(__name__)
@@ -28,7 +28,7 @@ def translation_error(traj, demo) -> np.ndarray:
 
 
 def rotation_error_deg(traj, demo) -> np.ndarray:
-    return np.degrees(np.linalg.norm(so3.log_so3(traj.orientations @ np.swapaxes(demo.orientations, -1, -2)), axis=-1))
+    return np.degrees(np.linalg.norm(so3.rotation_error(traj.orientations, demo.orientations), axis=-1))
 
 
 @pytest.mark.parametrize("preset", ["default", "thesis"])
@@ -57,7 +57,7 @@ def test_rotation_case(name, preset, record_property):
         record_property(f"{kind}_max_error_deg", float(err.max()))
         print(f"\n{name:16s} {preset:8s} {kind:10s}: max {err.max():.3f} deg (Euler {np.degrees(euler):.3f} deg)")
         assert err.max() < 5.0 and np.degrees(euler) < 5.0
-        assert so3.orthonormality_error(traj.orientations) < 1e-9
+        assert rotations.orthonormality_error(traj.orientations) < 1e-9
 
 
 def test_default_preset_imitates_the_end_as_well_as_the_middle():

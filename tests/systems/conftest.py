@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
-from drake_dmp.dmp import so3
 from drake_dmp.dmp.model import Basis, DmpModel, Gains, OrientationDmp, TranslationDmp
 
 
@@ -15,8 +15,8 @@ def _random_model(seed: int = 0, duration: float = 1.0, n_basis: int = 15, kind:
     basis = Basis.make(n_basis, gains.alpha_x, 5.0)
     translation = TranslationDmp(("x", "y", "z"), gains, basis, rng.normal(size=(n_basis, 3)) * weight_scale,
                                  rng.normal(size=3), rng.normal(size=3), "per_axis", np.zeros(3, bool))
-    r0 = so3.exp_so3(rng.normal(size=3))
-    rg = so3.exp_so3(rng.normal(size=3) * 0.6) @ r0
+    r0 = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
+    rg = Rotation.from_rotvec(rng.normal(size=3) * 0.6).as_matrix() @ r0
     orientation = OrientationDmp(kind, gains, basis, rng.normal(size=(n_basis, 3)) * weight_scale / 4,
                                  r0, rg, "per_axis", np.zeros(3, bool))
     return DmpModel(duration, 5.0, 51, translation, orientation)

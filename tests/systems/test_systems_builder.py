@@ -5,8 +5,9 @@ import pytest
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from scipy.spatial.transform import Rotation
 
-from drake_dmp.dmp import so3
+from drake_dmp.dmp import rotations, so3
 from drake_dmp.errors import ParameterError
 from drake_dmp.systems.builder import build_dmp_diagram
 
@@ -72,11 +73,11 @@ def test_pose_and_spatial_velocity_match_the_vector_outputs(fitted):
     assert np.allclose(pose.translation(), diagram.GetOutputPort("dmp.position").Eval(context))
     r = diagram.GetOutputPort("dmp.rotation_matrix").Eval(context).reshape(3, 3)
     assert np.allclose(pose.rotation().matrix(), r, atol=1e-12)
-    assert so3.orthonormality_error(r) < 1e-9
+    assert rotations.orthonormality_error(r) < 1e-9
     assert np.allclose(velocity.translational(), diagram.GetOutputPort("dmp.velocity").Eval(context))
     assert np.allclose(velocity.rotational(), diagram.GetOutputPort("dmp.angular_velocity").Eval(context))
     euler = diagram.GetOutputPort("dmp.euler_zyx").Eval(context)
-    assert np.allclose(so3.euler_zyx_to_matrix(euler), r, atol=1e-12)
+    assert np.allclose(Rotation.from_euler("ZYX", euler).as_matrix(), r, atol=1e-12)
 
 
 def test_subset_of_position_columns_fills_the_pose():
@@ -99,12 +100,12 @@ def test_goal_changed_while_running_is_reached(fitted, kind):
     context = simulator.get_mutable_context()
     goal_port, orientation_port = diagram.GetInputPort("dmp.goal"), diagram.GetInputPort("dmp.goal_orientation")
     goal_port.FixValue(context, model.translation.goal)
-    orientation_port.FixValue(context, so3.matrix_to_quat(model.orientation.goal))
+    orientation_port.FixValue(context, rotations.matrix_to_quat(model.orientation.goal))
     simulator.AdvanceTo(0.4 * model.duration)
     new_goal = model.translation.goal + np.array([0.3, -0.2, 0.1])
-    new_rotation = so3.exp_so3([0.2, 0.1, -0.3]) @ model.orientation.goal
+    new_rotation = Rotation.from_rotvec([0.2, 0.1, -0.3]).as_matrix() @ model.orientation.goal
     goal_port.FixValue(context, new_goal)
-    orientation_port.FixValue(context, so3.matrix_to_quat(new_rotation))
+    orientation_port.FixValue(context, rotations.matrix_to_quat(new_rotation))
     simulator.AdvanceTo(2.5 * model.duration)  # the forcing has died out: the spring holds the goal
     position = diagram.GetOutputPort("dmp.position").Eval(context)
     rotation = diagram.GetOutputPort("dmp.rotation_matrix").Eval(context).reshape(3, 3)

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import so3
@@ -13,8 +14,8 @@ def _turn(degrees: float) -> Demonstration:
     t = np.linspace(0.0, 2.0, 150)
     s = t / 2.0
     angle = np.radians(degrees) * (10 * s**3 - 15 * s**4 + 6 * s**5)
-    r0 = so3.euler_zyx_to_matrix([0.3, -0.2, 0.5])
-    return Demonstration(t, None, so3.exp_so3(angle[:, None] * np.array([0.0, 0.6, 0.8])) @ r0)
+    r0 = Rotation.from_euler("ZYX", [0.3, -0.2, 0.5]).as_matrix()
+    return Demonstration(t, None, Rotation.from_rotvec(angle[:, None] * np.array([0.0, 0.6, 0.8])).as_matrix() @ r0)
 
 
 @pytest.mark.parametrize("degrees", [179.9, 181.0, 200.0, 300.0])

@@ -6,8 +6,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from pydrake.systems.analysis import Simulator
+from scipy.spatial.transform import Rotation
 
-from drake_dmp.dmp import dynamics, so3
+from drake_dmp.dmp import dynamics, rotations, so3
 from drake_dmp.dmp.basis import centers_and_widths
 from drake_dmp.dmp.phase import phase, phase_rate
 from drake_dmp.errors import ParameterError
@@ -91,27 +92,27 @@ def test_transformation_acceleration_is_dynamics_function(y, v, goal, force, tau
 
 @given(rot=vec3, goal_rot=vec3, omega=vec3, force=vec3, tau=taus, error=st.sampled_from(["matrix", "quaternion"]))
 def test_rotational_acceleration_uses_the_so3_error(rot, goal_rot, omega, force, tau, error):
-    r0 = so3.exp_so3(rot)
-    rg = so3.exp_so3(goal_rot)
+    r0 = Rotation.from_rotvec(rot).as_matrix()
+    rg = Rotation.from_rotvec(goal_rot).as_matrix()
     system = RotationalTransformationSystem(r0, rg, error=error)
     context = system.CreateDefaultContext()
-    q = so3.matrix_to_quat(r0)
+    q = rotations.matrix_to_quat(r0)
     context.SetContinuousState(np.concatenate([q, omega]))
     system.forcing_port.FixValue(context, force)
     system.temporal_scale_port.FixValue(context, [tau])
     if error == "matrix":
         gamma = so3.rotation_error(rg, r0)
     else:
-        qg = so3.matrix_to_quat(rg)
+        qg = rotations.matrix_to_quat(rg)
         qg = qg if qg @ q >= 0 else -qg
-        gamma = so3.quat_log(so3.quat_multiply(qg, so3.quat_conjugate(q)), shortest=False)
+        gamma = so3.quat_error(qg, q)
     expected = dynamics.transformation_acceleration(gamma, omega, force, tau, 25.0, 4.0)
     derivative = system.EvalTimeDerivatives(context).CopyToVector()
     assert np.allclose(derivative[4:], expected, rtol=1e-9, atol=1e-9)
     # dq/dt is the world-frame rate: R(q + h dq) ~ exp(h [omega]x) R
     h = 1e-6
-    r_step = so3.quat_to_matrix(q + h * derivative[:4])
-    assert np.allclose(r_step, so3.exp_so3(h * omega) @ r0, atol=1e-9)
+    r_step = rotations.quat_to_matrix(q + h * derivative[:4])
+    assert np.allclose(r_step, Rotation.from_rotvec(h * omega).as_matrix() @ r0, atol=1e-9)
     assert np.allclose(system.rotation_matrix_port.Eval(context), r0.reshape(9), atol=1e-12)
 
 

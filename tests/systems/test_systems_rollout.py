@@ -6,8 +6,9 @@ import logging
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.spatial.transform import Rotation
 
-from drake_dmp.dmp import dynamics, so3
+from drake_dmp.dmp import dynamics, rotations, so3
 from drake_dmp.dmp.phase import tau_for
 from drake_dmp.errors import ParameterError
 from drake_dmp.systems.builder import build_dmp_diagram
@@ -51,8 +52,8 @@ def test_diagram_agrees_with_independent_ode_solution(random_model, seed):
     model = random_model(seed, duration=1.2)
     rng = np.random.default_rng(100 + seed)
     start, goal = rng.normal(size=3), rng.normal(size=3)
-    r0 = so3.exp_so3(rng.normal(size=3))
-    rg = so3.exp_so3(rng.normal(size=3))
+    r0 = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
+    rg = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
     stats = {}
     traj = simulate_dmp(model, samples=61, start=start, goal=goal, start_orientation=r0,
                         goal_orientation=rg, stats=stats)
@@ -60,7 +61,7 @@ def test_diagram_agrees_with_independent_ode_solution(random_model, seed):
     log.info("RK3 (default accuracy): %s", stats)
     errors = (float(np.abs(traj.positions - y_ref).max()), float(np.abs(traj.orientations - r_ref).max()))
     assert max(errors) < 1e-6, errors
-    assert so3.orthonormality_error(traj.orientations) < 1e-9
+    assert rotations.orthonormality_error(traj.orientations) < 1e-9
     assert np.allclose(traj.t, np.linspace(0, 1.2, 61), atol=1e-12)
 
 
@@ -79,7 +80,7 @@ def test_diagram_agrees_with_numpy_rollout(fitted, kind):
     at this sample spacing)."""
     model = fitted(kind)
     options = {"samples": 81, "duration": 1.5, "goal": model.translation.goal + [0.2, -0.1, 0.3],
-                   "goal_orientation": so3.exp_so3([0.2, -0.3, 0.1]) @ model.orientation.goal}
+                   "goal_orientation": Rotation.from_rotvec([0.2, -0.3, 0.1]).as_matrix() @ model.orientation.goal}
     stats = {}
     traj = simulate_dmp(model, stats=stats, **options)
     log.info("%s: %d derivative evaluations, %d steps, %.2f s", kind, stats["derivative_evaluations"],
@@ -89,7 +90,7 @@ def test_diagram_agrees_with_numpy_rollout(fitted, kind):
     assert max(tight["velocities"], tight["angular_velocities"]) < 1e-5, tight
     loose = max_errors(traj, model.rollout(**options))
     assert max(loose["positions"], loose["orientations"]) < 1e-5, loose
-    assert so3.orthonormality_error(traj.orientations) < 1e-9
+    assert rotations.orthonormality_error(traj.orientations) < 1e-9
     assert stats["derivative_evaluations"] < 20000
 
 
@@ -97,8 +98,8 @@ def test_diagram_agrees_with_numpy_rollout(fitted, kind):
 def test_thesis_fixed_step_equals_thesis_update(fitted, kind, preset):
     model = fitted(kind, preset)
     options = {"start": model.translation.start - 0.1, "goal": model.translation.goal + 0.2,
-                   "start_orientation": so3.exp_so3([0.0, 0.1, 0.2]) @ model.orientation.start,
-                   "goal_orientation": so3.exp_so3([0.3, 0.0, -0.2]) @ model.orientation.goal}
+                   "start_orientation": Rotation.from_rotvec([0.0, 0.1, 0.2]).as_matrix() @ model.orientation.start,
+                   "goal_orientation": Rotation.from_rotvec([0.3, 0.0, -0.2]).as_matrix() @ model.orientation.goal}
     stats = {}
     traj = simulate_dmp(model, samples=120, integrator="thesis", stats=stats, **options)
     ref = model.rollout(samples=120, method="thesis", **options)
@@ -106,7 +107,7 @@ def test_thesis_fixed_step_equals_thesis_update(fitted, kind, preset):
     errors = max_errors(traj, ref)
     assert max(errors["positions"], errors["orientations"]) < 1e-12, errors
     assert max(errors["velocities"], errors["angular_velocities"]) < 1e-11, errors
-    assert so3.orthonormality_error(traj.orientations) < 1e-9
+    assert rotations.orthonormality_error(traj.orientations) < 1e-9
 
 
 def test_thesis_update_written_out_by_hand(random_model):
@@ -126,7 +127,7 @@ def test_thesis_update_written_out_by_hand(random_model):
         v = v + dt * dynamics.transformation_acceleration(p.goal - y, v, f_p, tau, 25.0, 4.0)
         y = y + dt * v
         w = w + dt * dynamics.transformation_acceleration(so3.rotation_error(o.goal, r), w, f_o, tau, 25.0, 4.0)
-        r = so3.exp_so3(dt * w) @ r
+        r = Rotation.from_rotvec(dt * w).as_matrix() @ r
         errors = (float(np.abs(traj.positions[i] - y).max()), float(np.abs(traj.orientations[i] - r).max()))
         assert max(errors) < 1e-12, (i, errors)
 
@@ -146,7 +147,7 @@ def test_temporal_scale_input_slows_the_movement(fitted):
     y = diagram.GetOutputPort("dmp.position").Eval(context)
     quat = diagram.GetOutputPort("dmp.quaternion").Eval(context)
     errors = (float(np.abs(y - ref.positions[-1]).max()),
-              float(np.abs(so3.quat_to_matrix(quat) - ref.orientations[-1]).max()))
+              float(np.abs(rotations.quat_to_matrix(quat) - ref.orientations[-1]).max()))
     assert max(errors) < 1e-5, errors
 
 

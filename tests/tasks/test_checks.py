@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
 
-from drake_dmp.dmp.so3 import euler_zyx_to_matrix
 from drake_dmp.errors import ParameterError
 from drake_dmp.tasks import perturbations, success
 from drake_dmp.tasks.geometry import Rect, SceneGeometry
@@ -17,7 +17,7 @@ GEOM = SceneGeometry(table_top_z=0.78, table=Rect((0.75, 0.0), (0.3, 0.6)), cube
 
 
 def _rz(yaw):
-    return euler_zyx_to_matrix(np.array([yaw, 0.0, 0.0]))
+    return Rotation.from_euler("ZYX", np.array([yaw, 0.0, 0.0])).as_matrix()
 
 
 @given(st.floats(-0.05, 0.05), st.floats(-0.05, 0.05), st.floats(-np.pi, np.pi))
@@ -32,7 +32,7 @@ def test_cube_inside_target_iff_footprint_inside(dx, dy, yaw):
 
 def test_tilted_lifted_or_fallen_cube_fails():
     p = np.array([0.8, -0.35, GEOM.cube_center_z])
-    tilted = euler_zyx_to_matrix(np.array([0.0, np.radians(12), 0.0]))
+    tilted = Rotation.from_euler("ZYX", np.array([0.0, np.radians(12), 0.0])).as_matrix()
     assert success.check_cube("c", p, tilted, GEOM).tilt_deg == pytest.approx(12)
     assert not success.check_cube("c", p, tilted, GEOM).ok
     assert not success.check_cube("c", p + [0, 0, 0.05], np.eye(3), GEOM).on_table
@@ -105,7 +105,7 @@ def test_figure_euler_angles_of_the_dmp_start_on_the_demonstrations_branch(a, b,
     from drake_dmp.reports.task_figures import Motion, euler
 
     def motion(gammas):
-        R = np.array([euler_zyx_to_matrix([a, b, x]) for x in gammas])
+        R = np.array([Rotation.from_euler("ZYX", [a, b, x]).as_matrix() for x in gammas])
         return Motion(np.arange(len(gammas), dtype=float), np.zeros((len(gammas), 3)), R)
 
     demo = motion([np.pi - 1e-6 if g > 0 else -np.pi + 1e-6, g])   # starts at +-180 deg

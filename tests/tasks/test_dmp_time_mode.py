@@ -6,10 +6,10 @@ Budget: a few seconds (no contact simulation: the runner's Diagram is simulated 
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
-from drake_dmp.dmp import so3
 from drake_dmp.errors import ParameterError
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.systems.simulate import simulate_dmp
@@ -32,10 +32,10 @@ def scenario():
 def test_task_dmp_is_the_thesis_update_at_its_step(scenario):
     model = learn(_demo(10.0), "reach")
     dt = scenario.control.diff_ik_period / CONTROL_SUBSTEPS
-    X0 = RigidTransform(RotationMatrix(so3.exp_so3([0.05, -0.1, 0.08]) @ model.orientation.start),
+    X0 = RigidTransform(RotationMatrix(Rotation.from_rotvec([0.05, -0.1, 0.08]).as_matrix() @ model.orientation.start),
                         model.translation.start + [0.02, -0.03, 0.01])
     goal = model.translation.goal + [0.03, 0.02, -0.01]
-    R_goal = so3.exp_so3([0.0, 0.1, -0.05]) @ model.orientation.goal
+    R_goal = Rotation.from_rotvec([0.0, 0.1, -0.05]).as_matrix() @ model.orientation.goal
     command = command_dmp(model, X0, goal, R_goal, scenario)
     assert command.time_step == dt
     samples = round(model.duration / dt) + 1
