@@ -25,7 +25,7 @@ _EXPORTS = {
     "fit": "drake_dmp.dmp.learn",
     "load": "drake_dmp.dmp.model",
     "DmpModel": "drake_dmp.dmp.model",
-    "Trajectory": "drake_dmp.dmp.model",
+    "Trajectory": "drake_dmp.dmp.rollout",
     "build_dmp_diagram": "drake_dmp.systems.builder",
     "simulate_dmp": "drake_dmp.systems.simulate",
     "add_station": "drake_dmp.station.builder",

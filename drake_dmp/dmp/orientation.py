@@ -45,6 +45,8 @@ from . import dynamics, rotations, so3
 from .basis import time_width
 from .phase import phase
 from .translation import (
+    DEFAULT_INTEGRATION,
+    Integration,
     _grid,
     _linear_coefficients,
     exact_propagator,
@@ -83,14 +85,13 @@ def etd_substeps(t, tau, gains) -> int:
     return _rk4_substeps(t[1] - t[0], kk, dd, ETD_STEP)
 
 
-def orientation_rollout(o, t, tau, r0, rg, w0, method="etd", substeps=None, fine_forcing=None):
-    """``(R (T,3,3), omega (T,3))`` of a matrix or quaternion :class:`OrientationDmp`.
+def orientation_rollout(o, t, tau, state, integration: Integration = DEFAULT_INTEGRATION):
+    """``(R (T,3,3), omega (T,3))`` of a matrix or quaternion :class:`.primitives.OrientationDmp`.
 
-    ``fine_forcing``: for "etd", ``F`` already evaluated on the :func:`.translation.fine_times`
-    of the substep grid of :func:`etd_substeps` (or of ``substeps``).  Without ``substeps``, "etd"
-    takes more substeps while its error estimate exceeds ``ETD_TOL`` (see :func:`_etd_rollout`).
-    The other kinds have their own rollouts (:func:`axes_rollout`,
-    :func:`.orientation_log.log_quaternion_rollout`; :func:`.rollout.rollout` dispatches): a
+    ``state`` is ``(R_0, R_g, omega_0)``; ``integration.method`` one of :data:`ORIENTATION_METHODS`
+    (default "etd"), run by the function :data:`INTEGRATORS` holds for it.  Without substeps
+    given, "etd" takes more substeps while its error estimate exceeds ``ETD_TOL``.  The other
+    kinds have their own rollouts (:data:`.rollout.ORIENTATION_ROLLOUTS`): a
     :class:`ParameterError` naming ``orientation.kind`` here.
     """
     if o.kind not in ("matrix", "quaternion"):
@@ -98,74 +99,83 @@ def orientation_rollout(o, t, tau, r0, rg, w0, method="etd", substeps=None, fine
                           "orientation_rollout integrates the 'matrix' and 'quaternion' kinds only: roll a "
                           "'log_quaternion' model out with orientation_log.log_quaternion_rollout, an 'axes' "
                           "one with axes_rollout, or any model with rollout()")
-    gains = o.gains
-    d = gains.alpha_y_dot
+    method = integration.method or "etd"
+    if method not in INTEGRATORS:
+        raise field_error(ParameterError, "method", method, f"orientation methods are {ORIENTATION_METHODS}")
+    r0, rg, _ = state
     terms = []  # (S, b), when first needed (not at all for "etd" given fine_forcing and no refinement)
 
     def force(times):
         if not terms:
             terms.extend(o.scaling_terms(r0, rg))
-        return dynamics.forcing(phase(times, tau, gains.alpha_x), o.weights, o.basis.centers,
+        return dynamics.forcing(phase(times, tau, o.gains.alpha_x), o.weights, o.basis.centers,
                                 o.basis.widths, *terms)
 
-    wrap = o.kind == "matrix"
-    if method == "etd":
-        z0 = tuple((-o.displacement(r0, rg)).tolist()) + tuple(map(float, w0))
-        n_sub = substeps or etd_substeps(t, tau, gains)
-        sigma = tau * time_width(o.basis.centers, o.basis.widths, gains.alpha_x)
-        for _ in range(ETD_REFINE):
-            z, estimate = _etd_rollout(z0, t, tau, gains, force, n_sub, fine_forcing, wrap, sigma)
-            if substeps is not None or not estimate > ETD_TOL or n_sub * (len(t) - 1) >= ETD_MAX_STEPS:
-                break
-            # the error goes as h^5 once converging; 1/4 and a 1.2 margin: rough forcing converges slower at first
-            # (a pass that reached a full turn, estimate inf, is retried with INF_GROW times the substeps)
-            grow = max(2.0, 1.2 * (estimate / ETD_TOL) ** 0.25) if estimate < math.inf else INF_GROW
-            n_sub = min(math.ceil(grow * n_sub), max(1, ETD_MAX_STEPS // (len(t) - 1)))
-            fine_forcing = None
-        if z is None:
-            raise _full_turn_error(o, r0, rg, method, n_sub)
-        return Rotation.from_rotvec(z[:, :3]).as_matrix() @ rg, z[:, 3:6]  # R = exp(-[gamma]x) R_g, e = -gamma
-    if method == "rk4":
-        kk, dd, uu = _linear_coefficients(tau, gains)  # omega' = kk gamma - dd omega + uu F
-        n_sub = substeps or _rk4_substeps(t[1] - t[0], kk, dd)
-        tf = _grid(t, n_sub)
-        step = tf[1] - tf[0]
-        u = (uu * force(np.linspace(tf[0], tf[-1], 2 * len(tf) - 1))).tolist()  # steps and midpoints
-        try:
-            gam = _rk4_gamma(o.displacement(r0, rg).tolist(), list(map(float, w0)), u, step, kk, dd,
-                             wrap)[::n_sub]
-        except _FullTurn:
-            raise _full_turn_error(o, r0, rg, method, n_sub) from None
-        gamma, omega = gam[:, :3], gam[:, 3:]
-        r = Rotation.from_rotvec(-gamma).as_matrix() @ rg
-        return r, omega
-    if method == "thesis":
-        dt = t[1] - t[0]
-        dynamics.check_thesis_samples(t[-1] - t[0], len(t), tau, gains.alpha_y_dot, gains.alpha_y)
-        f = force(t)
+    return INTEGRATORS[method](o, t, tau, state, integration, force)
+
+
+def _etd(o, t, tau, state, integration, force):
+    """"etd": passes of :func:`_etd_rollout`, refined while the error estimate exceeds ``ETD_TOL``."""
+    r0, rg, w0 = state
+    substeps, fine_forcing = integration.substeps, integration.fine_forcing
+    z0 = tuple((-o.displacement(r0, rg)).tolist()) + tuple(map(float, w0))
+    n_sub = substeps or etd_substeps(t, tau, o.gains)
+    for _ in range(ETD_REFINE):
+        z, estimate = _etd_rollout(o, z0, t, tau, force, n_sub, fine_forcing)
+        if substeps is not None or not estimate > ETD_TOL or n_sub * (len(t) - 1) >= ETD_MAX_STEPS:
+            break
+        # the error goes as h^5 once converging; 1/4 and a 1.2 margin: rough forcing converges slower at first
+        # (a pass that reached a full turn, estimate inf, is retried with INF_GROW times the substeps)
+        grow = max(2.0, 1.2 * (estimate / ETD_TOL) ** 0.25) if estimate < math.inf else INF_GROW
+        n_sub = min(math.ceil(grow * n_sub), max(1, ETD_MAX_STEPS // (len(t) - 1)))
+        fine_forcing = None
+    if z is None:
+        raise _full_turn_error(o, r0, rg, "etd", n_sub)
+    return Rotation.from_rotvec(z[:, :3]).as_matrix() @ rg, z[:, 3:6]  # R = exp(-[gamma]x) R_g, e = -gamma
+
+
+def _rk4(o, t, tau, state, integration, force):
+    """"rk4": :func:`_rk4_gamma` with substeps keeping ``h * lambda_max <= RK4_STEP``."""
+    r0, rg, w0 = state
+    kk, dd, uu = _linear_coefficients(tau, o.gains)  # omega' = kk gamma - dd omega + uu F
+    n_sub = integration.substeps or _rk4_substeps(t[1] - t[0], kk, dd)
+    tf = _grid(t, n_sub)
+    u = (uu * force(np.linspace(tf[0], tf[-1], 2 * len(tf) - 1))).tolist()  # steps and midpoints
+    try:
+        gam = _rk4_gamma(o.displacement(r0, rg).tolist(), list(map(float, w0)), u, tf[1] - tf[0], kk, dd,
+                         o.kind == "matrix")[::n_sub]
+    except _FullTurn:
+        raise _full_turn_error(o, r0, rg, "rk4", n_sub) from None
+    return Rotation.from_rotvec(-gam[:, :3]).as_matrix() @ rg, gam[:, 3:]
+
+
+def _thesis(o, t, tau, state, integration, force):
+    """"thesis": 2.20/2.21, then the step 2.23 on the matrix (or, quaternion kind, on S^3)."""
+    r0, rg, w0 = state
+    gains, dt = o.gains, t[1] - t[0]
+    dynamics.check_thesis_samples(t[-1] - t[0], len(t), tau, gains.alpha_y_dot, gains.alpha_y)
+    f = force(t)
+    omega = np.empty((len(t), 3))
+    omega[0] = w0
+    if o.kind == "matrix":
         r = np.empty((len(t), 3, 3))
-        omega = np.empty((len(t), 3))
-        r[0], omega[0] = r0, w0
-        q, qg = o.quaternions(r0, rg)
-        quats = np.empty((len(t), 4))
-        quats[0] = q
+        r[0] = r0
         for i in range(1, len(t)):
-            if wrap:
-                err = so3.rotation_error(rg, r[i - 1])
-            else:
-                err = so3.quat_error(qg, q)
-            acc = dynamics.transformation_acceleration(err, omega[i - 1], f[i - 1], tau, d, gains.alpha_y)
-            if wrap:  # 2.21, then 2.23
-                r[i], omega[i] = dynamics.thesis_step(r[i - 1], omega[i - 1], acc, dt, so3.advance_rotation)
-            else:
-                q, omega[i] = dynamics.thesis_step(q, omega[i - 1], acc, dt, so3.advance_quaternion)
-                quats[i] = q
-        if not wrap:
-            r[1:] = rotations.quat_to_matrix(quats[1:])
+            acc = dynamics.transformation_acceleration(so3.rotation_error(rg, r[i - 1]), omega[i - 1], f[i - 1],
+                                                       tau, gains.alpha_y_dot, gains.alpha_y)
+            r[i], omega[i] = dynamics.thesis_step(r[i - 1], omega[i - 1], acc, dt, so3.advance_rotation)
         return r, omega
-    if method == "rk":
-        return _rk_reference(o, t, tau, r0, rg, w0, force)
-    raise field_error(ParameterError, "method", method, f"orientation methods are {ORIENTATION_METHODS}")
+    q, qg = o.quaternions(r0, rg)
+    quats = np.empty((len(t), 4))
+    quats[0] = q
+    for i in range(1, len(t)):
+        acc = dynamics.transformation_acceleration(so3.quat_error(qg, q), omega[i - 1], f[i - 1], tau,
+                                                   gains.alpha_y_dot, gains.alpha_y)
+        q, omega[i] = dynamics.thesis_step(q, omega[i - 1], acc, dt, so3.advance_quaternion)
+        quats[i] = q
+    r = rotations.quat_to_matrix(quats)
+    r[0] = r0
+    return r, omega
 
 
 def _full_turn_error(o, r0, rg, method, n_sub) -> ParameterError:
@@ -199,7 +209,7 @@ def sparse_forcing(force, tf: np.ndarray, sigma: float) -> np.ndarray:
     return refine_uniform(force(fine[::k]), k)
 
 
-def _etd_rollout(z0, t, tau, gains, force, n_sub, fine_forcing, wrap, sigma=0.0):
+def _etd_rollout(o, z0, t, tau, force, n_sub, fine_forcing):
     """One "etd" pass with ``n_sub`` substeps: the samples' ``(e, omega, n)`` rows and the error estimate.
 
     The estimate is Adams-Bashforth's local error ``gamma_5 h |nabla^5 n|`` (``gamma_5 = 95/288``,
@@ -211,10 +221,14 @@ def _etd_rollout(z0, t, tau, gains, force, n_sub, fine_forcing, wrap, sigma=0.0)
     forcing's hold errs too: a refined pass takes the forcing on its finer grid, from
     :func:`sparse_forcing`).
     """
+    gains, wrap = o.gains, o.kind == "matrix"
     kk, dd, uu = _linear_coefficients(tau, gains)
     tf = _grid(t, n_sub)
     step = tf[1] - tf[0]
-    f = sparse_forcing(force, tf, sigma) if fine_forcing is None else fine_forcing
+    if fine_forcing is None:
+        f = sparse_forcing(force, tf, tau * time_width(o.basis.centers, o.basis.widths, gains.alpha_x))
+    else:
+        f = fine_forcing
     prop, etd_gains = _etd_setup(kk, dd, step)
     drive = hold_drive(prop, uu * f, step)
     drive = drive.reshape(len(drive), -1).tolist()  # rows (e0..e2, w0..w2)
@@ -390,7 +404,9 @@ def _rk4_gamma(gamma, omega, u, h, kk, dd, wrap):
     return np.array(out, dtype=float)
 
 
-def _rk_reference(o, t, tau, r0, rg, w0, force):
+def _rk(o, t, tau, state, integration, force):
+    """"rk": ``solve_ivp`` (DOP853) on ``(R, omega)`` or ``(q, omega)``, an independent reference."""
+    r0, rg, w0 = state
     gains = o.gains
     quat = o.kind == "quaternion"
     q0, qg = o.quaternions(r0, rg)
@@ -419,8 +435,14 @@ def _rk_reference(o, t, tau, r0, rg, w0, force):
     return r, sol.y[-3:].T
 
 
-def axes_rollout(o, t, tau, r0, rg, w0, method, substeps):
-    tmethod = "exact" if method in ("etd", "rk4") else method
+#: The orientation integrators of the matrix and quaternion kinds, by method name.
+INTEGRATORS = {"etd": _etd, "rk4": _rk4, "thesis": _thesis, "rk": _rk}
+
+
+def axes_rollout(o, t, tau, state, integration: Integration = DEFAULT_INTEGRATION):
+    """``(R, omega)`` of the ``"axes"`` kind: its three 1-D Euler DMPs with the translation methods."""
+    r0, rg, w0 = state
+    tmethod = "exact" if integration.method in (None, "etd", "rk4") else integration.method
     e0 = so3.matrix_to_euler_zyx(r0)
     eg = so3.matrix_to_euler_zyx(rg)
     rates0 = euler_rates_from_omega(e0, w0)
@@ -429,8 +451,8 @@ def axes_rollout(o, t, tau, r0, rg, w0, method, substeps):
         a0 = float(rotations.nearest_branch(e0[j], axis.start[0]))
         ag = float(rotations.nearest_branch(eg[j], a0 + axis.goal[0] - axis.start[0]))
         S, b = axis.scaling_terms([a0], [ag])
-        y, v, _ = translation_rollout(axis, t, tau, np.array([a0]), np.array([ag]), np.array([rates0[j]]),
-                                      S, b, tmethod, substeps)
+        y, v, _ = translation_rollout(axis, t, tau, (np.array([a0]), np.array([ag]), np.array([rates0[j]])),
+                                      (S, b), Integration(tmethod, integration.substeps))
         angles.append(y[:, 0])
         rates.append(v[:, 0])
     angles, rates = np.stack(angles, -1), np.stack(rates, -1)

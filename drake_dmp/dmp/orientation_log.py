@@ -29,20 +29,22 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import so3
-from .translation import translation_rollout
+from .translation import DEFAULT_INTEGRATION, Integration, translation_rollout
 
 
-def log_quaternion_rollout(o, t, tau, r0, rg, w0, method="exact", substeps=None, fine_forcing=None):
-    """``(R (T,3,3), omega (T,3))`` of a ``"log_quaternion"`` :class:`.model.OrientationDmp`.
+def log_quaternion_rollout(o, t, tau, state, integration: Integration = DEFAULT_INTEGRATION):
+    """``(R (T,3,3), omega (T,3))`` of a ``"log_quaternion"`` :class:`.primitives.OrientationDmp`.
 
-    ``method`` is a translation method ("exact", "thesis" or "rk"); ``fine_forcing`` as for
-    :func:`.translation.translation_rollout`.
+    ``state`` is ``(R_0, R_g, omega_0)``.  The orientation methods map onto the translation's:
+    "etd", "rk4" and the default are its "exact" step on ``y`` (the system is linear: nothing to
+    extrapolate), "thesis" and "rk" themselves.
     """
+    r0, rg, w0 = state
     y0, v0 = log_state(o, r0, rg, w0)
     view = o.log_view()
-    S, b = view.scaling_terms(y0, np.zeros(3))
-    y, v, _ = translation_rollout(view, t, tau, y0, np.zeros(3), v0, S, b, method, substeps,
-                                  fine_forcing=fine_forcing)
+    method = "exact" if integration.method in (None, "etd", "rk4") else integration.method
+    y, v, _ = translation_rollout(view, t, tau, (y0, np.zeros(3), v0), view.scaling_terms(y0, np.zeros(3)),
+                                  Integration(method, integration.substeps, integration.fine_forcing))
     return Rotation.from_rotvec(y).as_matrix() @ rg, so3.omega_from_log_error_rate(-y, -v)
 
 

@@ -56,6 +56,7 @@ all there is: no nonlinear term to extrapolate), "thesis" is 2.12/2.13 on ``y``,
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -74,6 +75,7 @@ from .phase import phase, tau_for
 from .translation import (  # noqa: F401 (API)
     DEFAULT_SUBSTEPS,
     TRANSLATION_METHODS,
+    Integration,
     _grid,
     fine_times,
     linear_recursion,
@@ -84,45 +86,92 @@ METHODS = (None, "exact", "etd", "rk4", "thesis", "rk")  # rollout(method=...): 
 MAX_SAMPLES = 10_000_000  # a rollout holds ~20 floats per sample: 10 M samples are ~2 GB
 
 
-def rollout(model, start=None, goal=None, start_orientation=None, goal_orientation=None,
-            duration=None, samples=None, start_velocity=None, start_angular_velocity=None,
-            method=None, substeps=None):
-    """Roll ``model`` out; every argument defaults to the demonstration's own value.
+@dataclass(eq=False)  # holds arrays: compare with numpy
+class Trajectory:
+    """A sampled motion: positions/velocities/accelerations and/or orientations.
 
-    Orientations accept a 3x3 rotation matrix or a ``(w, x, y, z)`` quaternion.  The motion
-    starts at rest unless ``start_velocity`` / ``start_angular_velocity`` are given.
-    ``method`` is one of :data:`METHODS`: ``None``, ``"exact"`` and ``"etd"`` name the default
-    of both parts ("exact" translation, "etd" orientation); ``"rk4"`` keeps "exact" for the
-    translation and integrates the orientation with RK4; ``"thesis"`` and ``"rk"`` apply to both.
-    A ``"log_quaternion"`` orientation is linear in its log error and takes the translation's
-    methods: ``"etd"``/``"rk4"`` are its exact step on ``y``, ``"rk"`` is ``solve_ivp`` on ``(y, y')``
-    (module doc).
+    Parameters
+    ----------
+    t : ndarray, shape (T,)
+        Times [s].
+    positions, velocities, accelerations : ndarray, shape (T, D), optional
+        In the model's position units (m, m/s, m/s^2), columns ``position_columns``.
+    orientations : ndarray, shape (T, 3, 3), optional
+        Rotation matrices ``R_WE``.
+    angular_velocities : ndarray, shape (T, 3), optional
+        World-frame angular velocities [rad/s].
     """
-    from .model import Trajectory
 
-    duration = model.duration if duration is None else _positive(duration, "duration")
-    samples = model.n_samples if samples is None else _count(samples)
-    if samples > MAX_SAMPLES:
-        raise field_error(ParameterError, "samples", samples, f"must be at most {MAX_SAMPLES}")
-    substeps = None if substeps is None else _count(substeps, "substeps", 1)
+    t: np.ndarray
+    positions: np.ndarray | None = None
+    velocities: np.ndarray | None = None
+    accelerations: np.ndarray | None = None
+    orientations: np.ndarray | None = None
+    angular_velocities: np.ndarray | None = None
+    position_columns: tuple[str, ...] = ()
+
+    @property
+    def quaternions(self) -> np.ndarray | None:
+        """``(T, 4)`` unit quaternions ``(w, x, y, z)`` with continuous signs."""
+        return None if self.orientations is None else rotations.quaternion_path(self.orientations)
+
+    @property
+    def euler_zyx(self) -> np.ndarray | None:
+        """``(T, 3)`` Euler ZYX angles ``(alpha, beta, gamma)`` (A.7-A.9), unwrapped in time."""
+        return None if self.orientations is None else rotations.euler_zyx_path(self.orientations)
+
+
+@dataclass(frozen=True)
+class Movement:
+    """Where and how long a rollout goes; ``None`` keeps the demonstration's value.
+
+    Positions in the model's units, orientations as a 3x3 rotation matrix or a ``(w, x, y, z)``
+    quaternion, ``duration`` in seconds, ``samples`` evenly spaced over it.
+    """
+
+    start: object = None
+    goal: object = None
+    start_orientation: object = None
+    goal_orientation: object = None
+    duration: float | None = None
+    samples: int | None = None
+
+
+@dataclass(frozen=True)
+class RolloutOptions:
+    """Start velocities (default: at rest; angular velocity in the world frame) and substeps."""
+
+    start_velocity: object = None
+    start_angular_velocity: object = None
+    substeps: int | None = None
+
+
+def rollout(model, movement: Movement | None = None, method=None, options: RolloutOptions | None = None):
+    """Roll ``model`` out (see :meth:`.model.DmpModel.rollout`); returns a :class:`Trajectory`.
+
+    ``method`` is one of :data:`METHODS`: ``None``, ``"exact"`` and ``"etd"`` name the default of
+    both parts ("exact" translation, "etd" orientation); ``"rk4"`` keeps "exact" for the
+    translation and integrates the orientation with RK4; ``"thesis"`` and ``"rk"`` apply to both.
+    """
+    movement, options = movement or Movement(), options or RolloutOptions()
     if method not in METHODS:
         raise field_error(ParameterError, "method", method, f"must be one of {METHODS[1:]} (or None)")
+    duration = model.duration if movement.duration is None else _positive(movement.duration, "duration")
+    samples = model.n_samples if movement.samples is None else _count(movement.samples)
+    if samples > MAX_SAMPLES:
+        raise field_error(ParameterError, "samples", samples, f"must be at most {MAX_SAMPLES}")
+    substeps = None if options.substeps is None else _count(options.substeps, "substeps", 1)
     p, o = model.translation, model.orientation
     if p is not None:
-        y0 = p.start if start is None else _vector(start, p.dim, "start")
-        g = p.goal if goal is None else _vector(goal, p.dim, "goal")
-        v0 = np.zeros(p.dim) if start_velocity is None else _vector(start_velocity, p.dim, "start_velocity")
+        y0, g, v0 = _translation_state(p, movement, options)
         S, b = p.scaling_terms(y0, g)
-    elif start is not None or goal is not None:
-        raise field_error(ParameterError, "goal" if goal is not None else "start", goal if goal is not None
-                          else start, "the model has no translation part")
+    elif movement.start is not None or movement.goal is not None:
+        name = "goal" if movement.goal is not None else "start"
+        raise field_error(ParameterError, name, getattr(movement, name), "the model has no translation part")
     if o is not None:
-        r0 = o.start if start_orientation is None else as_rotation(start_orientation, "start_orientation")
-        rg = o.goal if goal_orientation is None else as_rotation(goal_orientation, "goal_orientation")
-        w0 = np.zeros(3) if start_angular_velocity is None else _vector(
-            start_angular_velocity, 3, "start_angular_velocity")
-    elif start_orientation is not None or goal_orientation is not None:
-        name = "goal_orientation" if goal_orientation is not None else "start_orientation"
+        r0, rg, w0 = _orientation_state(o, movement, options)
+    elif movement.start_orientation is not None or movement.goal_orientation is not None:
+        name = "goal_orientation" if movement.goal_orientation is not None else "start_orientation"
         raise field_error(ParameterError, name, "given", "the model has no orientation part")
     tmethod = "exact" if method in (None, "exact", "etd", "rk4") else method
     omethod = "etd" if method in (None, "exact", "etd") else method
@@ -136,18 +185,33 @@ def rollout(model, start=None, goal=None, start_orientation=None, goal_orientati
             fp, fo = _pose_forcing(p, o, t, tau, n_sub, (S, b), o.scaling_terms(r0, rg))
     if p is not None:
         out.positions, out.velocities, out.accelerations = translation_rollout(
-            p, t, tau, y0, g, v0, S, b, tmethod, substeps, fine_forcing=fp)
+            p, t, tau, (y0, g, v0), (S, b), Integration(tmethod, substeps, fp))
         out.position_columns = tuple(p.columns)
     if o is not None:
-        if o.kind == "axes":
-            out.orientations, out.angular_velocities = axes_rollout(o, t, tau, r0, rg, w0, omethod, substeps)
-        elif o.kind == "log_quaternion":  # a linear DMP on the log error: the translation's methods
-            out.orientations, out.angular_velocities = log_quaternion_rollout(
-                o, t, tau, r0, rg, w0, tmethod, substeps, fine_forcing=fo)
-        else:
-            out.orientations, out.angular_velocities = orientation_rollout(
-                o, t, tau, r0, rg, w0, omethod, substeps, fine_forcing=fo)
+        out.orientations, out.angular_velocities = ORIENTATION_ROLLOUTS[o.kind](
+            o, t, tau, (r0, rg, w0), Integration(omethod, substeps, fo))
     return out
+
+
+#: The rollout of each orientation kind; each takes the orientation methods (module doc).
+ORIENTATION_ROLLOUTS = {"matrix": orientation_rollout, "quaternion": orientation_rollout,
+                        "log_quaternion": log_quaternion_rollout, "axes": axes_rollout}
+
+
+def _translation_state(p, movement, options):
+    """``(y0, g, v0)`` of a movement, checked."""
+    y0 = p.start if movement.start is None else _vector(movement.start, p.dim, "start")
+    g = p.goal if movement.goal is None else _vector(movement.goal, p.dim, "goal")
+    v = options.start_velocity
+    return y0, g, np.zeros(p.dim) if v is None else _vector(v, p.dim, "start_velocity")
+
+
+def _orientation_state(o, movement, options):
+    """``(R_0, R_g, omega_0)`` of a movement, checked."""
+    r0 = o.start if movement.start_orientation is None else as_rotation(movement.start_orientation, "start_orientation")
+    rg = o.goal if movement.goal_orientation is None else as_rotation(movement.goal_orientation, "goal_orientation")
+    w = options.start_angular_velocity
+    return r0, rg, np.zeros(3) if w is None else _vector(w, 3, "start_angular_velocity")
 
 
 def _same_basis(p, o) -> bool:

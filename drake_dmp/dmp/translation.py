@@ -12,6 +12,7 @@ nonlinear term.
 from __future__ import annotations
 
 import functools
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -23,6 +24,23 @@ from .phase import phase
 
 TRANSLATION_METHODS = ("exact", "thesis", "rk")
 DEFAULT_SUBSTEPS = {"exact": 1}
+
+
+@dataclass(frozen=True)
+class Integration:
+    """How one part of a rollout is integrated.
+
+    ``method``: ``None`` for the part's default; ``substeps``: ``None`` for the method's default;
+    ``fine_forcing``: the forcing already evaluated on the :func:`fine_times` of the substep grid
+    (the pose rollout evaluates both parts' forcing in one call), or ``None``.
+    """
+
+    method: str | None = None
+    substeps: int | None = None
+    fine_forcing: np.ndarray | None = None
+
+
+DEFAULT_INTEGRATION = Integration()  # each part's default method and substeps
 
 
 def _grid(t: np.ndarray, substeps: int) -> np.ndarray:
@@ -162,12 +180,14 @@ def linear_recursion(phi: np.ndarray, z0: np.ndarray, drive: np.ndarray) -> np.n
     return z[1:]
 
 
-def translation_rollout(p, t, tau, y0, g, v0, S, b, method="exact", substeps=None, fine_forcing=None):
-    """``(y, v, a)`` of a :class:`TranslationDmp` on times ``t`` (uniform).
+def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFAULT_INTEGRATION):
+    """``(y, v, a)`` of a :class:`.primitives.TranslationDmp` on uniform times ``t``.
 
-    ``fine_forcing``: for "exact", the forcing ``F`` already evaluated on the :func:`fine_times`
-    of the substep grid (the pose rollout evaluates both parts' forcing in one call).
+    ``state`` is ``(y0, g, v0)``, ``terms`` the forcing's scaling ``(S, b)``; ``integration.method``
+    one of :data:`TRANSLATION_METHODS` (default "exact").
     """
+    (y0, g, v0), (S, b) = state, terms
+    method, substeps, fine_forcing = integration.method or "exact", integration.substeps, integration.fine_forcing
     gains = p.gains
     c, h = p.basis.centers, p.basis.widths
 

@@ -15,6 +15,7 @@ from scipy.spatial.transform import Rotation
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
+from drake_dmp.dmp.rollout import RolloutOptions
 from drake_dmp.errors import DemonstrationError, ParameterError
 
 AXIS = np.array([0.0, 0.6, 0.8])
@@ -55,7 +56,7 @@ def test_etd_near_a_full_turn_refines_or_raises_a_typed_error(degrees):
 
 def test_given_substeps_that_reach_a_full_turn_raise_naming_the_goal():
     with pytest.raises(ParameterError, match=r"goal_orientation=.*orientation='log_quaternion'"):
-        quaternion_model(355.0).rollout(method="etd", substeps=1)
+        quaternion_model(355.0).rollout(method="etd", options=RolloutOptions(substeps=1))
 
 
 def test_a_goal_358_deg_away_from_a_300_deg_model():

@@ -12,6 +12,7 @@ from drake_dmp.dmp import dynamics, so3
 from drake_dmp.dmp.derivatives import angular_velocity, time_derivatives
 from drake_dmp.dmp.learn import PRESETS, fit
 from drake_dmp.dmp.lwr import lwr_weights
+from drake_dmp.dmp.rollout import RolloutOptions
 from drake_dmp.errors import DemonstrationError, ParameterError
 
 
@@ -138,7 +139,7 @@ def test_bad_parameters_raise_parameter_error(kwargs, field):
 def test_bad_rollout_arguments_and_duck_typed_demos():
     model = fit(thesis_demo("linear", 50), n_basis=10)
     for kwargs, field in (({"goal": [1, 2]}, "goal"), ({"duration": 0}, "duration"), ({"samples": 1}, "samples"),
-                          ({"method": "euler"}, "method"), ({"start_velocity": [np.nan] * 3}, "start_velocity"),
+                          ({"method": "euler"}, "method"), ({"options": RolloutOptions(start_velocity=[np.nan] * 3)}, "start_velocity"),
                           ({"goal_orientation": np.eye(3)}, "orientation"),
                           ({"samples": 10_000_001}, "samples=10000001: must be at most")):
         with pytest.raises(ParameterError, match=field):

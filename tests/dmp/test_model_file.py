@@ -8,6 +8,7 @@ import pytest
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import model as model_mod
+from drake_dmp.dmp import model_file
 from drake_dmp.dmp.learn import fit
 from drake_dmp.errors import ModelFileError
 
@@ -22,7 +23,7 @@ def test_round_trip_gives_the_same_rollout(tmp_path, kind):
     model = fit(pose_demo(), n_basis=20, rotation_basis=(10, 12, 14) if kind == "axes" else 15,
                 orientation=kind, preset="thesis")
     path = model.save(tmp_path / "m.json")
-    assert json.loads(path.read_text())["format_version"] == model_mod.FORMAT_VERSION
+    assert json.loads(path.read_text())["format_version"] == model_file.FORMAT_VERSION
     assert not list(tmp_path.glob(".*tmp"))  # the temporary file was renamed away
     back = model_mod.load(path)
     assert back.to_dict() == model.to_dict()

@@ -18,6 +18,7 @@ from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
 from drake_dmp.dmp.model import load
+from drake_dmp.dmp.rollout import RolloutOptions
 from drake_dmp.errors import ParameterError
 
 AXIS = np.array([0.0, 0.6, 0.8])
@@ -111,13 +112,13 @@ def test_log_quaternion_kind_reaches_new_goals_the_demonstrated_way_round():
     r0 = model.orientation.start
     for degrees in (280.0, 320.0):
         goal = Rotation.from_rotvec(np.radians(degrees) * AXIS).as_matrix() @ r0
-        traj = model.rollout(goal_orientation=goal, start_angular_velocity=[0.01, 0.0, -0.02])
+        traj = model.rollout(goal_orientation=goal, options=RolloutOptions(start_angular_velocity=[0.01, 0.0, -0.02]))
         assert angle_deg(goal, traj.orientations[-1]) < 0.1
         q = traj.quaternions
         travelled = np.linalg.norm(so3.quat_error(q[-1], q[0]))
         assert np.degrees(travelled) == pytest.approx(degrees, abs=0.5)
     # the start angular velocity is the one given, and the output's omega is that of R(t)
-    traj = model.rollout(start_angular_velocity=[0.1, -0.2, 0.3], samples=2001)
+    traj = model.rollout(options=RolloutOptions(start_angular_velocity=[0.1, -0.2, 0.3]), samples=2001)
     np.testing.assert_allclose(traj.angular_velocities[0], [0.1, -0.2, 0.3], atol=1e-12)
     dt = traj.t[1] - traj.t[0]
     mid = so3.rotation_error(traj.orientations[2:], traj.orientations[:-2]) / (2 * dt)
@@ -132,11 +133,11 @@ def test_the_drake_diagram_rolls_the_log_quaternion_kind_out_like_the_numpy_roll
                                         angles=thesis_function("euler_nonlinear", 3 * t))  # 227 deg from its goal at most
     model = fit(demo, n_basis=30, rotation_basis=30, orientation="log_quaternion")
     options = {"start_orientation": Rotation.from_rotvec([0.0, 0.1, 0.2]).as_matrix() @ model.orientation.start,
-               "goal_orientation": Rotation.from_rotvec([0.3, 0.0, -0.2]).as_matrix() @ model.orientation.goal,
-               "start_angular_velocity": [0.2, -0.1, 0.0]}
+               "goal_orientation": Rotation.from_rotvec([0.3, 0.0, -0.2]).as_matrix() @ model.orientation.goal}
+    w0 = [0.2, -0.1, 0.0]
     for integrator, method, tol in (("runge_kutta3", None, 2e-3), ("thesis", "thesis", 1e-9)):
-        traj = simulate_dmp(model, samples=100, integrator=integrator, **options)
-        ref = model.rollout(samples=100, method=method, **options)
+        traj = simulate_dmp(model, samples=100, integrator=integrator, start_angular_velocity=w0, **options)
+        ref = model.rollout(samples=100, method=method, options=RolloutOptions(start_angular_velocity=w0), **options)
         assert angle_deg(ref.orientations, traj.orientations).max() < tol, integrator
         np.testing.assert_allclose(traj.angular_velocities, ref.angular_velocities, atol=50 * tol)
     with pytest.raises(ParameterError, match="goal_port"):
@@ -165,7 +166,7 @@ def test_log_quaternion_rollout_reaches_any_goal_and_agrees_with_solve_ivp(goal,
     o = LONG_TURN.orientation
     r0 = Rotation.from_rotvec(1.0 * start).as_matrix() @ o.start
     rg = Rotation.from_rotvec(0.8 * goal).as_matrix() @ o.goal
-    kwargs = {"start_orientation": r0, "goal_orientation": rg, "start_angular_velocity": omega, "samples": 150}
+    kwargs = {"start_orientation": r0, "goal_orientation": rg, "options": RolloutOptions(start_angular_velocity=omega), "samples": 150}
     exact = LONG_TURN.rollout(**kwargs)
     ref = LONG_TURN.rollout(method="rk", **kwargs)
     assert angle_deg(ref.orientations, exact.orientations).max() < 1e-3
@@ -223,11 +224,11 @@ def test_log_quaternion_rollout_agrees_with_an_independent_q_space_reference(tur
     o = LONG_TURN.orientation
     r0, rg = Rotation.from_rotvec(np.array(turn)).as_matrix() @ o.start, Rotation.from_rotvec(0.5 * np.array(turn)).as_matrix() @ o.goal
     t = np.linspace(0.0, LONG_TURN.duration, 120)
-    traj = LONG_TURN.rollout(start_orientation=r0, goal_orientation=rg, start_angular_velocity=w0, samples=120)
+    traj = LONG_TURN.rollout(start_orientation=r0, goal_orientation=rg, options=RolloutOptions(start_angular_velocity=w0), samples=120)
     r_ref, w_ref = q_space_reference(LONG_TURN, t, r0, rg, w0)
     assert angle_deg(r_ref, traj.orientations).max() < 1e-3  # deg; measured 1.2e-4 (the forcing's hold)
     np.testing.assert_allclose(traj.angular_velocities, w_ref, atol=1e-4 * (1.0 + np.abs(w_ref).max()))
-    rk = LONG_TURN.rollout(start_orientation=r0, goal_orientation=rg, start_angular_velocity=w0, samples=120,
+    rk = LONG_TURN.rollout(start_orientation=r0, goal_orientation=rg, options=RolloutOptions(start_angular_velocity=w0), samples=120,
                            method="rk")
     assert angle_deg(r_ref, rk.orientations).max() < 1e-6  # measured 1.2e-8-1.6e-8 deg
     np.testing.assert_allclose(rk.angular_velocities, w_ref, atol=1e-7)  # measured 7e-9 rad/s
@@ -237,9 +238,11 @@ def test_orientation_rollout_refuses_kinds_it_does_not_integrate():
     """It applied Ude's dynamics to a log_quaternion model (and its "rk" took the matrix path)."""
     from drake_dmp.dmp.orientation import orientation_rollout
     from drake_dmp.dmp.phase import tau_for
+    from drake_dmp.dmp.translation import Integration
 
     o = LONG_TURN.orientation
     t = np.linspace(0.0, LONG_TURN.duration, 20)
     for method in ("etd", "rk"):
         with pytest.raises(ParameterError, match=r"orientation\.kind='log_quaternion'"):
-            orientation_rollout(o, t, tau_for(t[-1], LONG_TURN.phase_horizon), o.start, o.goal, np.zeros(3), method)
+            orientation_rollout(o, t, tau_for(t[-1], LONG_TURN.phase_horizon), (o.start, o.goal, np.zeros(3)),
+                                Integration(method))

@@ -15,7 +15,7 @@ from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import orientation, rotations, so3, translation
 from drake_dmp.dmp.learn import fit
-from drake_dmp.dmp.rollout import METHODS, rollout
+from drake_dmp.dmp.rollout import METHODS, RolloutOptions, rollout
 from drake_dmp.errors import ParameterError
 
 unit = st.floats(-1.0, 1.0)
@@ -58,7 +58,7 @@ def test_etd_matches_the_solve_ivp_reference(kind, start, goal, turn, w0, sample
     r0 = Rotation.from_rotvec(np.array(start)).as_matrix()
     g = np.array(goal) / np.linalg.norm(goal)
     rg = Rotation.from_rotvec(turn * g).as_matrix() @ r0
-    kw = {"start_orientation": r0, "goal_orientation": rg, "start_angular_velocity": w0, "samples": samples}
+    kw = {"start_orientation": r0, "goal_orientation": rg, "options": RolloutOptions(start_angular_velocity=w0), "samples": samples}
     ref, etd = m.rollout(method="rk", **kw), m.rollout(**kw)
     assert angles(ref.orientations, etd.orientations).max() < 1e-5
     assert np.abs(ref.angular_velocities - etd.angular_velocities).max() < 1e-3 * (1 + np.abs(ref.angular_velocities).max())
@@ -71,7 +71,7 @@ def test_etd_follows_a_quaternion_turn_beyond_a_half_turn(degrees):
     m = long_turn_model()
     r0 = m.orientation.start
     rg = Rotation.from_rotvec(np.radians(degrees) * AXIS).as_matrix() @ r0
-    kw = {"goal_orientation": rg, "start_angular_velocity": [0.3, -0.2, 0.1]}
+    kw = {"goal_orientation": rg, "options": RolloutOptions(start_angular_velocity=[0.3, -0.2, 0.1])}
     ref, etd = m.rollout(method="rk", **kw), m.rollout(**kw)
     assert angles(ref.orientations, etd.orientations).max() < 1e-5
     q = etd.quaternions  # the way round is the long one, as demonstrated by the goal's turn
@@ -84,7 +84,7 @@ def test_etd_rewraps_the_matrix_error_like_rk4():
     m = model("matrix")
     r0 = m.orientation.start
     rg = Rotation.from_rotvec((math.pi - 1e-3) * np.array([0.0, 0.0, 1.0])).as_matrix() @ r0
-    kw = {"goal_orientation": rg, "start_angular_velocity": [0.0, 0.0, 2.0], "samples": 300}
+    kw = {"goal_orientation": rg, "options": RolloutOptions(start_angular_velocity=[0.0, 0.0, 2.0]), "samples": 300}
     etd, rk4 = m.rollout(**kw), m.rollout(method="rk4", **kw)
     assert angles(rk4.orientations, etd.orientations).max() < 1e-5
     assert angles(rg, etd.orientations[-1:])[0] < 0.05
@@ -112,15 +112,15 @@ def test_etd_gains_are_exact_for_a_quartic_nonlinear_input(coef, e0, v0, dt):
 
 def test_pose_rollout_shares_the_forcing_without_changing_either_part():
     m = pose_model()
-    traj = m.rollout(samples=300, start_angular_velocity=[0.2, 0.0, -0.1])
+    traj = m.rollout(samples=300, options=RolloutOptions(start_angular_velocity=[0.2, 0.0, -0.1]))
     t = traj.t
     from drake_dmp.dmp.phase import tau_for
 
     tau = tau_for(m.duration, m.phase_horizon)
     p, o = m.translation, m.orientation
     S, b = p.scaling_terms(p.start, p.goal)
-    y, _, a = translation.translation_rollout(p, t, tau, p.start, p.goal, np.zeros(3), S, b)
-    r, w = orientation.orientation_rollout(o, t, tau, o.start, o.goal, np.array([0.2, 0.0, -0.1]))
+    y, _, a = translation.translation_rollout(p, t, tau, (p.start, p.goal, np.zeros(3)), (S, b))
+    r, w = orientation.orientation_rollout(o, t, tau, (o.start, o.goal, np.array([0.2, 0.0, -0.1])))
     np.testing.assert_allclose(traj.positions, y, atol=1e-12)
     np.testing.assert_allclose(traj.accelerations, a, atol=1e-9 * np.abs(a).max())
     np.testing.assert_allclose(traj.orientations, r, atol=1e-12)

@@ -9,6 +9,7 @@ from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.derivatives import angular_velocity, time_derivatives
 from drake_dmp.dmp.learn import fit
+from drake_dmp.dmp.rollout import RolloutOptions
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +21,7 @@ def pose_model():
 @pytest.mark.parametrize("preset", ["default", "thesis"])
 def test_exact_translation_matches_solve_ivp(preset):
     model = fit(thesis_demo("nonlinear"), n_basis=100, preset=preset)
-    kw = {"goal": [2.0, -1.0, 0.5], "start_velocity": [0.3, 0.0, -0.2]}
+    kw = {"goal": [2.0, -1.0, 0.5], "options": RolloutOptions(start_velocity=[0.3, 0.0, -0.2])}
     ref, exact = model.rollout(method="rk", **kw), model.rollout(**kw)
     np.testing.assert_allclose(exact.positions, ref.positions, atol=1e-7)
     np.testing.assert_allclose(exact.velocities, ref.velocities, atol=1e-5)
@@ -37,7 +38,7 @@ def test_orientation_integrators_match_solve_ivp(pose_model, kind, method):
     model = pose_model if kind == "matrix" else fit(thesis_demo("euler_nonlinear", 200), rotation_basis=60,
                                                       orientation="quaternion")
     rg = Rotation.from_euler("ZYX", [-1.0, 0.7, 2.5]).as_matrix()
-    kw = {"goal_orientation": rg, "start_angular_velocity": [0.5, -0.2, 0.1]}
+    kw = {"goal_orientation": rg, "options": RolloutOptions(start_angular_velocity=[0.5, -0.2, 0.1])}
     ref, fast = model.rollout(method="rk", **kw), model.rollout(method=method, **kw)
     np.testing.assert_allclose(fast.orientations, ref.orientations, atol=1e-6)
     np.testing.assert_allclose(fast.angular_velocities, ref.angular_velocities, atol=3e-5)

@@ -8,6 +8,7 @@ from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
+from drake_dmp.dmp.rollout import RolloutOptions
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +31,7 @@ def test_fig_3_7_time_scaled_rollout_is_the_original_resampled(nonlinear, sample
                                    atol=2e-5)
     # the end velocity to 1e-6: with 200 samples over 2 s the rollout's hold of the forcing over 10 ms
     # steps alone errs by ~3e-6 m/s (global regression's weights, measured); substeps remove that
-    fine = nonlinear.rollout(duration=2 * nonlinear.duration, samples=samples, substeps=8)
+    fine = nonlinear.rollout(duration=2 * nonlinear.duration, samples=samples, options=RolloutOptions(substeps=8))
     np.testing.assert_allclose(fine.velocities[-1], base.velocities[-1] / 2, atol=1e-6)
     same_n = nonlinear.rollout(duration=2 * nonlinear.duration)
     np.testing.assert_allclose(same_n.positions, base.positions, atol=1e-10)

@@ -14,6 +14,7 @@ import pytest
 from drake_dmp.demonstrations.thesis import thesis_cases, thesis_demo
 from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
+from drake_dmp.dmp.rollout import RolloutOptions
 
 log = logging.getLogger(__name__)
 CASES = thesis_cases()
@@ -88,6 +89,6 @@ def test_start_velocity_removes_the_start_transient():
     model = fit(demo, n_basis=50, preset="thesis")
     v0 = np.full(3, 1.3)
     at_rest = translation_error(model.rollout(), demo).max()
-    moving = translation_error(model.rollout(start_velocity=v0), demo).max()
+    moving = translation_error(model.rollout(options=RolloutOptions(start_velocity=v0)), demo).max()
     print(f"\nlinear/thesis: at rest {at_rest:.3f} %, with the demo's start velocity {moving:.3f} %")
     assert moving < 0.5 * at_rest
