@@ -1,4 +1,4 @@
-"""The top-level names users and scripts rely on (issue 2 item 8) all resolve."""
+"""The top-level names users and scripts rely on all resolve."""
 
 import drake_dmp
 

@@ -1,6 +1,6 @@
 """Reading and writing demonstrations (CSV, NPZ, ROS bags) and rollouts (CSV).
 
-CSV format (the CLI contract, issue 2 item 9): one header row; ``t`` in seconds; position
+CSV format (what the CLI reads and writes): one header row; ``t`` in seconds; position
 columns named ``x``, ``y``, ``z`` (any non-empty subset); optionally the orientation as the four
 columns ``qw, qx, qy, qz``.  Columns may come in any order in the file; positions are stored in
 x, y, z order.  Blank lines and lines starting with ``#`` are skipped.
@@ -149,7 +149,16 @@ def _write_npz(demo: Demonstration, path: Path) -> None:
 def load_demonstration(path, topic: str | None = None) -> Demonstration:
     """Read a demonstration from ``.csv``, ``.npz`` or a ROS bag (``.bag``, ROS 2 folder, ``.db3``, ``.mcap``).
 
-    ``topic`` picks the ``geometry_msgs/PoseStamped`` topic of a bag that holds several.
+    Parameters
+    ----------
+    path : str or Path
+        The file (formats in the module doc).
+    topic : str, optional
+        The ``geometry_msgs/PoseStamped`` topic of a bag that holds several.
+
+    Returns
+    -------
+    Demonstration
     """
     path = Path(path)
     if not path.exists():
@@ -169,7 +178,19 @@ def load_demonstration(path, topic: str | None = None) -> Demonstration:
 
 
 def save_demonstration(demo: Demonstration, path) -> Path:
-    """Write ``demo`` as ``.csv`` (quaternion columns for orientations) or ``.npz``, atomically."""
+    """Write ``demo`` as ``.csv`` (quaternion columns for orientations) or ``.npz``, atomically.
+
+    Parameters
+    ----------
+    demo : Demonstration
+    path : str or Path
+        Ending in ``.csv`` or ``.npz``.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix == ".csv":

@@ -18,7 +18,7 @@ The thesis gives the functions and the sample counts but not the range of ``t``.
 ``t`` uniformly on ``[0, 1]`` s (``duration=1.0``), the span over which DeWolf's ``pydmps``
 (which the thesis follows, DeWolf 2013) runs a DMP.  A different ``duration`` can be passed.
 Over one second the ``"sine"`` x-axis barely moves (``cos 0.08 = 0.9968``): it is a case with
-``g - y0 ~ 0``, which the learner must handle without dividing by zero (issue 2, item 3).
+``g - y0 ~ 0``, which the learner must handle without dividing by zero.
 """
 
 from __future__ import annotations

@@ -85,12 +85,26 @@ def _check_columns(columns, d: int) -> tuple[str, ...]:
 
 
 class Demonstration:
-    """A demonstrated movement: ``t`` (T,), ``positions`` (T, D), ``orientations`` (T, 3, 3).
+    """A demonstrated movement, validated once and read-only afterwards.
 
-    ``positions`` hold the columns ``position_columns``, a non-empty ordered subset of
-    ``("x", "y", "z")`` (default: the first D); ``orientations`` are rotation matrices ``R_WE``.
-    At least one of the two must be given.  The arrays are copied and made read-only, so a
-    demonstration never changes after validation; derived data comes from methods.
+    Parameters
+    ----------
+    t : array_like, shape (T,)
+        Strictly increasing times [s], at least 3.
+    positions : array_like, shape (T, D), optional
+        Positions ``p_WE`` [m] of the columns ``position_columns``.
+    orientations : array_like, shape (T, 3, 3), optional
+        Rotation matrices ``R_WE`` (:meth:`from_quaternions` and :meth:`from_euler_zyx` take
+        the other forms).  At least one of ``positions`` and ``orientations`` is needed.
+    position_columns : sequence of str or str, optional
+        A non-empty ordered subset of ``("x", "y", "z")`` (default: the first D).
+    name : str
+        A label for reports.
+
+    Raises
+    ------
+    DemonstrationError
+        Naming the field (and the sample index) and the offending value.
     """
 
     __slots__ = ("_columns", "_orientations", "_positions", "_t", "name")

@@ -161,7 +161,7 @@ def weighted_mean(x, c: np.ndarray, h: np.ndarray, weights: np.ndarray) -> np.nd
     return out.reshape(x.shape + (weights.shape[1],))
 
 
-_BLOCK_COST = 2500.0  # a block's overhead in exp-evaluations (measured: ~10 us / ~4 ns)
+_BLOCK_COST = 2500.0  # a block's overhead in exp-evaluations (~10 us against ~4 ns per exp)
 
 
 _SORTED: dict = {}  # (c, h) bytes -> (order, sorted c, -h sorted, support envelopes), read-only

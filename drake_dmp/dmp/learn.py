@@ -7,55 +7,17 @@ start, goal, duration and sample count become the model's defaults; every demons
 learned on its own time base ``tau_i = T_i / H`` with its own start and goal.
 
 Forcing targets come from :func:`.dynamics.forcing_target` (2.8/2.16, the exact inverse of the
-acceleration the rollout and the Drake systems use) and the weights from :func:`.lwr.lwr_weights`.
-
-Regression: the ``thesis`` preset keeps the thesis's LWR (2.28) verbatim; the ``default`` preset
-fits the weights jointly (``regression="global"``, :func:`.lwr.global_weights`), chosen by
-measurement (03:10-03:30 UTC, rollout RMS against the analytic nonlinear function of 3.1.1 on
-500 samples; thesis cases as max error in % of range / deg):
-
-* 1-s demo: ``n = 100`` 4.0e-4 m (LWR) -> 4.4e-5 m (global); ``n = 800`` 4.6e-5 -> 4.4e-5;
-* the same function over 10 s (issue 5's peer table): ``n = 100`` 3.7e-2 -> 3.9e-4
-  (movement_primitives' Euler 7.3e-3, pydmps 1.6e-1); ``n = 800`` 6.9e-4 -> 4.1e-4.  LWR's local
-  averages smooth the target by about a basis width, worst at the start where the first basis
-  sees one side only; narrower bases (``overlap=0.3``) only bring LWR to 7.3e-3 there;
-* orientation (quaternion kind, Euler-nonlinear rotation of the benchmarks): 1 s ``n = 100``
-  3.0e-4 -> 5.4e-5 rad; over 10 s 0.92 -> 0.052 rad (what is left there is not the fit: the
-  forcing is reproduced to 1e-8 relative);
-* the six thesis cases: each as good or better (linear 1.52 -> 0.62 %, sine 0.87 -> 0.63 %,
-  nonlinear 0.38 -> 0.08 %, rotations 0.93 -> 0.80 deg and less);
-* a new goal (x1.5 or sideways) with each scaling: weights within 1.2x of LWR's, no wild
-  weights; fewer samples than bases stays finite (the ridge pulls toward the LWR weights);
-* cost: the whole fit takes 2.0 ms instead of 1.2-1.9 ms (``n = 100/800``, 500 samples), 1/17
-  of pydmps' and 1/200 of movement_primitives' at ``n = 800``; ``n = 800`` on 100 000 samples
-  0.23 s with a 92 MiB peak (LWR 0.40 s, 97 MiB);
-* the price: it follows a noisy demonstration more closely (0.1 % white noise on the positions:
-  RMS to the clean function as good or better, but a peak acceleration 2-5x LWR's at
-  ``n = 100``, which a larger ``ridge`` barely changes; on a recorded reach demonstration with the
-  scripted operator's tremor 1.35 vs 0.67 m/s^2, the demonstration's own being 2.4); pass
-  ``smooth=`` or ``regression="lwr"`` where that matters.  The four tasks succeed with either.
+acceleration the rollout and the Drake systems use).  The ``thesis`` preset fits the weights
+by the thesis's LWR (2.28); the ``default`` preset fits them jointly (``regression="global"``,
+:func:`.lwr.global_weights`), which follows the demonstration more closely, noise included
+(pass ``smooth=`` or ``regression="lwr"`` for noisy demonstrations).
 
 Rotation: the thesis regresses against ``x gamma(t)`` in 2.18 but rolls out with
-``x D``, ``D = diag(log(R_g R_0^T))`` in 2.15/2.19, so the learned weights would not reproduce
-the demonstration.  We use ``D`` in both, as Ude et al. 2014 do.
-
-Orientation kinds on a demonstration that is more than a half turn from its goal (issue 5's
-10-s Euler-nonlinear pose demo: up to 313 deg; 03:50-04:10 UTC, rot RMS, 500 samples, n = 100):
-
-* ``"quaternion"`` (Ude) 5.2e-2 rad, ``"matrix"`` 0.88: not the fit, the scaling or the
-  integrator.  ``D`` is ``diag(0.47, 1.21, -1.71)``, and ``S = I`` ("rotodilation" at the
-  demonstrated goal) or "goal_shift" give the same rollout to every digit (the regression is
-  linear in ``S``); the fit's residual is at most 1.4 % of the forcing's peak (median 6e-5); "rk" equals "etd"; exact
-  derivatives instead of differences make it worse (0.14).  Ude's system amplifies any model
-  error once ``|gamma| > pi`` (3e-5 rad at 5 s, 7e-2 by 7 s: see :mod:`.orientation_log`).  The
-  matrix kind adds chart jumps: its ``log(R_g R^T)`` wraps 4 times along the demo and the
-  forcing target jumps with it (fit residual 295 of a 617 peak).
-* ``"log_quaternion"`` (Koutras & Doulgeri 2020, linear in the log error): 1.2e-3 rad
-  (``n = 800`` too; movement_primitives' CartesianDMP 1.1e-2), its rollout 2 ms instead of
-  15-21 ms; on the 1-s demo, the three thesis rotation cases and 180-300 deg turns equal or
-  better than ``"quaternion"``.  Its target velocity ``y' = -gamma'`` comes from the measured
-  ``omega`` through :func:`.so3.log_error_rate` (differencing ``y`` itself: 2.0e-3; with exact
-  derivatives 6e-4, the remaining error is the differencing of 500 samples).
+``x D``, ``D = diag(log(R_g R_0^T))`` in 2.15/2.19; we use ``D`` in both, as Ude et al. 2014
+do, so the weights reproduce the demonstration.  Which orientation kind: ``"matrix"`` (the
+thesis) up to about a half turn from the goal; ``"quaternion"`` (Ude) up to about 330 deg;
+``"log_quaternion"`` (Koutras & Doulgeri 2020) up to a full turn and the most accurate beyond a
+half turn; ``"axes"`` the thesis's per-axis Euler DMPs.
 """
 
 from __future__ import annotations
@@ -205,9 +167,7 @@ def _regress(rows, basis: Basis, cfg: Preset) -> np.ndarray:
 
 #: Warn when the narrowest basis function's deviation in time is below this fraction of the
 #: sample spacing: the regression then only sees the forcing at the samples, and the rollout's
-#: forcing steps from one sample's value to the next (1-s thesis "nonlinear" demo, 20 samples, both
-#: regressions, max error / motion: sigma/dt 0.27 0.5 %, 0.13 1.8 %, 0.067 8 %, 0.033 56 %,
-#: 0.017 77 %; at 100 samples 0.087 is still 0.1 %: a dense demonstration hides the steps).
+#: forcing steps from one sample's value to the next (docs/decisions: the errors per sigma/dt).
 NARROW_BASIS = 0.1
 
 
@@ -256,20 +216,18 @@ def _quat_error_series(r: np.ndarray) -> np.ndarray:
     """Ude et al. 2014: ``2 log(q_g * conj(q(t)))`` with ``q_g = q(T)`` on the continuous path.
 
     The goal is *not* flipped onto the start's hemisphere: Ude's DMP works on S^3, so for a turn
-    beyond a half turn the error starts above pi and falls continuously to 0.  (Flipping it made
-    the error run from 360 - turn up to 360 deg, away from the goal, and jump to 0 at the end.)
+    beyond a half turn the error starts above pi and falls continuously to 0 (a flipped goal
+    would make it run away from the goal and jump to 0 at the end).
     """
     q = _continuous_quaternions(r)
     return so3.quat_error(q[-1], q)
 
 
 HALF_TURN_MARGIN = np.radians(5.0)  # the matrix DMP fails from ~0.5 deg short of a half turn on
-#: Ude's "quaternion" kind amplifies errors once |gamma| > pi (.orientation_log); 2-s minimum-jerk
-#: turns (400 samples, max error): 325 deg 0.02, 330 deg 0.14-0.18, 335 deg 4-13, 340 deg 111 deg.
+#: Ude's "quaternion" kind amplifies errors once |gamma| > pi (.orientation_log): warn beyond this.
 UDE_TURN_LIMIT = np.radians(330.0)
-#: Both quaternion kinds lose the error's axis at a full turn (q_g * conj(q_0) = -1: quat_error's
-#: |v| < 1e-12 branch, D -> 0); "log_quaternion" measured fine at 360 - 1e-7 deg, 21-149 deg off at
-#: 360 - 1e-9 deg.  A demonstration this close to a full turn from its goal is refused.
+#: Both quaternion kinds lose the error's axis at a full turn (q_g * conj(q_0) = -1, D -> 0):
+#: a demonstration this close to a full turn from its goal is refused.
 FULL_TURN_MARGIN = 1e-6  # rad
 
 
@@ -329,7 +287,7 @@ def _fit_rotation(series, kind, n_basis, cfg: Preset, horizon, smooth) -> Orient
         tau = tau_for(t[-1] - t[0], horizon)
         w, dw = angular_velocity(t, r, smooth)
         if kind == "log_quaternion":  # the linear DMP on y = -gamma (.orientation_log): y' = -gamma'
-            w = -so3.log_error_rate(e, w)  # from omega: 1.2e-3 rad on the 10-s demo, 2.0e-3 differencing y
+            w = -so3.log_error_rate(e, w)  # from omega: more accurate than differencing y
             dw = np.gradient(w, t, axis=0, edge_order=2 if len(t) >= 3 else 1)
         f = dynamics.forcing_target(e, w, dw, tau, g_.alpha_y_dot, g_.alpha_y)
         zero = np.zeros(3)
@@ -362,14 +320,36 @@ def fit(demo_or_demos, n_basis=None, rotation_basis=None, orientation: str = "ma
         **overrides) -> DmpModel:
     """Learn a :class:`DmpModel` from a demonstration or a list of them.
 
-    ``n_basis``: basis functions per position dimension; ``rotation_basis``: of the orientation
-    DMP (for ``orientation="axes"`` one count or three, one per Euler axis).  ``preset`` is a
-    key of :data:`PRESETS`; ``scaling`` overrides its spatial scaling (``"per_axis"``,
-    ``"goal_shift"``, ``"rotodilation"``); ``smooth`` is a Savitzky-Golay window in seconds for
-    the derivatives; ``regression`` overrides the preset's weight regression (``"lwr"``, thesis
-    2.28, or ``"global"``, the joint ridge fit of :mod:`.lwr`; ``None``: the preset's) for every
-    part (translation, and the matrix, quaternion or per-axis orientation DMP); ``overrides`` are
-    any of :data:`OVERRIDES`.
+    Parameters
+    ----------
+    demo_or_demos : Demonstration or list of Demonstration
+        Anything with ``t``, ``positions``, ``position_columns`` and ``orientations``; the first
+        one sets the model's defaults.
+    n_basis : int, optional
+        Basis functions per position dimension (default: the preset's).
+    rotation_basis : int or tuple of 3 int, optional
+        Basis functions of the orientation DMP (``"axes"``: one count or one per Euler axis).
+    orientation : str
+        One of ``ORIENTATION_KINDS`` (module doc: which to pick).
+    preset : str
+        A key of :data:`PRESETS` (``"default"`` or ``"thesis"``).
+    scaling : str, optional
+        The spatial scaling: ``"per_axis"``, ``"goal_shift"`` or ``"rotodilation"``.
+    smooth : float, optional
+        A Savitzky-Golay window [s] for the demonstration's derivatives.
+    regression : str, optional
+        ``"lwr"`` (thesis 2.28) or ``"global"`` (joint ridge fit); default: the preset's.
+    **overrides
+        Any of :data:`OVERRIDES`.
+
+    Returns
+    -------
+    DmpModel
+
+    Raises
+    ------
+    DemonstrationError, ParameterError
+        Naming the offending field.
     """
     overrides = dict(overrides)
     if regression is not None:

@@ -29,18 +29,15 @@ each with its own ``x``, ``S`` and ``b``.  With ``s_id = x_i S_dd`` and the resi
     ridge pulls toward the LWR weights, not toward 0, because the weights are values of the
     target shape ``r / s`` (of order ``K``), not small coefficients: a pull to 0 made every
     basis function lying between samples (``N`` > samples) dip to 0 and the forcing ring between
-    the samples (measured: RMS 0.18 m instead of 4e-4 m on the 10-s demo with ``N = 800`` on 500
-    samples); toward LWR those directions take the LWR weights (local averages of the nearest
+    the samples; toward LWR those directions take the LWR weights (local averages of the nearest
     samples' targets) and the problem stays well posed for any ``N``.  That does not keep the
     demonstrated *shape* between samples: with bases much narrower than the sample spacing both
     regressions only see the forcing at the samples and the rollout's forcing steps from one
-    sample's value to the next (20 samples of the 1-s thesis demo, ``N = 800``: 77 % of the motion off; ``fit`` warns,
-    :data:`.learn.NARROW_BASIS`).  ``lambda_kd = ridge (G_kk,d + 1e-12 max_k G_kk,d)`` is relative to each basis
+    sample's value to the next (``fit`` warns, :data:`.learn.NARROW_BASIS`).  ``lambda_kd = ridge (G_kk,d + 1e-12 max_k G_kk,d)`` is relative to each basis
     function's own diagonal entry of the normal matrix (ridge on standardised features), so it
     depends neither on the units of ``f`` nor on how far the phase has decayed under basis
-    ``k``; ``GLOBAL_RIDGE = 1e-6`` (measured: the RMS of the 1-s and 10-s thesis demos is the
-    same from 1e-9 to 1e-2; every eigenvalue of ``G + Lambda`` is at least 1e-6 of the smallest
-    diagonal entry).  The normal matrix
+    ``k``; ``GLOBAL_RIDGE = 1e-6`` keeps every eigenvalue of ``G + Lambda`` at least 1e-6 of the
+    smallest diagonal entry, far inside the range where the fit does not depend on it.  The normal matrix
     ``G_d = sum_i s_id^2 phi(x_i) phi(x_i)^T`` is banded (a Gaussian is negligible a few widths
     away; ``phi`` below ``exp(-36)`` of a sample's largest is dropped, ~ +-8.5 sigma), so it is
     accumulated on the band of :func:`.basis.banded_normalized` and solved with

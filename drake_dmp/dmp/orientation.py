@@ -194,9 +194,8 @@ def sparse_forcing(force, tf: np.ndarray, sigma: float) -> np.ndarray:
 
     ``k`` is the largest divisor of the fine intervals with ``k`` fine spacings at most
     ``sigma / FORCING_SPACING`` (``sigma``: the narrowest basis function's deviation in time);
-    the others come from :func:`.translation.refine_uniform` (degree 5, error ~ ``(k h / sigma)^6``).
-    Measured on the 10-s pose demo against evaluating every fine time: the rollout moves by
-    < 1e-10 rad and m at ``sigma / (k h) = 14``, by 7e-7 rad at 7 (hence 10).  With bases
+    the others come from :func:`.translation.refine_uniform` (degree 5, error ~ ``(k h / sigma)^6``,
+    negligible at ``FORCING_SPACING``, see docs/decisions).  With bases
     narrower than ``FORCING_SPACING`` fine spacings ``k = 1``: every fine time is evaluated.
     """
     fine = fine_times(tf)
@@ -215,11 +214,9 @@ def _etd_rollout(o, z0, t, tau, force, n_sub, fine_forcing):
     The estimate is Adams-Bashforth's local error ``gamma_5 h |nabla^5 n|`` (``gamma_5 = 95/288``,
     Hairer, Norsett & Wanner, *Solving ODEs I*, III.1; the fifth backward difference of the ``n``
     the pass computed, none across a re-wrap), accumulated as the step map carries it: decaying
-    at the slowest rate of ``Phi``; its maximum over the motion.  Measured against "rk": within
-    0.4-1.4x of the true maximum error on the thesis demos, 2-4x low on fast turns near a half
-    turn, 20-30x low where the long way round beyond 250 deg amplifies errors (there the
-    forcing's hold errs too: a refined pass takes the forcing on its finer grid, from
-    :func:`sparse_forcing`).
+    at the slowest rate of ``Phi``; its maximum over the motion.  It tracks the true error on the
+    thesis demos and is low where a turn beyond 250 deg amplifies errors (docs/decisions); a
+    refined pass also takes the forcing on its finer grid (:func:`sparse_forcing`).
     """
     gains, wrap = o.gains, o.kind == "matrix"
     kk, dd, uu = _linear_coefficients(tau, gains)

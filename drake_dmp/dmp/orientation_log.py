@@ -5,9 +5,7 @@ Ude et al. 2014 (our ``"quaternion"`` kind) put the spring on the quaternion err
 ``tau^2 omega' = alpha_y_dot (alpha_y gamma - tau omega) + F`` with ``gamma' = -J_r(gamma)^-1 omega``.
 That is not a linear second-order system in ``gamma``: across the axis, ``J_r^-1`` has the
 eigenvalue ``(th/2) cot(th/2)`` (with a rotating part), which is negative once ``|gamma| > pi``, so
-there the spring pushes the rotation *away* from the goal and errors grow (measured on the 10-s
-Euler-nonlinear demo, 313 deg from its goal at most: a model error of 3e-5 rad at 5 s becomes
-7e-2 rad by 7 s, whatever the forcing regression, derivatives or integrator; see learn.py).
+there the spring pushes the rotation *away* from the goal and any model error grows.
 Koutras & Doulgeri (CoRL 2019, PMLR 100 "A correct formulation for the orientation dynamic
 movement primitives for robot control in the Cartesian space") write the DMP on the log error
 itself, a linear system exactly like the translation's (2.3/2.12)::

@@ -1,56 +1,22 @@
 """Regenerating a motion from a learned model (thesis 2.11-2.13, 2.19-2.23).
 
 Time base: ``tau = duration / H`` and the closed-form phase ``x(t) = exp(-alpha_x t / tau)``
-(2.5), so the forcing term is a *known function of time* and is evaluated in one vectorised
-call on the whole (sub)step grid.
+(2.5), so the forcing term is a known function of time, evaluated in one vectorised call.
 
-Translation (state ``z = (y - g, v)`` per dimension, linear and time-invariant):
+Methods (``rollout(method=...)``), per part:
 
-``"exact"`` (default)
-    ``z' = A z + B F(t) / tau^2`` is integrated exactly per step with the matrix exponential of
-    the augmented system, ``F`` held piecewise-quadratic through its values at each step's
-    ends and midpoint; the linear recursion runs as an IIR filter (vectorised over dimensions
-    and samples); ``substeps`` refine the hold.
-``"thesis"``
-    2.12/2.13: ``a_i = acc(y_{i-1}, v_{i-1}, F_{i-1})``, ``v_i = v_{i-1} + a_i dt``,
-    ``y_i = y_{i-1} + v_i dt`` (semi-implicit Euler), ``dt = duration / (samples - 1)``.
-``"rk"``
-    scipy ``solve_ivp`` (DOP853, rtol 1e-11): a high-accuracy reference.
+* translation (linear in ``z = (y - g, v)``): ``"exact"`` (default; the exact step of the
+  linear system with the forcing held piecewise-quadratic, run as an IIR filter),
+  ``"thesis"`` (2.12/2.13, semi-implicit Euler), ``"rk"`` (``solve_ivp`` DOP853, a reference);
+* matrix and quaternion orientations (:mod:`.orientation`): ``"etd"`` (default; exponential
+  time differencing in exponential coordinates ``gamma`` centred on the goal, refined to an
+  error estimate below 1e-6 rad), ``"rk4"`` (RK4 on the same coordinates), ``"thesis"``
+  (2.20/2.21/2.23), ``"rk"`` (``solve_ivp`` on ``(R, omega)`` or ``(q, omega)``);
+* ``"log_quaternion"`` (:mod:`.orientation_log`) and ``"axes"``: linear, so the translation's
+  methods ("etd"/"rk4"/default mean "exact").
 
-Orientation ("matrix" and "quaternion" kinds):
-
-``"etd"`` (default)
-    the same coordinates and the same equations as "rk4" below, split into the translation's
-    linear system (solved exactly per step with the "exact" propagator and forcing hold) and the
-    nonlinear term of ``J_r^{-1}``, which is extrapolated by the polynomial through its last
-    five values (an Adams-Bashforth type exponential integrator, ETD-AB5, Cox & Matthews 2002;
-    RK4 steps start it).  One evaluation of the nonlinear term per step; default substeps keep
-    ``h * lambda_max <= ETD_STEP`` as for "rk4" (none at 500 samples per second) and grow while
-    the pass's error estimate exceeds ``ETD_TOL`` (1e-6 rad; see :mod:`.orientation`).
-``"rk4"``
-    classical RK4 with substeps in exponential coordinates centred on the goal: the state is
-    ``gamma = log(R_g R^T)`` itself (the error of 2.14) and ``omega``.  From
-    ``E = R_g R^T = exp([gamma]x)`` and ``E' = -E [omega]x`` follows
-    ``gamma' = -J_r(gamma)^{-1} omega`` with the right Jacobian of SO(3),
-    ``J_r^{-1} = I + [gamma]x / 2 + (1 - (th/2) cot(th/2)) / th^2 [gamma]x^2``.  The
-    rotation is rebuilt as ``R = exp(-[gamma]x) R_g``, so it stays on SO(3) to rounding.
-    For the matrix kind ``gamma`` is re-wrapped into the ball of radius pi after every step,
-    which is exactly the jump of the matrix log; the quaternion kind (Ude et al. 2014) keeps
-    the continuous quaternion error, which may exceed pi.
-``"thesis"``
-    2.20/2.21/2.23: ``omega_i = omega_{i-1} + omega'_{i-1} dt``,
-    ``R_i = exp(dt [omega_i]x) R_{i-1}`` (quaternion: ``q_i = exp(dt omega_i / 2) * q_{i-1}``).
-``"rk"``
-    ``solve_ivp`` directly on ``(R, omega)`` (or ``(q, omega)``) with ``R' = [omega]x R``: an
-    independent reference.
-
-The "axes" kind rolls its three 1-D Euler DMPs out with the translation methods.
-
-The "log_quaternion" kind (Koutras & Doulgeri 2020, :mod:`.orientation_log`) is the translation's
-linear system on the log error ``y = -2 log(q_g * conj(q))``, so it takes the translation's
-methods: "etd" and "rk4" (and the default) mean its "exact" step on ``y`` (the linear part is
-all there is: no nonlinear term to extrapolate), "thesis" is 2.12/2.13 on ``y``, "rk" is
-``solve_ivp`` on ``(y, y')``; the rotation is then ``exp([y]x) R_g``.
+``None``, ``"exact"`` and ``"etd"`` name the defaults of both parts; ``"rk4"`` keeps "exact" for
+the translation; ``"thesis"`` and ``"rk"`` apply to both.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Turns near a full turn (QA F1, items 1 and 3): typed errors and warnings, never a raw math error.
+"""Turns near a full turn: typed errors and warnings, never a raw math error.
 
 Ude's quaternion DMP integrates ``gamma' = -J_r(gamma)^-1 omega``, singular at ``|gamma| = 2 pi``;
 both quaternion kinds lose the error's axis at a full turn, where ``q_g * conj(q_0) = -1``.

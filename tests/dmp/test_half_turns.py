@@ -1,4 +1,4 @@
-"""Demonstrated turns near and beyond a half turn (QA of issue 2).
+"""Demonstrated turns near and beyond a half turn.
 
 The quaternion DMP (Ude et al. 2014) works on S^3: learned against the continuous goal
 quaternion, its error may exceed pi, so it reproduces turns of more than 180 deg.  The matrix DMP's

@@ -1,4 +1,4 @@
-"""More (and narrower) bases than the samples resolve: fit warns, naming the count (QA F1 item 9)."""
+"""More (and narrower) bases than the samples resolve: fit warns, naming the count."""
 
 import logging
 

@@ -91,7 +91,7 @@ def test_scalar_jr_inverse_copies_equal_log_error_rate(gamma, w, h):
 
 @given(st.lists(st.floats(-10.0, 10.0), min_size=1, max_size=6), st.lists(st.floats(1e-3, 10.0), min_size=1, max_size=6))
 def test_lwr_ratio_is_2_28_and_finite_where_no_data(num, den):
-    """The one 2.28 ratio LWR and the global regression's prior share (QA F1 item 8)."""
+    """The one 2.28 ratio LWR and the global regression's prior share."""
     from drake_dmp.dmp import lwr
 
     n = min(len(num), len(den))

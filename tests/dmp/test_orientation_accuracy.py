@@ -220,7 +220,7 @@ def q_space_reference(model, t, r0, rg, w0):
 
 @pytest.mark.parametrize("turn,w0", [((0.3, -0.2, 0.4), (0.1, -0.2, 0.3)), ((-0.5, 0.1, 0.0), (0.0, 0.0, 0.0))])
 def test_log_quaternion_rollout_agrees_with_an_independent_q_space_reference(turn, w0):
-    """Not two integrations of one linear system: the reference integrates q itself (QA F1 item 7)."""
+    """Not two integrations of one linear system: the reference integrates q itself."""
     o = LONG_TURN.orientation
     r0, rg = Rotation.from_rotvec(np.array(turn)).as_matrix() @ o.start, Rotation.from_rotvec(0.5 * np.array(turn)).as_matrix() @ o.goal
     t = np.linspace(0.0, LONG_TURN.duration, 120)

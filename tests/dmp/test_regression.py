@@ -115,7 +115,7 @@ def test_more_bases_than_samples_stays_finite_and_near_the_lwr_shape():
 
 
 def test_global_fits_the_10_s_demonstration_where_lwr_smooths_it():
-    """Issue 5 item 4: the nonlinear function over 10 s with n = 100 (LWR 3.7e-2 m RMS, mp's Euler 7.3e-3)."""
+    """The nonlinear function over 10 s with n = 100 (LWR 3.7e-2 m RMS, mp's Euler 7.3e-3)."""
     demo = thesis_demo("nonlinear", duration=10.0)
     rms = {}
     for reg in ("lwr", "global"):

@@ -1,4 +1,4 @@
-"""The thesis's fixed step is refused where it diverges, in the numpy rollout too (QA F1 item 2)."""
+"""The thesis's fixed step is refused where it diverges, in the numpy rollout too."""
 
 from functools import cache
 
