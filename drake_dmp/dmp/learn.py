@@ -323,33 +323,26 @@ def fit(demo_or_demos, n_basis=None, rotation_basis=None, orientation: str = "ma
     Parameters
     ----------
     demo_or_demos : Demonstration or list of Demonstration
-        Anything with ``t``, ``positions``, ``position_columns`` and ``orientations``; the first
-        one sets the model's defaults.
-    n_basis : int, optional
-        Basis functions per position dimension (default: the preset's).
-    rotation_basis : int or tuple of 3 int, optional
-        Basis functions of the orientation DMP (``"axes"``: one count or one per Euler axis).
+        Anything with ``t``, ``positions``, ``position_columns``, ``orientations``; the first
+        sets the model's defaults.
+    n_basis, rotation_basis : int, optional
+        Basis functions per position dimension / of the orientation DMP (``"axes"``: one count
+        or one per Euler axis); default: the preset's.
     orientation : str
         One of ``ORIENTATION_KINDS`` (module doc: which to pick).
     preset : str
         A key of :data:`PRESETS` (``"default"`` or ``"thesis"``).
-    scaling : str, optional
-        The spatial scaling: ``"per_axis"``, ``"goal_shift"`` or ``"rotodilation"``.
-    smooth : float, optional
-        A Savitzky-Golay window [s] for the demonstration's derivatives.
-    regression : str, optional
-        ``"lwr"`` (thesis 2.28) or ``"global"`` (joint ridge fit); default: the preset's.
+    scaling, smooth, regression : optional
+        Overrides of the preset: the spatial scaling (``"per_axis"``, ``"goal_shift"``,
+        ``"rotodilation"``), a Savitzky-Golay window [s] for the derivatives, the weights'
+        regression (``"lwr"``, thesis 2.28, or ``"global"``).
     **overrides
         Any of :data:`OVERRIDES`.
 
     Returns
     -------
     DmpModel
-
-    Raises
-    ------
-    DemonstrationError, ParameterError
-        Naming the offending field.
+        :class:`DemonstrationError` or :class:`ParameterError` name a bad field.
     """
     overrides = dict(overrides)
     if regression is not None:
