@@ -50,8 +50,8 @@ def _source(args, scenario, task):
 
 def simulate_command(args) -> int:
     from ..station.scenario import load_scenario
-    from ..tasks.perturbations import Perturbation
     from ..tasks.execution import check_cubes_xy, execute
+    from ..tasks.perturbations import Perturbation
     from ..tasks.scene import scene_geometry, task_scene
 
     t0 = time.perf_counter()
@@ -115,8 +115,8 @@ def demo_command(args) -> int:
     from ..reports.replay import new_meshcat, write_diagram, write_html
     from ..station.scenario import load_scenario
     from ..tasks.demonstrator import record, save_segments
-    from ..tasks.perturbations import Perturbation
     from ..tasks.execution import execute, learn
+    from ..tasks.perturbations import Perturbation
 
     task = "push-one"
     out = Path(args.out)

@@ -10,8 +10,9 @@ naming the field (and the sample index) and the offending value.
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
-from ..dmp import so3
+from ..dmp import rotations
 from ..errors import DemonstrationError, ParameterError, field_error
 
 AXES = ("x", "y", "z")
@@ -84,12 +85,26 @@ def _check_columns(columns, d: int) -> tuple[str, ...]:
 
 
 class Demonstration:
-    """A demonstrated movement: ``t`` (T,), ``positions`` (T, D), ``orientations`` (T, 3, 3).
+    """A demonstrated movement, validated once and read-only afterwards.
 
-    ``positions`` hold the columns ``position_columns``, a non-empty ordered subset of
-    ``("x", "y", "z")`` (default: the first D); ``orientations`` are rotation matrices ``R_WE``.
-    At least one of the two must be given.  The arrays are copied and made read-only, so a
-    demonstration never changes after validation; derived data comes from methods.
+    Parameters
+    ----------
+    t : array_like, shape (T,)
+        Strictly increasing times [s], at least 3.
+    positions : array_like, shape (T, D), optional
+        Positions ``p_WE`` [m] of the columns ``position_columns``.
+    orientations : array_like, shape (T, 3, 3), optional
+        Rotation matrices ``R_WE`` (:meth:`from_quaternions` and :meth:`from_euler_zyx` take
+        the other forms).  At least one of ``positions`` and ``orientations`` is needed.
+    position_columns : sequence of str or str, optional
+        A non-empty ordered subset of ``("x", "y", "z")`` (default: the first D).
+    name : str
+        A label for reports.
+
+    Raises
+    ------
+    DemonstrationError
+        Naming the field (and the sample index) and the offending value.
     """
 
     __slots__ = ("_columns", "_orientations", "_positions", "_t", "name")
@@ -123,7 +138,7 @@ class Demonstration:
             if r.shape[0] != n:
                 raise field_error(DemonstrationError, "orientations", f"{r.shape[0]} matrices",
                                   f"length differs from t ({n} samples)")
-            orientations = _frozen(so3.check_rotations(r, "orientations"))
+            orientations = _frozen(rotations.check_rotations(r, "orientations"))
         self._t = _frozen(t)
         self._positions = positions
         self._orientations = orientations
@@ -139,7 +154,7 @@ class Demonstration:
             q = _as_float(quaternions, "quaternions")
             if q.ndim != 2:
                 raise field_error(DemonstrationError, "quaternions", q.shape, "must be (T, 4)")
-            r = so3.quat_to_matrix(so3.check_quaternions(q, "quaternions"))
+            r = rotations.quat_to_matrix(rotations.check_quaternions(q, "quaternions"))
         return cls(t, positions, r, position_columns, name)
 
     @classmethod
@@ -151,7 +166,7 @@ class Demonstration:
             if a.ndim != 2 or a.shape[1] != 3:
                 raise field_error(DemonstrationError, "angles", a.shape, "must be (T, 3)")
             _check_finite(a, "angles")
-            r = so3.euler_zyx_to_matrix(a)
+            r = Rotation.from_euler("ZYX", a).as_matrix()
         return cls(t, positions, r, position_columns, name)
 
     # --- data -----------------------------------------------------------------------------
@@ -184,14 +199,14 @@ class Demonstration:
         """``(T, 4)`` unit quaternions ``(w, x, y, z)`` with continuous signs (``q_i . q_{i-1} >= 0``)."""
         if self._orientations is None:
             return None
-        return so3.sequence_quaternions(self._orientations)
+        return rotations.quaternion_path(self._orientations)
 
     @property
     def euler_zyx(self) -> np.ndarray | None:
         """``(T, 3)`` Euler ZYX angles (A.7-A.9), each unwrapped over time."""
         if self._orientations is None:
             return None
-        return so3.sequence_euler_zyx(self._orientations)
+        return rotations.euler_zyx_path(self._orientations)
 
     # --- derived --------------------------------------------------------------------------
     def resampled(self, n_samples: int | None = None, dt: float | None = None) -> Demonstration:

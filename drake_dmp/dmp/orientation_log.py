@@ -5,9 +5,7 @@ Ude et al. 2014 (our ``"quaternion"`` kind) put the spring on the quaternion err
 ``tau^2 omega' = alpha_y_dot (alpha_y gamma - tau omega) + F`` with ``gamma' = -J_r(gamma)^-1 omega``.
 That is not a linear second-order system in ``gamma``: across the axis, ``J_r^-1`` has the
 eigenvalue ``(th/2) cot(th/2)`` (with a rotating part), which is negative once ``|gamma| > pi``, so
-there the spring pushes the rotation *away* from the goal and errors grow (measured on the 10-s
-Euler-nonlinear demo, 313 deg from its goal at most: a model error of 3e-5 rad at 5 s becomes
-7e-2 rad by 7 s, whatever the forcing regression, derivatives or integrator; see learn.py).
+there the spring pushes the rotation *away* from the goal and any model error grows.
 Koutras & Doulgeri (CoRL 2019, PMLR 100 "A correct formulation for the orientation dynamic
 movement primitives for robot control in the Cartesian space") write the DMP on the log error
 itself, a linear system exactly like the translation's (2.3/2.12)::
@@ -26,23 +24,26 @@ demonstration's ``omega``.  The Drake Diagram builds it the same way: a Transfor
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from . import so3
-from .translation import translation_rollout
+from .translation import DEFAULT_INTEGRATION, Integration, translation_rollout
 
 
-def log_quaternion_rollout(o, t, tau, r0, rg, w0, method="exact", substeps=None, fine_forcing=None):
-    """``(R (T,3,3), omega (T,3))`` of a ``"log_quaternion"`` :class:`.model.OrientationDmp`.
+def log_quaternion_rollout(o, t, tau, state, integration: Integration = DEFAULT_INTEGRATION):
+    """``(R (T,3,3), omega (T,3))`` of a ``"log_quaternion"`` :class:`.primitives.OrientationDmp`.
 
-    ``method`` is a translation method ("exact", "thesis" or "rk"); ``fine_forcing`` as for
-    :func:`.translation.translation_rollout`.
+    ``state`` is ``(R_0, R_g, omega_0)``.  The orientation methods map onto the translation's:
+    "etd", "rk4" and the default are its "exact" step on ``y`` (the system is linear: nothing to
+    extrapolate), "thesis" and "rk" themselves.
     """
+    r0, rg, w0 = state
     y0, v0 = log_state(o, r0, rg, w0)
     view = o.log_view()
-    S, b = view.scaling_terms(y0, np.zeros(3))
-    y, v, _ = translation_rollout(view, t, tau, y0, np.zeros(3), v0, S, b, method, substeps,
-                                  fine_forcing=fine_forcing)
-    return so3.exp_so3(y) @ rg, so3.omega_from_log_error_rate(-y, -v)
+    method = "exact" if integration.method in (None, "etd", "rk4") else integration.method
+    y, v, _ = translation_rollout(view, t, tau, (y0, np.zeros(3), v0), view.scaling_terms(y0, np.zeros(3)),
+                                  Integration(method, integration.substeps, integration.fine_forcing))
+    return Rotation.from_rotvec(y).as_matrix() @ rg, so3.omega_from_log_error_rate(-y, -v)
 
 
 def log_state(o, r0, rg, w0) -> tuple[np.ndarray, np.ndarray]:

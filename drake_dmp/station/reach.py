@@ -20,19 +20,17 @@ import logging
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 
 from ..errors import UnreachableGoalError
 from . import facts
 from .baxter import add_baxter
+from .harness import R_WE_DOWN
 from .ik import solve_arm_ik_on
 from .workspace import REACH_BEARINGS_DEG, REACH_HEIGHTS_BELOW_BASE
 
 log = logging.getLogger(__name__)
-
-#: Endpoint orientation with the gripper pointing straight down and the fingers closing along world y.
-R_WE_DOWN = RotationMatrix.MakeYRotation(np.pi)
 
 
 def study_plant(base_height: float = 0.93):

@@ -4,6 +4,7 @@ import logging
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
@@ -11,6 +12,7 @@ from drake_dmp.dmp import dynamics, so3
 from drake_dmp.dmp.derivatives import angular_velocity, time_derivatives
 from drake_dmp.dmp.learn import PRESETS, fit
 from drake_dmp.dmp.lwr import lwr_weights
+from drake_dmp.dmp.rollout import RolloutOptions
 from drake_dmp.errors import DemonstrationError, ParameterError
 
 
@@ -38,8 +40,8 @@ def test_smoothing_removes_spikes():
 def test_angular_velocity_world_frame():
     t = np.linspace(0, 1, 101) ** 1.2  # non-uniform
     w = np.array([0.3, -0.5, 0.9])
-    r0 = so3.euler_zyx_to_matrix([0.4, 0.2, -0.1])
-    r = so3.exp_so3(t[:, None] * w) @ r0  # R' = [w]x R with constant world omega
+    r0 = Rotation.from_euler("ZYX", [0.4, 0.2, -0.1]).as_matrix()
+    r = Rotation.from_rotvec(t[:, None] * w).as_matrix() @ r0  # R' = [w]x R with constant world omega
     omega, omega_dot = angular_velocity(t, r)
     np.testing.assert_allclose(omega, np.broadcast_to(w, omega.shape), atol=1e-9)
     np.testing.assert_allclose(omega_dot, 0.0, atol=1e-6)
@@ -113,7 +115,7 @@ def test_learning_is_consistent_with_the_rollout():
 
 def test_quaternion_and_matrix_dmps_agree():
     demo = thesis_demo("euler_nonlinear")
-    rg = so3.euler_zyx_to_matrix([0.3, -0.6, 1.1])
+    rg = Rotation.from_euler("ZYX", [0.3, -0.6, 1.1]).as_matrix()
     a = fit(demo, rotation_basis=60, orientation="matrix").rollout(goal_orientation=rg)
     b = fit(demo, rotation_basis=60, orientation="quaternion").rollout(goal_orientation=rg)
     np.testing.assert_allclose(a.orientations, b.orientations, atol=1e-9)
@@ -137,7 +139,7 @@ def test_bad_parameters_raise_parameter_error(kwargs, field):
 def test_bad_rollout_arguments_and_duck_typed_demos():
     model = fit(thesis_demo("linear", 50), n_basis=10)
     for kwargs, field in (({"goal": [1, 2]}, "goal"), ({"duration": 0}, "duration"), ({"samples": 1}, "samples"),
-                          ({"method": "euler"}, "method"), ({"start_velocity": [np.nan] * 3}, "start_velocity"),
+                          ({"method": "euler"}, "method"), ({"options": RolloutOptions(start_velocity=[np.nan] * 3)}, "start_velocity"),
                           ({"goal_orientation": np.eye(3)}, "orientation"),
                           ({"samples": 10_000_001}, "samples=10000001: must be at most")):
         with pytest.raises(ParameterError, match=field):

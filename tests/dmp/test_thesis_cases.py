@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 
 from drake_dmp.demonstrations.thesis import thesis_cases, thesis_demo
-from drake_dmp.dmp import so3
+from drake_dmp.dmp import rotations, so3
 from drake_dmp.dmp.learn import fit
+from drake_dmp.dmp.rollout import RolloutOptions
 
 log = logging.getLogger(__name__)
 CASES = thesis_cases()
@@ -28,7 +29,7 @@ def translation_error(traj, demo) -> np.ndarray:
 
 
 def rotation_error_deg(traj, demo) -> np.ndarray:
-    return np.degrees(np.linalg.norm(so3.log_so3(traj.orientations @ np.swapaxes(demo.orientations, -1, -2)), axis=-1))
+    return np.degrees(np.linalg.norm(so3.rotation_error(traj.orientations, demo.orientations), axis=-1))
 
 
 @pytest.mark.parametrize("preset", ["default", "thesis"])
@@ -57,7 +58,7 @@ def test_rotation_case(name, preset, record_property):
         record_property(f"{kind}_max_error_deg", float(err.max()))
         print(f"\n{name:16s} {preset:8s} {kind:10s}: max {err.max():.3f} deg (Euler {np.degrees(euler):.3f} deg)")
         assert err.max() < 5.0 and np.degrees(euler) < 5.0
-        assert so3.orthonormality_error(traj.orientations) < 1e-9
+        assert rotations.orthonormality_error(traj.orientations) < 1e-9
 
 
 def test_default_preset_imitates_the_end_as_well_as_the_middle():
@@ -88,6 +89,6 @@ def test_start_velocity_removes_the_start_transient():
     model = fit(demo, n_basis=50, preset="thesis")
     v0 = np.full(3, 1.3)
     at_rest = translation_error(model.rollout(), demo).max()
-    moving = translation_error(model.rollout(start_velocity=v0), demo).max()
+    moving = translation_error(model.rollout(options=RolloutOptions(start_velocity=v0)), demo).max()
     print(f"\nlinear/thesis: at rest {at_rest:.3f} %, with the demo's start velocity {moving:.3f} %")
     assert moving < 0.5 * at_rest

@@ -13,6 +13,7 @@ import time
 import numpy as np
 from pydrake.math import RigidTransform
 
+from drake_dmp.dmp.rotations import rotation_angle
 from drake_dmp.station import contacts
 from drake_dmp.station.facts import JAW_GAP_CLOSED
 from drake_dmp.station.geometry import tilt_deg
@@ -24,7 +25,7 @@ from drake_dmp.station.scenario import as_scenario as _scenario
 
 def angle_deg(Xa: RigidTransform, Xb: RigidTransform) -> float:
     """Angle of the relative rotation between two poses [deg]."""
-    return float(np.degrees(Xa.rotation().InvertAndCompose(Xb.rotation()).ToAngleAxis().angle()))
+    return float(np.degrees(rotation_angle(Xa.rotation().matrix(), Xb.rotation().matrix())))
 
 
 @dc.dataclass
