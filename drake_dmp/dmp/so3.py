@@ -16,14 +16,20 @@ from scipy.spatial.transform import Rotation
 
 
 def _log_rotation(e: np.ndarray) -> np.ndarray:
-    """The rotation vector of one matrix ``e`` (plain floats away from a half turn, else scipy)."""
-    c = 0.5 * (e[0, 0] + e[1, 1] + e[2, 2] - 1.0)
-    if c < -0.9:  # near pi the skew part vanishes: scipy takes the axis from the symmetric part
-        return Rotation.from_matrix(e).as_rotvec()
-    x, y, z = 0.5 * (e[2, 1] - e[1, 2]), 0.5 * (e[0, 2] - e[2, 0]), 0.5 * (e[1, 0] - e[0, 1])
-    theta = math.atan2(math.sqrt(x * x + y * y + z * z), min(c, 1.0))
-    k = 1.0 + theta * theta / 6.0 if theta < 1e-4 else theta / math.sin(theta)
-    return np.array([k * x, k * y, k * z])
+    """The rotation vector of one matrix ``e`` in plain floats (A.16/A.17, stable near 0 and pi)."""
+    m = e.tolist()
+    c = max(-1.0, min(1.0, 0.5 * (m[0][0] + m[1][1] + m[2][2] - 1.0)))
+    s = (0.5 * (m[2][1] - m[1][2]), 0.5 * (m[0][2] - m[2][0]), 0.5 * (m[1][0] - m[0][1]))  # sin(theta) n
+    theta = math.atan2(math.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), c)
+    if c >= -0.9:
+        k = 1.0 + theta * theta / 6.0 if theta < 1e-4 else theta / math.sin(theta)
+        return np.array([k * s[0], k * s[1], k * s[2]])
+    # near pi sin(theta) vanishes: the axis from (e + e^T) / 2 - c I = (1 - c) n n^T, its largest column
+    i = max(range(3), key=lambda j: m[j][j])
+    col = [0.5 * (m[j][i] + m[i][j]) - (c if j == i else 0.0) for j in range(3)]
+    k = theta / math.sqrt(max(col[i] * (1.0 - c), 1e-300))
+    k = -k if col[0] * s[0] + col[1] * s[1] + col[2] * s[2] < 0.0 else k
+    return np.array([k * col[0], k * col[1], k * col[2]])
 
 
 def rotation_error(r_goal, r) -> np.ndarray:
