@@ -93,12 +93,14 @@ def quat_error(q_goal, q) -> np.ndarray:
     movement demonstrated beyond a half turn keeps its way round.  ``(..., 4) -> (..., 3)``.
     """
     q = np.asarray(q, dtype=float)
-    p = relative_quaternion(q_goal, q / np.linalg.norm(q, axis=-1, keepdims=True))
-    if p.shape == (4,):
-        w, x, y, z = p.tolist()
+    if q.shape == (4,) and np.shape(q_goal) == (4,):  # one pair: plain floats (the integrators' hot loop)
+        e, f, g, h = q.tolist()
+        n = math.sqrt(e * e + f * f + g * g + h * h)
+        w, x, y, z = _product(*np.asarray(q_goal, dtype=float).tolist(), e / n, -f / n, -g / n, -h / n)
         nv = math.sqrt(x * x + y * y + z * z)
         k = 2.0 if nv < 1e-12 else 2.0 * math.atan2(nv, w) / nv
         return np.array([k * x, k * y, k * z])
+    p = relative_quaternion(q_goal, q / np.linalg.norm(q, axis=-1, keepdims=True))
     nv = np.linalg.norm(p[..., 1:], axis=-1, keepdims=True)
     small = nv < 1e-12
     return np.where(small, 2.0, 2.0 * np.arctan2(nv, p[..., :1]) / np.where(small, 1.0, nv)) * p[..., 1:]

@@ -126,7 +126,7 @@ class RotationalTransformationSystem(LeafSystem):
         if self._matrix_state:
             value.set_value(self._state(context)[:9].reshape(3, 3))
         else:
-            value.set_value(RotationMatrix(Quaternion(self.quaternion(context))).matrix())
+            value.set_value(rotations.quat_to_matrix(self.quaternion(context)))  # per derivative: the plain-float path
 
     def rotation(self, context) -> np.ndarray:
         return self._rotation_cache.Eval(context)
