@@ -25,6 +25,7 @@ _EXPORTS = {
     "fit": "drake_dmp.dmp.learn",
     "load": "drake_dmp.dmp.model",
     "DmpModel": "drake_dmp.dmp.model",
+    "PoseTrajectory": "drake_dmp.dmp.trajectory",
     "Trajectory": "drake_dmp.dmp.rollout",
     "build_dmp_diagram": "drake_dmp.systems.builder",
     "simulate_dmp": "drake_dmp.systems.simulate",
@@ -36,6 +37,7 @@ _EXPORTS = {
 __all__ = [  # the names of _EXPORTS
     "Demonstration",
     "DmpModel",
+    "PoseTrajectory",
     "Trajectory",
     "add_station",
     "build_dmp_diagram",

@@ -5,5 +5,6 @@
 formulas of the method), ``rotations`` (conversions and checks on scipy), ``derivatives``
 (demonstration derivatives), ``lwr`` (Locally Weighted Regression), ``learn`` (``fit`` and the
 presets), ``translation`` / ``orientation`` / ``orientation_log`` / ``rollout`` (integrators),
-``primitives`` (the model's parts), ``model`` (the learned model), ``model_file`` (its file).
+``primitives`` (the model's parts), ``model`` (the learned model), ``model_file`` (its file),
+``trajectory`` (the sampled pose-trajectory type every layer uses).
 """

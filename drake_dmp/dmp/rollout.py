@@ -38,6 +38,7 @@ from .orientation import (  # noqa: F401 (API)
 )
 from .orientation_log import log_quaternion_rollout
 from .phase import phase, tau_for
+from .trajectory import PoseTrajectory
 from .translation import (  # noqa: F401 (API)
     DEFAULT_SUBSTEPS,
     TRANSLATION_METHODS,
@@ -52,39 +53,8 @@ METHODS = (None, "exact", "etd", "rk4", "thesis", "rk")  # rollout(method=...): 
 MAX_SAMPLES = 10_000_000  # a rollout holds ~20 floats per sample: 10 M samples are ~2 GB
 
 
-@dataclass(eq=False)  # holds arrays: compare with numpy
-class Trajectory:
-    """A sampled motion: positions/velocities/accelerations and/or orientations.
-
-    Parameters
-    ----------
-    t : ndarray, shape (T,)
-        Times [s].
-    positions, velocities, accelerations : ndarray, shape (T, D), optional
-        In the model's position units (m, m/s, m/s^2), columns ``position_columns``.
-    orientations : ndarray, shape (T, 3, 3), optional
-        Rotation matrices ``R_WE``.
-    angular_velocities : ndarray, shape (T, 3), optional
-        World-frame angular velocities [rad/s].
-    """
-
-    t: np.ndarray
-    positions: np.ndarray | None = None
-    velocities: np.ndarray | None = None
-    accelerations: np.ndarray | None = None
-    orientations: np.ndarray | None = None
-    angular_velocities: np.ndarray | None = None
-    position_columns: tuple[str, ...] = ()
-
-    @property
-    def quaternions(self) -> np.ndarray | None:
-        """``(T, 4)`` unit quaternions ``(w, x, y, z)`` with continuous signs."""
-        return None if self.orientations is None else rotations.quaternion_path(self.orientations)
-
-    @property
-    def euler_zyx(self) -> np.ndarray | None:
-        """``(T, 3)`` Euler ZYX angles ``(alpha, beta, gamma)`` (A.7-A.9), unwrapped in time."""
-        return None if self.orientations is None else rotations.euler_zyx_path(self.orientations)
+#: A rollout's output: the one pose-trajectory type, with the integrated rates known.
+Trajectory = PoseTrajectory
 
 
 @dataclass(frozen=True)
@@ -143,20 +113,20 @@ def rollout(model, movement: Movement | None = None, method=None, options: Rollo
     omethod = "etd" if method in (None, "exact", "etd") else method
     t = np.linspace(0.0, duration, samples)
     tau = tau_for(duration, model.phase_horizon)
-    out = Trajectory(t=t)
+    parts = {}
     fp = fo = None
     if p is not None and o is not None and o.kind != "axes" and omethod == "etd" and _same_basis(p, o):
         n_sub = substeps or etd_substeps(t, tau, o.gains)  # the orientation's first pass
         if n_sub == (substeps or DEFAULT_SUBSTEPS["exact"]):  # the two parts step on one grid
             fp, fo = _pose_forcing(p, o, t, tau, n_sub, (S, b), o.scaling_terms(r0, rg))
     if p is not None:
-        out.positions, out.velocities, out.accelerations = translation_rollout(
+        parts["positions"], parts["velocities"], parts["accelerations"] = translation_rollout(
             p, t, tau, (y0, g, v0), (S, b), Integration(tmethod, substeps, fp))
-        out.position_columns = tuple(p.columns)
+        parts["position_columns"] = tuple(p.columns)
     if o is not None:
-        out.orientations, out.angular_velocities = ORIENTATION_ROLLOUTS[o.kind](
+        parts["orientations"], parts["angular_velocities"] = ORIENTATION_ROLLOUTS[o.kind](
             o, t, tau, (r0, rg, w0), Integration(omethod, substeps, fo))
-    return out
+    return PoseTrajectory(t, **parts)
 
 
 #: The rollout of each orientation kind; each takes the orientation methods (module doc).

@@ -5,7 +5,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations import Demonstration
-from drake_dmp.errors import DemonstrationError, ParameterError
+from drake_dmp.errors import ParameterError
 
 T = np.linspace(0.0, 2.0, 401)
 P = np.column_stack([np.sin(3 * T), 0.5 * T**2])
@@ -13,9 +13,9 @@ P = np.column_stack([np.sin(3 * T), 0.5 * T**2])
 
 def test_smooth_data_derivatives_are_accurate():
     d = Demonstration(T, P)
-    np.testing.assert_allclose(d.velocities(), np.column_stack([3 * np.cos(3 * T), T]), atol=2e-3)
+    np.testing.assert_allclose(d.velocities, np.column_stack([3 * np.cos(3 * T), T]), atol=2e-3)
     inner = slice(2, -2)
-    np.testing.assert_allclose(d.accelerations()[inner],
+    np.testing.assert_allclose(d.accelerations[inner],
                                np.column_stack([-9 * np.sin(3 * T), np.ones_like(T)])[inner], atol=2e-2)
 
 
@@ -28,25 +28,23 @@ def test_smoothing_tames_joystick_spikes():
     d = Demonstration(T, spiky)
     truth = 3 * np.cos(3 * T)
     inner = slice(20, -20)
-    raw = np.abs(d.velocities()[inner, 0] - truth[inner]).max()
-    smooth = np.abs(d.velocities(smooth=0.2)[inner, 0] - truth[inner]).max()
+    raw = np.abs(d.velocities[inner, 0] - truth[inner]).max()
+    smooth = np.abs(d.differentiated(smooth=0.2).velocities[inner, 0] - truth[inner]).max()
     assert raw > 1.5 and smooth < 0.3 * raw
-    acc_raw = np.abs(d.accelerations()[inner, 0] + 9 * np.sin(3 * T[inner])).max()
-    acc_smooth = np.abs(d.accelerations(smooth=0.2)[inner, 0] + 9 * np.sin(3 * T[inner])).max()
+    acc_raw = np.abs(d.accelerations[inner, 0] + 9 * np.sin(3 * T[inner])).max()
+    acc_smooth = np.abs(d.differentiated(smooth=0.2).accelerations[inner, 0] + 9 * np.sin(3 * T[inner])).max()
     assert acc_smooth < 0.05 * acc_raw
 
 
 def test_angular_velocity_of_a_constant_rate_rotation():
     axis = np.array([0.0, 0.6, 0.8])
     d = Demonstration(T, orientations=Rotation.from_rotvec(1.7 * T[:, None] * axis).as_matrix())
-    np.testing.assert_allclose(d.angular_velocities(), np.tile(1.7 * axis, (T.size, 1)), atol=1e-9)
-    np.testing.assert_allclose(d.angular_velocities(smooth=0.1), np.tile(1.7 * axis, (T.size, 1)), atol=1e-9)
+    np.testing.assert_allclose(d.angular_velocities, np.tile(1.7 * axis, (T.size, 1)), atol=1e-9)
+    np.testing.assert_allclose(d.differentiated(smooth=0.1).angular_velocities, np.tile(1.7 * axis, (T.size, 1)), atol=1e-9)
 
 
 def test_missing_parts_and_bad_window():
-    with pytest.raises(DemonstrationError, match="positions=None"):
-        Demonstration(T, orientations=np.tile(np.eye(3), (T.size, 1, 1))).velocities()
-    with pytest.raises(DemonstrationError, match="orientations=None"):
-        Demonstration(T, P).angular_velocities()
+    assert Demonstration(T, orientations=np.tile(np.eye(3), (T.size, 1, 1))).velocities is None
+    assert Demonstration(T, P).angular_velocities is None
     with pytest.raises(ParameterError, match="smooth=-1"):
-        Demonstration(T, P).velocities(smooth=-1.0)
+        Demonstration(T, P).differentiated(smooth=-1.0)
