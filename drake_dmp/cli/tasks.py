@@ -73,11 +73,7 @@ def simulate_command(args) -> int:
 
         write_html(meshcat, args.html)
     if args.figures:
-        from ..reports import task_figures
-
-        demo_run = task_figures.Motion(np.asarray(demo.t), np.asarray(demo.positions),
-                                       np.asarray(demo.orientations), "demonstration")
-        for f in _figures(args.task, model, demo, demo_run, out, Path(args.figures), "this run"):
+        for f in _figures(args.task, model, demo, demo, out, Path(args.figures), "this run"):
             _say(f"wrote {f}")
     result = out.as_json()
     result["total_wall_seconds"] = time.perf_counter() - t0
@@ -100,18 +96,17 @@ def _figures(task, model, demo, demo_run, res, folder: Path, what: str) -> list[
     real-time monitor: executed coordinates, velocities and Euler angles, demonstration vs DMP run)."""
     from ..reports import task_figures
 
-    X0 = res.log.X_WE[0]
-    traj = model.rollout(start=X0[:3, 3], start_orientation=X0[:3, :3], samples=len(demo.t))
-    dmp_run = task_figures.Motion(res.log.t, res.log.positions, res.log.orientations, "DMP")
+    executed = res.log.endpoint
+    traj = model.rollout(start=executed.positions[0], start_orientation=executed.orientations[0],
+                         samples=len(demo.t))
     return [task_figures.plot_paths(demo, traj, folder / "paths.png", f"{task}: demonstration vs DMP ({what})"),
-            task_figures.plot_monitor(demo_run, dmp_run, folder / "monitor.png",
+            task_figures.plot_monitor(demo_run, executed, folder / "monitor.png",
                                       f"{task}: real-time monitor (executed, from the simulation logs)")]
 
 
 def demo_command(args) -> int:
     """Record push-one, learn, replay from a modified start; figures, replays, diagrams into --out."""
     from ..demonstrations.io import save_demonstration
-    from ..reports import task_figures
     from ..reports.replay import new_meshcat, write_diagram, write_html
     from ..station.scenario import load_scenario
     from ..tasks.demonstrator import record, save_segments
@@ -142,8 +137,7 @@ def demo_command(args) -> int:
     (out / "outcome.json").write_text(to_json(result, indent=2))
     files.append(out / "outcome.json")
     _say("[4/5] figures ...")
-    demo_run = task_figures.Motion(rec.log.t, rec.log.positions, rec.log.orientations, "demonstration")
-    files += _figures(task, model, rec.demo, demo_run, res, out / "figures", "modified start")
+    files += _figures(task, model, rec.demo, rec.log.endpoint, res, out / "figures", "modified start")
     _say("[5/5] diagrams ...")
     files += write_diagram(res.diagram, out / "diagrams" / "push_one_dmp_station.dot")
     verdict = "succeeded" if res.success else f"FAILED ({res.reason})"

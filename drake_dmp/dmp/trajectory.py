@@ -86,8 +86,8 @@ class PoseTrajectory:
                 a = a[:, None]
             shape = {"orientations": (3, 3), "angular_velocities": (3,)}.get(field)
             if len(a) != len(self._t) or (a.ndim != 2 if shape is None else a.shape[1:] != shape):
-                raise field_error(self._error, field, a.shape,
-                                  f"must be ({len(self._t)}, {'D' if shape is None else ', '.join(map(str, shape))})")
+                tail = "D" if shape is None else ", ".join(map(str, shape))
+                raise field_error(self._error, field, a.shape, f"must be ({len(self._t)}, {tail})")
             if field == "positions" and not self._columns:
                 self._columns = AXES[:a.shape[1]]
             elif field == "positions" and len(self._columns) != a.shape[1]:
@@ -192,7 +192,8 @@ class PoseTrajectory:
             rates["velocities"], rates["accelerations"] = derivatives.time_derivatives(
                 self._t, self._positions, smooth=smooth)
         if self._orientations is not None:
-            rates["angular_velocities"] = derivatives.angular_velocity(self._t, self._orientations, smooth=smooth)[0]
+            rates["angular_velocities"] = derivatives.angular_velocity(
+                self._t, self._orientations, smooth=smooth)[0]
         return self._like(self._t, self._positions, self._orientations, **rates)
 
     # --- other forms of the orientations --------------------------------------------------

@@ -1,8 +1,8 @@
 """Figures of the thesis's kinds for a Baxter task (3.2, figures 3.21-3.39).
 
-Every function takes *motions*: objects with ``t`` (T,), ``positions`` (T, 3) and
-``orientations`` (T, 3, 3) attributes (a :class:`~drake_dmp.demonstrations.types.Demonstration`,
-a :class:`~drake_dmp.dmp.model.Trajectory`, or a logged run :class:`Motion`), and writes PNG files.
+Every function takes *motions*, :class:`~drake_dmp.dmp.trajectory.PoseTrajectory` objects with
+positions ``x, y, z`` and orientations (a demonstration, a rollout, or a logged run's endpoint,
+``TaskLog.endpoint``), and writes PNG files.
 
 * :func:`plot_paths` - the translational and rotational information (figures 3.22, 3.25, 3.28):
   (a) 3-D path, (b) x/y/z versus time, (c) Euler angles versus time, (d) the nine rotation-matrix
@@ -15,26 +15,14 @@ a :class:`~drake_dmp.dmp.model.Trajectory`, or a logged run :class:`Motion`), an
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from ..dmp.rotations import nearest_branch
-from ..dmp.so3 import matrix_to_euler_zyx
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class Motion:
-    """A logged endpoint motion: ``t`` (T,), ``positions`` (T, 3), ``orientations`` (T, 3, 3)."""
-
-    t: np.ndarray
-    positions: np.ndarray
-    orientations: np.ndarray
-    name: str = ""
 
 
 def euler(motion, like=None) -> np.ndarray:
@@ -45,16 +33,11 @@ def euler(motion, like=None) -> np.ndarray:
     either branch (gamma = -180 deg vs +180 deg), and a figure comparing two motions must show
     them on one branch.
     """
-    e = np.unwrap(matrix_to_euler_zyx(np.asarray(motion.orientations)), axis=0)
+    e = motion.euler_zyx
     if like is not None and len(e):
-        ref = np.unwrap(matrix_to_euler_zyx(np.asarray(like.orientations)[:1]), axis=0)[0]
+        ref = like.euler_zyx[0]
         e = e + (nearest_branch(e[0], ref) - e[0])
     return np.degrees(e)
-
-
-def velocity(motion) -> np.ndarray:
-    """Finite-difference endpoint velocity (T, 3)."""
-    return np.gradient(np.asarray(motion.positions), np.asarray(motion.t), axis=0)
 
 
 def plot_paths(demo, dmp, path: Path, title: str = "") -> Path:
@@ -102,7 +85,7 @@ def plot_monitor(demo_run, dmp_run, path: Path, title: str = "") -> Path:
     axes = fig.subplots(3, 2, sharex="col")
     for col, (m, who) in enumerate(((demo_run, "demonstration (joystick)"), (dmp_run, "DMP"))):
         # the DMP run's Euler angles on the demonstration run's branch, like the paths figure
-        p, v, e = np.asarray(m.positions), velocity(m), euler(m, like=demo_run if col else None)
+        p, v, e = m.positions, m.velocities, euler(m, like=demo_run if col else None)
         vmax = max(float(np.linalg.norm(v, axis=1).max()), 1e-9)
         for k, axis in enumerate("xyz"):
             axes[0, col].plot(m.t, p[:, k], label=axis)

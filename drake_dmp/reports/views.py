@@ -167,7 +167,7 @@ def dress_run(meshcat, outcome, demonstration=None, perturbation=None) -> dict:
     dict
         ``title``, ``lines`` and ``legend`` for ``write_html``.
     """
-    executed = None if outcome.log is None else np.asarray(outcome.log.positions)
+    executed = None if outcome.log is None else np.asarray(outcome.log.endpoint.positions)
     legend = draw_paths(meshcat, demonstration=demonstration, dmp=executed)
     title, lines = run_caption(outcome, perturbation)
     return {"title": title, "lines": lines, "legend": legend}

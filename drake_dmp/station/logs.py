@@ -2,12 +2,14 @@
 
 A :class:`StationLogger` samples its inputs on a periodic publish event (``logging.rate_hz``,
 first sample at t = 0) and keeps the samples in memory; :meth:`StationLogger.log` returns a
-:class:`StationLog` of arrays with :meth:`StationLog.to_csv`.  Poses are stored as position (m) and
-quaternion (w, x, y, z); :meth:`StationLog.poses` gives them back as (n, 4, 4) matrices and
-:meth:`StationLog.arm_q` the 7 angles of one arm.  With ``contacts_every=k`` the logger also
-collects, every k-th sample, the pairs in contact (labels of :mod:`drake_dmp.station.contacts`)
-into :attr:`StationLog.contacts`.  This is the one sampler of a station run: a caller builds its
-diagram with :func:`add_station_logger`, simulates, and reads ``logger.log()``.
+:class:`StationLog`: the endpoint of each side and each cube as a
+:class:`~drake_dmp.dmp.trajectory.PoseTrajectory`, Baxter's joint positions and velocities as
+arrays, and :meth:`StationLog.to_csv` writes them with poses as position (m) and quaternion
+(w, x, y, z, ``w >= 0``).  :meth:`StationLog.arm_q` gives the 7 angles of one arm.  With
+``contacts_every=k`` the logger also collects, every k-th sample, the pairs in contact (labels of
+:mod:`drake_dmp.station.contacts`) into :attr:`StationLog.contacts`.  This is the one sampler of
+a station run: a caller builds its diagram with :func:`add_station_logger`, simulates, and reads
+``logger.log()``.
 """
 
 from __future__ import annotations
@@ -16,23 +18,29 @@ import dataclasses as dc
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import QueryObject
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
+from ..dmp.rotations import matrix_to_quat
+from ..dmp.trajectory import PoseTrajectory
 from .contacts import contact_pairs
 from .facts import SIDES
 
-
-def pose_row(X: RigidTransform) -> np.ndarray:
-    """[x, y, z, qw, qx, qy, qz] of a pose."""
-    return np.concatenate([X.translation(), X.rotation().ToQuaternion().wxyz()])
-
-
 POSE_COLUMNS = ("x", "y", "z", "qw", "qx", "qy", "qz")
+
+
+def pose_rows(motion: PoseTrajectory) -> np.ndarray:
+    """``(n, 7)`` rows ``[x, y, z, qw, qx, qy, qz]`` of a logged motion (``qw >= 0``, as Drake's
+    ``RotationMatrix.ToQuaternion``)."""
+    return np.hstack([motion.positions, matrix_to_quat(motion.orientations).reshape(-1, 4)])
+
+
+def _motion(t: np.ndarray, X: np.ndarray, name: str) -> PoseTrajectory:
+    """The motion of the ``(n, 3, 4)`` sampled poses ``[R | p]``."""
+    return PoseTrajectory(t, X[:, :, 3], X[:, :, :3], name=name)
 
 
 @dc.dataclass
@@ -40,20 +48,20 @@ class StationLog:
     """Samples of one run (rows = times)."""
 
     t: np.ndarray
-    X_WE: dict[str, np.ndarray]          # side -> (n, 7) endpoint position + quaternion
-    q: np.ndarray                        # (n, nq) Baxter joint positions
-    v: np.ndarray                        # (n, nv) Baxter joint velocities
-    X_WC: dict[str, np.ndarray]          # cube name -> (n, 7)
+    endpoints: dict[str, PoseTrajectory]  # side -> the endpoint's motion X_WE
+    q: np.ndarray                         # (n, nq) Baxter joint positions
+    v: np.ndarray                         # (n, nv) Baxter joint velocities
+    cubes: dict[str, PoseTrajectory]      # cube name -> its motion X_WC
     joint_names: tuple[str, ...] = ()
     contacts: set = dc.field(default_factory=set)   # label pairs seen in contact (contacts_every > 0)
 
+    def motion(self, name: str) -> PoseTrajectory:
+        """The motion of an endpoint (``"left"``/``"right"``) or a cube (its name)."""
+        return self.endpoints[name] if name in self.endpoints else self.cubes[name]
+
     def poses(self, name: str) -> np.ndarray:
-        """(n, 4, 4) pose matrices of an endpoint (``"left"``/``"right"``) or a cube (its name)."""
-        rows = self.X_WE[name] if name in self.X_WE else self.X_WC[name]
-        out = np.zeros((len(rows), 4, 4))
-        for k, r in enumerate(rows):
-            out[k] = RigidTransform(Quaternion(r[3:] / np.linalg.norm(r[3:])), r[:3]).GetAsMatrix4()
-        return out
+        """(n, 4, 4) pose matrices of an endpoint or a cube (:meth:`motion`)."""
+        return self.motion(name).poses
 
     def arm_q(self, side: str) -> np.ndarray:
         """(n, 7) angles s0 ... w2 of arm ``side``."""
@@ -62,14 +70,15 @@ class StationLog:
 
     def columns(self) -> list[str]:
         cols = ["t"]
-        cols += [f"{s}_E_{c}" for s in self.X_WE for c in POSE_COLUMNS]
+        cols += [f"{s}_E_{c}" for s in self.endpoints for c in POSE_COLUMNS]
         cols += [f"q_{n}" for n in self.joint_names] + [f"v_{n}" for n in self.joint_names]
-        cols += [f"cube_{n}_{c}" for n in self.X_WC for c in POSE_COLUMNS]
+        cols += [f"cube_{n}_{c}" for n in self.cubes for c in POSE_COLUMNS]
         return cols
 
     def table(self) -> np.ndarray:
-        parts = [self.t[:, None]] + list(self.X_WE.values()) + [self.q, self.v] + list(self.X_WC.values())
-        return np.hstack(parts)
+        ends = [pose_rows(m) for m in self.endpoints.values()]
+        cubes = [pose_rows(m) for m in self.cubes.values()]
+        return np.hstack([self.t[:, None]] + ends + [self.q, self.v] + cubes)
 
     def to_csv(self, path: str | Path) -> Path:
         path = Path(path)
@@ -104,8 +113,8 @@ class StationLogger(LeafSystem):
 
     def _sample(self, context):
         x = np.array(self.GetInputPort("baxter.state").Eval(context))
-        ends = [pose_row(self.GetInputPort(f"baxter.{s}.X_WE").Eval(context)) for s in self._sides]
-        cubes = [pose_row(self.GetInputPort(f"cube.{c}.X_WC").Eval(context)) for c in self._cubes]
+        ends = [self.GetInputPort(f"baxter.{s}.X_WE").Eval(context).GetAsMatrix34() for s in self._sides]
+        cubes = [self.GetInputPort(f"cube.{c}.X_WC").Eval(context).GetAsMatrix34() for c in self._cubes]
         if self._rows and context.get_time() <= self._rows[-1][0]:
             self._rows.pop()  # a re-initialised simulator publishes t again
         self._rows.append((context.get_time(), x, ends, cubes))
@@ -117,8 +126,10 @@ class StationLogger(LeafSystem):
         n, nq = len(self._rows), self._nx // 2
         t = np.array([r[0] for r in self._rows])
         x = np.array([r[1] for r in self._rows]).reshape(n, self._nx)
-        ends = {s: np.array([r[2][i] for r in self._rows]).reshape(n, 7) for i, s in enumerate(self._sides)}
-        cubes = {c: np.array([r[3][i] for r in self._rows]).reshape(n, 7) for i, c in enumerate(self._cubes)}
+        ends = {s: _motion(t, np.array([r[2][i] for r in self._rows]).reshape(n, 3, 4), s)
+                for i, s in enumerate(self._sides)}
+        cubes = {c: _motion(t, np.array([r[3][i] for r in self._rows]).reshape(n, 3, 4), c)
+                 for i, c in enumerate(self._cubes)}
         return StationLog(t, ends, x[:, :nq], x[:, nq:], cubes, self._joint_names, set(self._contacts))
 
 

@@ -123,8 +123,9 @@ def record(task: str, scenario, seed: int, tool: Tool | None = None, config: Ope
     log.info("%s demonstration (seed %d): %d operator steps, %.1f s", task, seed, len(signal.t), signal.t[-1])
     run = rig.run(signal.t[-1] + SETTLE,
                   record=meshcat if recording else None)
-    t, p, R = run.resampled(THESIS_STEP)
-    demo = Demonstration(t, positions=p, orientations=R, name=f"{task} seed {seed}")
+    step = run.endpoint.decimated(THESIS_STEP)
+    demo = Demonstration(step.t, positions=step.positions, orientations=step.orientations,
+                         name=f"{task} seed {seed}")
     return Recording(demo, signal, run, geometry, side, segments_of(signal, waypoints))
 
 

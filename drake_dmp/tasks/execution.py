@@ -355,15 +355,16 @@ def judge(task: str, run: TaskLog, geometry, rig, side: str, goal_height: float,
     names = list(geometry.cube_names)
     if task == "reach":
         k = ks[0]
-        X = run.cubes[names[k]]
-        reach = success.check_reach(run.X_WE[-1], geometry.cube_p(k), geometry.cubes_yaw[k], X[-1][:3, 3],
+        reach = success.check_reach(run.endpoint.poses[-1], geometry.cube_p(k), geometry.cubes_yaw[k],
+                                    run.cubes[names[k]].positions[-1],
                                     geometry, height=goal_height)
         ok, reason = reach.ok, "" if reach.ok else "endpoint not grasp-ready at the cube"
     else:
         target = geometry.target
         for k, _slot in zip(ks, target_slots(geometry, len(ks))):
-            X = run.cubes[names[k]][-1]
-            cubes.append(success.check_cube(names[k], X[:3, 3], X[:3, :3], geometry, target))
+            cube = run.cubes[names[k]]
+            cubes.append(success.check_cube(names[k], cube.positions[-1], cube.orientations[-1],
+                                            geometry, target))
         ok = all(c.ok for c in cubes)
         reason = "" if ok else "cube not in the target area: " + ", ".join(c.name for c in cubes if not c.ok)
     if not limits.ok:

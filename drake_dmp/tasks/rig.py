@@ -22,6 +22,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 
+from ..dmp.trajectory import PoseTrajectory
 from ..station.builder import add_station, make_simulator
 from ..station.camera import frame_station
 from ..station.ik import solve_arm_ik
@@ -38,28 +39,19 @@ CENTERING_GAIN = 2.0  # 1/s
 
 @dataclass
 class TaskLog:
-    """Sampled at ``rate_hz``: ``t`` (T,), ``X_WE`` (T, 4, 4), ``q`` (T, 7), cube poses (T, 4, 4) by name."""
+    """Sampled at ``rate_hz``: the active arm's ``endpoint`` motion, its angles ``q`` (T, 7), the
+    cubes' motions by name, the contact pairs seen and the run's wall time."""
 
-    t: np.ndarray
-    X_WE: np.ndarray
+    endpoint: PoseTrajectory
     q: np.ndarray
-    cubes: dict[str, np.ndarray]
+    cubes: dict[str, PoseTrajectory]
     contacts: set = field(default_factory=set)
     wall_seconds: float = 0.0
 
     @property
-    def positions(self) -> np.ndarray:
-        return self.X_WE[:, :3, 3]
-
-    @property
-    def orientations(self) -> np.ndarray:
-        return self.X_WE[:, :3, :3]
-
-    def resampled(self, dt: float):
-        """(t, p, R) at a step ``dt`` (the thesis's 50 ms) by picking the nearest samples."""
-        ts = np.arange(self.t[0], self.t[-1] + 1e-9, dt)
-        k = np.clip(np.searchsorted(self.t, ts - 1e-9), 0, len(self.t) - 1)
-        return ts, self.positions[k], self.orientations[k]
+    def t(self) -> np.ndarray:
+        """``(T,)`` sample times [s]."""
+        return self.endpoint.t
 
 
 def task_scenario(scenario, side: str):
@@ -129,8 +121,7 @@ class Rig:
             record.StopRecording()
             record.PublishRecording()
         slog = self.logger.log()
-        return TaskLog(slog.t, slog.poses(self.side), slog.arm_q(self.side),
-                      {n: slog.poses(n) for n in slog.X_WC}, slog.contacts, wall)
+        return TaskLog(slog.endpoints[self.side], slog.arm_q(self.side), slog.cubes, slog.contacts, wall)
 
 
 def build_rig(scenario, side: str, command_system=None, gripper=None, shove=None, meshcat=None,

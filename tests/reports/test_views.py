@@ -67,7 +67,8 @@ def test_a_run_is_captioned_with_its_task_perturbation_and_outcome():
     assert views.describe_perturbation(Perturbation()) == "perturbation nominal: none"
     path = np.stack([np.linspace(0.5, 0.7, 10), np.zeros(10), np.full(10, 0.9)], axis=1)
     outcome = SimpleNamespace(task="push-one", success=False, reason="cube short of the target",
-                              cubes=[SimpleNamespace(name="blue", error_xy=0.0123)], log=SimpleNamespace(positions=path))
+                              cubes=[SimpleNamespace(name="blue", error_xy=0.0123)],
+                              log=SimpleNamespace(endpoint=SimpleNamespace(positions=path)))
     meshcat = new_meshcat()
     kw = views.dress_run(meshcat, outcome, path + [0.0, 0.0, 0.01], pert)
     assert kw["title"] == "push-one" and kw["lines"][0].startswith("perturbation start")

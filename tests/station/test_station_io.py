@@ -8,7 +8,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_dmp.station import add_station, build_station, build_station_with_handle, load_scenario
-from drake_dmp.station.logs import add_station_logger
+from drake_dmp.station.logs import add_station_logger, pose_rows
 from drake_dmp.station.visualization import save_recording, start_meshcat, start_recording
 
 
@@ -61,7 +61,7 @@ def test_meshcat_replay_and_csv_logs(tmp_path):
     assert b"table_top" in blobs and b"cube_red" in blobs and b"set_animation" in blobs
     log = logger.log()
     assert np.allclose(np.diff(log.t), 0.05)
-    assert log.q.shape == (len(log.t), 19) and log.X_WC["red"].shape == (len(log.t), 7)
+    assert log.q.shape == (len(log.t), 19) and pose_rows(log.cubes["red"]).shape == (len(log.t), 7)
     path = log.to_csv(tmp_path / "log.csv")
     header = path.read_text().splitlines()[0].split(",")
     assert header[0] == "t" and "left_E_x" in header and "q_left_s0" in header and "cube_red_qw" in header

@@ -102,11 +102,12 @@ def test_perturbation_sets_are_seeded_and_bounded(task):
 @settings(max_examples=40, deadline=None)
 @given(st.floats(-3.1, 3.1), st.floats(-1.4, 1.4), st.floats(-3.1, 3.1), st.floats(-0.3, 0.3))
 def test_figure_euler_angles_of_the_dmp_start_on_the_demonstrations_branch(a, b, g, dg):
-    from drake_dmp.reports.task_figures import Motion, euler
+    from drake_dmp.dmp.trajectory import PoseTrajectory
+    from drake_dmp.reports.task_figures import euler
 
     def motion(gammas):
         R = np.array([Rotation.from_euler("ZYX", [a, b, x]).as_matrix() for x in gammas])
-        return Motion(np.arange(len(gammas), dtype=float), np.zeros((len(gammas), 3)), R)
+        return PoseTrajectory(np.arange(len(gammas), dtype=float), np.zeros((len(gammas), 3)), R)
 
     demo = motion([np.pi - 1e-6 if g > 0 else -np.pi + 1e-6, g])   # starts at +-180 deg
     dmp = motion([g + dg, g])

@@ -70,7 +70,7 @@ def test_push_one_survives_a_shove_with_phase_stopping(push_one, scenario, force
     assert out.success, out.reason
     k = (out.log.t >= t0) & (out.log.t <= t1 + 0.5)
     kn = np.searchsorted(nominal.log.t, out.log.t[k])
-    deflection = np.linalg.norm(out.log.positions[k] - nominal.log.positions[kn], axis=1).max()
+    deflection = np.linalg.norm(out.log.endpoint.positions[k] - nominal.log.endpoint.positions[kn], axis=1).max()
     assert deflection > 0.005  # the shove really moved the arm
 
 
