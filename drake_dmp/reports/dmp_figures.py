@@ -2,8 +2,8 @@
 
 Every function takes ``curves``: a mapping ``label -> motion`` (or a sequence of
 ``(label, motion)`` pairs), where a motion is anything with ``t`` and ``positions`` and/or
-``orientations`` (a :class:`~drake_dmp.demonstrations.types.Demonstration`, a
-:class:`~drake_dmp.dmp.model.Trajectory`, a logged run...).  The first curve is drawn as the
+``orientations`` (a :class:`~drake_dmp.dmp.trajectory.PoseTrajectory`: a demonstration, a
+rollout, a logged run's endpoint).  The first curve is drawn as the
 reference (dots, like the thesis's "original" point clouds), the others as lines.  Each returns
 a :class:`matplotlib.figure.Figure` (made without pyplot, rendered by Agg) and, given ``path``, also saves it as PNG.
 """
