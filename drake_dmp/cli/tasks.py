@@ -57,6 +57,7 @@ def simulate_command(args) -> int:
     t0 = time.perf_counter()
     scenario = load_scenario(args.scenario)
     check_cubes_xy(args.task, scene_geometry(task_scene(args.task, scenario)), args.cube_xy or ())
+    camera = _video_camera(args)
     model, demo, segments = _source(args, scenario, args.task)
     pert = Perturbation("cli", args.seed, start_offset=tuple(args.start_offset or (0.0,) * 6),
                         cubes_xy=tuple(tuple(c) for c in (args.cube_xy or ())),
@@ -66,12 +67,17 @@ def simulate_command(args) -> int:
         from ..reports.replay import new_meshcat
 
         meshcat = new_meshcat()
-    out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
-                  coupling=args.phase_stop)
+    with _video(args.video, camera) as video:
+        out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
+                      coupling=args.phase_stop, video=video)
+    if video is not None:
+        _say(f"wrote {video.path} ({video.frames} frames, {video.camera.width}x{video.camera.height} "
+             f"at {video.camera.fps:g} fps)")
     if args.html:
         from ..reports.replay import write_html
+        from ..reports.views import dress_run
 
-        write_html(meshcat, args.html)
+        write_html(meshcat, args.html, **dress_run(meshcat, out, np.asarray(demo.positions), pert))
     if args.figures:
         from ..reports import task_figures
 
@@ -80,6 +86,10 @@ def simulate_command(args) -> int:
         for f in _figures(args.task, model, demo, demo_run, out, Path(args.figures), "this run"):
             _say(f"wrote {f}")
     result = out.as_json()
+    if video is not None:
+        c = video.camera
+        result["video"] = {"path": str(video.path), "frames": video.frames, "width": c.width, "height": c.height,
+                           "fps": c.fps}
     result["total_wall_seconds"] = time.perf_counter() - t0
     if args.json:
         print(to_json(result))
@@ -92,6 +102,39 @@ def simulate_command(args) -> int:
                   f"tool axis {out.reach.pointing_error_deg:.1f} deg from vertical")
         print(f"  simulated {out.sim_seconds:.1f} s in {out.wall_seconds:.1f} s")
     return 0 if out.success else 1
+
+
+def _video_camera(args):
+    """The ``--video`` camera (its options and path checked before any work), or None."""
+    if not args.video:
+        return None
+    from ..reports.video import check_video_path
+    from ..station.video_camera import VideoCamera
+
+    check_video_path(args.video)
+    return VideoCamera(*args.video_size, fps=args.video_fps)
+
+
+def _video(path, camera):
+    """A video writer of ``camera`` into ``path`` (a context manager), or a null context."""
+    import contextlib
+
+    if camera is None:
+        return contextlib.nullcontext()
+    from ..reports.video import VideoWriter
+
+    return VideoWriter(path, camera)
+
+
+def video_size(text: str) -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` in pixels (argparse type of ``--video-size``)."""
+    import argparse
+
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not WIDTHxHEIGHT (e.g. 640x480)") from None
+    return width, height
 
 
 def _figures(task, model, demo, demo_run, res, folder: Path, what: str) -> list[Path]:
@@ -199,6 +242,10 @@ def add_parsers(sub) -> None:
     s.add_argument("--html", default=None, metavar="FILE", help="write a Meshcat replay")
     s.add_argument("--figures", default=None, metavar="DIR",
                    help="write the thesis's figures of this run (paths.png, monitor.png) into DIR")
+    s.add_argument("--video", default=None, metavar="FILE.mp4|FILE.gif",
+                   help="film the run with a fixed camera (Drake's VTK renderer) into an MP4 (ffmpeg) or GIF")
+    s.add_argument("--video-size", type=video_size, default=(640, 480), metavar="WxH", help="default 640x480")
+    s.add_argument("--video-fps", type=float, default=15.0, metavar="FPS", help="default 15")
     s.add_argument("--json", action="store_true", help="print one JSON object with the outcome")
     s.add_argument("--phase-stop", action="store_true",
                    help="couple the tracking error into the DMP's phase (Ijspeert et al. 2013 phase stopping)")

@@ -98,14 +98,21 @@ def frame_station(meshcat, station, side: str | None = None) -> tuple[np.ndarray
     """
     if meshcat is None:
         return None
+    p_WC, p_WT = station_view(station, side)
+    meshcat.SetCameraPose(p_WC, p_WT)
+    return p_WC, p_WT
+
+
+def station_view(station, side: str | None = None, fov_deg: float = FOV_DEG,
+                 aspect: float = ASPECT) -> tuple[np.ndarray, np.ndarray]:
+    """``(p_WC, p_WT)`` of a camera with vertical field of view ``fov_deg`` and ``aspect`` framing
+    ``station``'s table, cubes, target area and the hand of ``side`` (see :func:`frame_station`)."""
     if side not in VIEW_DIRECTION:
         raise field_error(ParameterError, "side", side, f"must be one of {tuple(VIEW_DIRECTION)}")
     arms = station.active_arms if side is None else (side,)
     hands = [station.initial_endpoint_pose(arm).translation() for arm in arms]
     direction = VIEW_DIRECTION[side if side is not None or len(arms) != 1 else arms[0]]
-    p_WC, p_WT = camera_pose_for(task_points(station.scenario, hands), direction)
-    meshcat.SetCameraPose(p_WC, p_WT)
-    return p_WC, p_WT
+    return camera_pose_for(task_points(station.scenario, hands), direction, fov_deg, aspect)
 
 
 def project(points, p_WC, p_WT, width: int, height: int, fov_deg: float = FOV_DEG) -> np.ndarray:

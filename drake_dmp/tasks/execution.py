@@ -199,7 +199,9 @@ class ExecutionOptions:
 
     ``shove``: ``(body_name, force_W, t0, t1)``; ``coupling``: phase stopping; ``meshcat`` and
     ``html``: record the run for a replay; ``segments``: the demonstration's segments (for the
-    sequenced execution); ``dmp_time_step``: see :func:`dmp_step`.
+    sequenced execution); ``dmp_time_step``: see :func:`dmp_step`; ``video``: a frame sink
+    (``camera`` and ``add(rgb)``, e.g. :class:`drake_dmp.reports.video.VideoWriter`) filmed by a
+    VTK camera during the run.
     """
 
     shove: tuple | None = None
@@ -208,6 +210,7 @@ class ExecutionOptions:
     html: object = None
     segments: list | None = None
     dmp_time_step: object = DMP_TIME_STEP
+    video: object = None
 
 
 @dataclass
@@ -265,7 +268,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         log.warning("%s: %s", task, w)
     command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
-                    coupling=opts.coupling)
+                    coupling=opts.coupling, video=opts.video)
     run, wall = _simulate(rig, motion_time + SETTLE + (3.0 if opts.coupling else 0.0), q_start,
                           opts.meshcat if opts.html is not None else None)
     out = judge(task, run, setup.geometry, rig, side, goal_height=_grasp_height(demo, setup.geometry0, task),

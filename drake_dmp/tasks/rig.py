@@ -26,6 +26,7 @@ from ..station.builder import add_station, make_simulator
 from ..station.camera import frame_station
 from ..station.ik import solve_arm_ik
 from ..station.logs import add_station_logger
+from ..station.video_camera import add_video_camera
 from .control import GripperSchedule, Shove, TrackingError
 
 log = logging.getLogger(__name__)
@@ -134,13 +135,15 @@ class Rig:
 
 
 def build_rig(scenario, side: str, command_system=None, gripper=None, shove=None, meshcat=None,
-              coupling: bool = False, rate_hz: float | None = None) -> Rig:
+              coupling: bool = False, rate_hz: float | None = None, video=None) -> Rig:
     """The station with arm ``side`` tracking ``command_system``'s pose output.
 
     ``gripper`` is ``(times, widths)`` or ``None`` (held closed, for pushing); ``shove`` is
     ``(body_name, force_W, t0, t1)``; ``coupling`` feeds the tracking error to ``dmp.coupling``.
     Without a command system the arm holds its initial pose (for FK/IK queries).  The logger
-    samples at ``rate_hz`` (default: the scenario's ``logging.rate_hz``).
+    samples at ``rate_hz`` (default: the scenario's ``logging.rate_hz``).  ``video`` (e.g. a
+    :class:`drake_dmp.reports.video.VideoWriter`: its ``camera`` and ``add(rgb)``) adds a camera
+    rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).
     """
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
@@ -161,6 +164,8 @@ def build_rig(scenario, side: str, command_system=None, gripper=None, shove=None
         s = builder.AddSystem(Shove(st.plant.GetBodyByName(body, st.baxter.model_instance), f, t0, t1))
         builder.Connect(s.get_output_port(0), st.plant.get_applied_spatial_force_input_port())
     logger = add_station_logger(builder, st, rate_hz=rate_hz, contacts_every=5)
+    if video is not None:
+        add_video_camera(builder, st, video.camera, video.add, side)
     return Rig(builder.Build(), st, side, scenario, meshcat, logger)
 
 

@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from drake_dmp.cli import main
 
 
@@ -50,3 +52,30 @@ def test_validate_reach_rows_carry_the_reach_errors(tmp_path, capsys):
     cells = [c.strip() for c in line.strip("|").split("|")]
     assert "nan" not in line and cells[5:7] == ["-", "-"]
     assert abs(float(cells[7]) - 1000 * float(row["reach_position_error"])) < 0.06
+
+
+def test_simulate_video_gif_films_the_run_with_captioned_replay(tmp_path, capsys):
+    import numpy as np
+    from PIL import Image, ImageSequence
+
+    gif, page = tmp_path / "reach.gif", tmp_path / "reach.html"
+    code = main(["simulate", "reach", "--json", "--video", str(gif), "--video-size", "96x72", "--video-fps", "3",
+                 "--html", str(page)])
+    out = _strict(capsys.readouterr().out)
+    assert code == 0
+    n = int(out["sim_seconds"] * 3 + 1e-9) + 1  # t = 0, 1/3 s, ... up to the end
+    assert out["video"] == {"path": str(gif), "frames": n, "width": 96, "height": 72, "fps": 3.0}
+    with Image.open(gif) as im:  # Pillow merges repeated frames into one of longer duration
+        durations = [f.info["duration"] for f in ImageSequence.Iterator(im)]
+        frames = [np.asarray(f.convert("RGB"), dtype=float) for f in ImageSequence.Iterator(im)]
+    assert sum(durations) == pytest.approx(n * 1000 / 3, rel=0.02)  # GIF's unit: 10 ms
+    assert frames[0].shape == (72, 96, 3)
+    assert all(f.std() > 10 for f in frames)  # robot, table and background, not a blank picture
+    assert np.abs(frames[-1] - frames[0]).mean() > 1.0  # the arm moved
+    text = page.read_text()
+    assert 'id="drake-dmp-title"' in text and "outcome: success" in text and "demonstration" in text
+
+
+def test_simulate_video_rejects_unknown_format_before_running(tmp_path, capsys):
+    code = main(["simulate", "reach", "--video", str(tmp_path / "run.avi")])
+    assert code == 2 and "--video" in capsys.readouterr().err
