@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import logging
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -20,6 +21,10 @@ from ._args import floats
 log = logging.getLogger(__name__)
 TASKS = ("reach", "push-one", "push-two", "pick-place")
 DEMO_START_OFFSET = (0.015, -0.01, 0.01, 0.0, 0.0, np.radians(4.0))  # the demo's modified start
+
+#: ``demo``'s video: width, height (pixels) and frame rate, small enough to add little to its runtime
+#: (decisions: "Videos of a run").
+DEMO_VIDEO = (480, 360, 12.0)
 
 
 def to_json(obj, **kw) -> str:
@@ -152,11 +157,15 @@ def _figures(task, model, demo, demo_run, res, folder: Path, what: str) -> list[
 
 
 def demo_command(args) -> int:
-    """Record push-one, learn, replay from a modified start; figures, replays, diagrams into --out."""
+    """Record push-one, learn, replay (and film) from a modified start; figures, replays, video,
+    diagrams into --out.  The video is MP4 when ffmpeg is installed, else GIF."""
     from ..demonstrations.io import save_demonstration
     from ..reports import task_figures
     from ..reports.replay import new_meshcat, write_diagram, write_html
+    from ..reports.video import VideoWriter
+    from ..reports.views import draw_paths, dress_run
     from ..station.scenario import load_scenario
+    from ..station.video_camera import VideoCamera
     from ..tasks.demonstrator import record, save_segments
     from ..tasks.execution import execute, learn
     from ..tasks.perturbations import Perturbation
@@ -169,18 +178,23 @@ def demo_command(args) -> int:
     _say(f"[1/5] recording a scripted {task} demonstration (seed {args.seed}) on the default scene ...")
     mc = new_meshcat()
     rec = record(task, scenario, args.seed, meshcat=mc, recording=True)
-    files = [save_demonstration(rec.demo, out / "demonstration.csv"), write_html(mc, out / "demonstration.html")]
+    files = [save_demonstration(rec.demo, out / "demonstration.csv"),
+             write_html(mc, out / "demonstration.html", title=f"{task}: scripted demonstration (seed {args.seed})",
+                        legend=draw_paths(mc, demonstration=np.asarray(rec.demo.positions)))]
     save_segments(rec.segments, out / "demonstration.csv.segments.json")  # simulate --demo reads it
     files.append(out / "demonstration.csv.segments.json")
     _say(f"      {rec.demo.n_samples} samples over {rec.demo.duration:.1f} s")
     _say("[2/5] learning the DMP ...")
     model = learn(rec.demo, task)
     files.append(model.save(out / "model.json"))
-    _say("[3/5] replaying it on Baxter from a modified start ...")
+    _say("[3/5] replaying it on Baxter from a modified start (and filming it) ...")
     mc2 = new_meshcat()
-    res = execute(task, scenario, model, rec.demo, Perturbation("start", args.seed, start_offset=DEMO_START_OFFSET),
-                  meshcat=mc2, html=True)
-    files.append(write_html(mc2, out / "dmp_execution.html"))
+    pert = Perturbation("start", args.seed, start_offset=DEMO_START_OFFSET)
+    with VideoWriter(out / "dmp_execution.mp4" if shutil.which("ffmpeg") else out / "dmp_execution.gif",
+                     VideoCamera(*DEMO_VIDEO)) as video:
+        res = execute(task, scenario, model, rec.demo, pert, meshcat=mc2, html=True, video=video)
+    files.append(write_html(mc2, out / "dmp_execution.html", **dress_run(mc2, res, np.asarray(rec.demo.positions), pert)))
+    files.append(video.path)
     result = res.as_json()
     (out / "outcome.json").write_text(to_json(result, indent=2))
     files.append(out / "outcome.json")
@@ -201,6 +215,7 @@ def demo_command(args) -> int:
 
 def validate_command(args) -> int:
     from ..demonstrations.io import save_demonstration
+    from ..reports.sweep_figures import plot_sweep
     from ..station.scenario import load_scenario
     from ..tasks.demonstrator import record, save_segments
     from ..tasks.execution import learn
@@ -223,7 +238,7 @@ def validate_command(args) -> int:
     rows = run_cases(cases, workers=args.workers, scheduler=args.scheduler)
     csv_path, md = write_tables(rows, out)
     print(markdown(summarize(rows)))
-    print(f"results: {csv_path.resolve()}, {md.resolve()}")
+    print(f"results: {csv_path.resolve()}, {md.resolve()}, {plot_sweep(rows, out / 'sweep.png').resolve()}")
     return 0
 
 

@@ -52,6 +52,7 @@ def test_validate_reach_rows_carry_the_reach_errors(tmp_path, capsys):
     cells = [c.strip() for c in line.strip("|").split("|")]
     assert "nan" not in line and cells[5:7] == ["-", "-"]
     assert abs(float(cells[7]) - 1000 * float(row["reach_position_error"])) < 0.06
+    assert (tmp_path / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"  # the sweep figure
 
 
 def test_simulate_video_gif_films_the_run_with_captioned_replay(tmp_path, capsys):
