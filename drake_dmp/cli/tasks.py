@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import logging
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -20,6 +21,10 @@ from ._args import floats
 log = logging.getLogger(__name__)
 TASKS = ("reach", "push-one", "push-two", "pick-place")
 DEMO_START_OFFSET = (0.015, -0.01, 0.01, 0.0, 0.0, np.radians(4.0))  # the demo's modified start
+
+#: ``demo``'s video: width, height (pixels) and frame rate, small enough to add little to its runtime
+#: (decisions: "Videos of a run").
+DEMO_VIDEO = (480, 360, 12.0)
 
 
 def to_json(obj, **kw) -> str:
@@ -57,6 +62,7 @@ def simulate_command(args) -> int:
     t0 = time.perf_counter()
     scenario = load_scenario(args.scenario)
     check_cubes_xy(args.task, scene_geometry(task_scene(args.task, scenario)), args.cube_xy or ())
+    camera = _video_camera(args)
     model, demo, segments = _source(args, scenario, args.task)
     pert = Perturbation("cli", args.seed, start_offset=tuple(args.start_offset or (0.0,) * 6),
                         cubes_xy=tuple(tuple(c) for c in (args.cube_xy or ())),
@@ -66,16 +72,25 @@ def simulate_command(args) -> int:
         from ..reports.replay import new_meshcat
 
         meshcat = new_meshcat()
-    out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
-                  coupling=args.phase_stop)
+    with _video(args.video, camera) as video:
+        out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
+                      coupling=args.phase_stop, video=video)
+    if video is not None:
+        _say(f"wrote {video.path} ({video.frames} frames, {video.camera.width}x{video.camera.height} "
+             f"at {video.camera.fps:g} fps)")
     if args.html:
         from ..reports.replay import write_html
+        from ..reports.views import dress_run
 
-        write_html(meshcat, args.html)
+        write_html(meshcat, args.html, **dress_run(meshcat, out, np.asarray(demo.positions), pert))
     if args.figures:
         for f in _figures(args.task, model, demo, demo, out, Path(args.figures), "this run"):
             _say(f"wrote {f}")
     result = out.as_json()
+    if video is not None:
+        c = video.camera
+        result["video"] = {"path": str(video.path), "frames": video.frames, "width": c.width, "height": c.height,
+                           "fps": c.fps}
     result["total_wall_seconds"] = time.perf_counter() - t0
     if args.json:
         print(to_json(result))
@@ -88,6 +103,39 @@ def simulate_command(args) -> int:
                   f"tool axis {out.reach.pointing_error_deg:.1f} deg from vertical")
         print(f"  simulated {out.sim_seconds:.1f} s in {out.wall_seconds:.1f} s")
     return 0 if out.success else 1
+
+
+def _video_camera(args):
+    """The ``--video`` camera (its options and path checked before any work), or None."""
+    if not args.video:
+        return None
+    from ..reports.video import check_video_path
+    from ..station.video_camera import VideoCamera
+
+    check_video_path(args.video)
+    return VideoCamera(*args.video_size, fps=args.video_fps)
+
+
+def _video(path, camera):
+    """A video writer of ``camera`` into ``path`` (a context manager), or a null context."""
+    import contextlib
+
+    if camera is None:
+        return contextlib.nullcontext()
+    from ..reports.video import VideoWriter
+
+    return VideoWriter(path, camera)
+
+
+def video_size(text: str) -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` in pixels (argparse type of ``--video-size``)."""
+    import argparse
+
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not WIDTHxHEIGHT (e.g. 640x480)") from None
+    return width, height
 
 
 def _figures(task, model, demo, demo_run, res, folder: Path, what: str) -> list[Path]:
@@ -105,10 +153,14 @@ def _figures(task, model, demo, demo_run, res, folder: Path, what: str) -> list[
 
 
 def demo_command(args) -> int:
-    """Record push-one, learn, replay from a modified start; figures, replays, diagrams into --out."""
+    """Record push-one, learn, replay (and film) from a modified start; figures, replays, video,
+    diagrams into --out.  The video is MP4 when ffmpeg is installed, else GIF."""
     from ..demonstrations.io import save_demonstration
     from ..reports.replay import new_meshcat, write_diagram, write_html
+    from ..reports.video import VideoWriter
+    from ..reports.views import draw_paths, dress_run
     from ..station.scenario import load_scenario
+    from ..station.video_camera import VideoCamera
     from ..tasks.demonstrator import record, save_segments
     from ..tasks.execution import execute, learn
     from ..tasks.perturbations import Perturbation
@@ -121,18 +173,23 @@ def demo_command(args) -> int:
     _say(f"[1/5] recording a scripted {task} demonstration (seed {args.seed}) on the default scene ...")
     mc = new_meshcat()
     rec = record(task, scenario, args.seed, meshcat=mc, recording=True)
-    files = [save_demonstration(rec.demo, out / "demonstration.csv"), write_html(mc, out / "demonstration.html")]
+    files = [save_demonstration(rec.demo, out / "demonstration.csv"),
+             write_html(mc, out / "demonstration.html", title=f"{task}: scripted demonstration (seed {args.seed})",
+                        legend=draw_paths(mc, demonstration=np.asarray(rec.demo.positions)))]
     save_segments(rec.segments, out / "demonstration.csv.segments.json")  # simulate --demo reads it
     files.append(out / "demonstration.csv.segments.json")
     _say(f"      {rec.demo.n_samples} samples over {rec.demo.duration:.1f} s")
     _say("[2/5] learning the DMP ...")
     model = learn(rec.demo, task)
     files.append(model.save(out / "model.json"))
-    _say("[3/5] replaying it on Baxter from a modified start ...")
+    _say("[3/5] replaying it on Baxter from a modified start (and filming it) ...")
     mc2 = new_meshcat()
-    res = execute(task, scenario, model, rec.demo, Perturbation("start", args.seed, start_offset=DEMO_START_OFFSET),
-                  meshcat=mc2, html=True)
-    files.append(write_html(mc2, out / "dmp_execution.html"))
+    pert = Perturbation("start", args.seed, start_offset=DEMO_START_OFFSET)
+    with VideoWriter(out / "dmp_execution.mp4" if shutil.which("ffmpeg") else out / "dmp_execution.gif",
+                     VideoCamera(*DEMO_VIDEO)) as video:
+        res = execute(task, scenario, model, rec.demo, pert, meshcat=mc2, html=True, video=video)
+    files.append(write_html(mc2, out / "dmp_execution.html", **dress_run(mc2, res, np.asarray(rec.demo.positions), pert)))
+    files.append(video.path)
     result = res.as_json()
     (out / "outcome.json").write_text(to_json(result, indent=2))
     files.append(out / "outcome.json")
@@ -152,6 +209,7 @@ def demo_command(args) -> int:
 
 def validate_command(args) -> int:
     from ..demonstrations.io import save_demonstration
+    from ..reports.sweep_figures import plot_sweep
     from ..station.scenario import load_scenario
     from ..tasks.demonstrator import record, save_segments
     from ..tasks.execution import learn
@@ -174,7 +232,7 @@ def validate_command(args) -> int:
     rows = run_cases(cases, workers=args.workers, scheduler=args.scheduler)
     csv_path, md = write_tables(rows, out)
     print(markdown(summarize(rows)))
-    print(f"results: {csv_path.resolve()}, {md.resolve()}")
+    print(f"results: {csv_path.resolve()}, {md.resolve()}, {plot_sweep(rows, out / 'sweep.png').resolve()}")
     return 0
 
 
@@ -193,6 +251,10 @@ def add_parsers(sub) -> None:
     s.add_argument("--html", default=None, metavar="FILE", help="write a Meshcat replay")
     s.add_argument("--figures", default=None, metavar="DIR",
                    help="write the thesis's figures of this run (paths.png, monitor.png) into DIR")
+    s.add_argument("--video", default=None, metavar="FILE.mp4|FILE.gif",
+                   help="film the run with a fixed camera (Drake's VTK renderer) into an MP4 (ffmpeg) or GIF")
+    s.add_argument("--video-size", type=video_size, default=(640, 480), metavar="WxH", help="default 640x480")
+    s.add_argument("--video-fps", type=float, default=15.0, metavar="FPS", help="default 15")
     s.add_argument("--json", action="store_true", help="print one JSON object with the outcome")
     s.add_argument("--phase-stop", action="store_true",
                    help="couple the tracking error into the DMP's phase (Ijspeert et al. 2013 phase stopping)")
