@@ -4,8 +4,10 @@ Each group module (:mod:`.dmp`, :mod:`.tasks`, :mod:`.teleop`, :mod:`.diagrams`,
 adds its sub-parsers with ``add_parsers(sub)`` and holds their handlers.  A handler takes the
 parsed arguments, calls the library with plain values and returns the exit code.  Handlers import
 the library layers inside the function body: the group modules load with the parser, and
-``drake-dmp fit`` must not pay for pydrake.  Any :class:`~drake_dmp.errors.DrakeDmpError` becomes
-one line on stderr and exit code 2, without a traceback.
+``drake-dmp fit`` must not pay for pydrake.  Before a handler runs, :func:`main` refuses an
+output path that is one of the command's input files (:data:`FILE_OPTIONS`).  Any
+:class:`~drake_dmp.errors.DrakeDmpError`, file-system error or ``MemoryError`` becomes one line
+on stderr and exit code 2, without a traceback.
 """
 
 from __future__ import annotations
@@ -16,12 +18,23 @@ import sys
 
 from ..errors import DrakeDmpError
 from . import bench, diagrams, dmp, tasks, teleop
-from ._args import Parser
+from ._args import Parser, check_distinct
 from .dmp import ROLLOUT_METHODS
 
 GROUPS = (dmp, tasks, teleop, diagrams, bench)  # the order of the sub-commands in --help
 
-__all__ = ["GROUPS", "ROLLOUT_METHODS", "build_parser", "main"]
+__all__ = ["FILE_OPTIONS", "GROUPS", "ROLLOUT_METHODS", "build_parser", "main"]
+
+# command -> (its input-file options, its output-file options), as (dest, name in messages);
+# a test checks that every dest exists in the command's parser
+FILE_OPTIONS = {
+    "fit": ((("demo", "DEMO"),), (("output", "--output"),)),
+    "rollout": ((("model", "MODEL"),), (("output", "--output"),)),
+    "simulate": ((("scenario", "--scenario"), ("demo", "--demo"), ("model", "--model")),
+                 (("html", "--html"), ("figures", "--figures"))),
+    "teleop": ((("scenario", "--scenario"),), (("out", "--out"), ("html", "--html"))),
+    "bench": ((), (("json", "--json"), ("plots", "--plots"))),
+}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -35,15 +48,30 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _paths(value) -> list:
+    return [] if value is None else [value] if isinstance(value, str) else list(value)
+
+
+def check_file_options(args) -> None:
+    """Refuse an output of ``args`` that names one of its inputs (or another output)."""
+    inputs, outputs = FILE_OPTIONS.get(args.command, ((), ()))
+    check_distinct({name: _paths(getattr(args, dest, None)) for dest, name in inputs},
+                   {name: _paths(getattr(args, dest, None)) for dest, name in outputs})
+
+
 def main(argv: list[str] | None = None) -> int:
     """Parse ``argv`` (default: ``sys.argv[1:]``), run the handler and return its exit code."""
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     try:
+        check_file_options(args)
         return int(args.handler(args) or 0)
-    except (DrakeDmpError, FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-        print(f"drake-dmp {args.command}: error: {exc}", file=sys.stderr)
+    except (DrakeDmpError, OSError) as exc:
+        print(f"drake-dmp {args.command}: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print(f"drake-dmp {args.command}: error: not enough memory; nothing written", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"drake-dmp {args.command}: interrupted", file=sys.stderr)

@@ -20,10 +20,12 @@ from ..dmp.learn import fit
 from ..dmp.model import load
 from ..dmp.rollout import MAX_SAMPLES
 from ..errors import ParameterError, field_error
-from ._args import counts, floats, vector
+from ._args import check_memory, counts, floats, human_bytes, vector
 
 log = logging.getLogger(__name__)
 ROLLOUT_METHODS = ("exact", "etd", "rk4", "thesis", "rk")  # drake_dmp.dmp.rollout.METHODS (a test checks)
+BYTES_PER_BASIS = 1000  # peak memory of fit per basis function of a 3-D DMP, model file included
+BYTES_PER_SAMPLE = 200  # a rollout holds ~20 floats per sample
 
 
 def _positive_int(value, option: str) -> int | None:
@@ -66,6 +68,11 @@ def fit_command(args) -> int:
     output = _output(args.output)
     n_basis = _positive_int(args.basis, "--basis")
     rotation_basis = _rotation_basis(args.rotation_basis, args.orientation)
+    if n_basis is not None:
+        check_memory("--basis", n_basis, BYTES_PER_BASIS, "basis function")
+    if rotation_basis is not None:
+        total = sum(rotation_basis) if isinstance(rotation_basis, tuple) else rotation_basis
+        check_memory("--rotation-basis", total, BYTES_PER_BASIS, "basis function")
     smooth = _positive_float(args.smooth, "--smooth")
     paths = [args.demo] if isinstance(args.demo, str) else list(args.demo)
     demos = [load_demonstration(path, topic=args.topic) for path in paths]
@@ -123,7 +130,8 @@ def rollout_command(args) -> int:
     duration = _positive_float(args.duration, "--duration")
     samples = args.samples
     if samples is not None and not 2 <= samples <= MAX_SAMPLES:
-        raise field_error(ParameterError, "--samples", samples, f"must be an integer from 2 to {MAX_SAMPLES}")
+        size = f" (this many need about {human_bytes(samples * BYTES_PER_SAMPLE)})" if samples > MAX_SAMPLES else ""
+        raise field_error(ParameterError, "--samples", samples, f"must be an integer from 2 to {MAX_SAMPLES}{size}")
     model = load(args.model)
     columns = None if model.translation is None else tuple(model.translation.columns)
     start = _point(args.start, "--start", columns)
@@ -137,13 +145,18 @@ def rollout_command(args) -> int:
                                   "the model has no orientation (it was learned from positions only)")
     tic = time.perf_counter()
     try:
-        traj = model.rollout(start=start, goal=goal, start_orientation=start_r, goal_orientation=goal_r,
-                             duration=duration, samples=samples, method=getattr(args, "method", None))
+        with np.errstate(all="ignore"):  # a diverging rollout is refused below, without warnings
+            traj = model.rollout(start=start, goal=goal, start_orientation=start_r, goal_orientation=goal_r,
+                                 duration=duration, samples=samples, method=getattr(args, "method", None))
         log.info("rolled out in %.3f s", time.perf_counter() - tic)
         for name in ("positions", "velocities", "orientations", "angular_velocities"):
             value = getattr(traj, name)
             if value is not None and not np.all(np.isfinite(value)):
-                raise field_error(ParameterError, name, "NaN/inf", "the rollout diverged; nothing written")
+                given = [f"{o}={','.join(map(str, v))}" for o, v in (("--start", args.start), ("--goal", args.goal))
+                         if v is not None]
+                why = f"from {' '.join(given)}" if given else f"from the model {args.model}"
+                raise field_error(ParameterError, name, "NaN/inf", f"the rollout is not finite ({why}: values "
+                                  "too large for float64); nothing written")
         path = write_rollout_csv(output, traj)
     except MemoryError:  # the atomic writer has removed its temporary file: nothing is left behind
         raise field_error(ParameterError, "--samples", samples if samples is not None else model.n_samples,

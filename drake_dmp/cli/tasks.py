@@ -15,11 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from ..fileio import plain
-from ._args import floats
+from ._args import bounded_count, floats
 
 log = logging.getLogger(__name__)
 TASKS = ("reach", "push-one", "push-two", "pick-place")
 DEMO_START_OFFSET = (0.015, -0.01, 0.01, 0.0, 0.0, np.radians(4.0))  # the demo's modified start
+WORKER_BYTES = 400e6  # a sweep worker process: Python, pydrake and one station simulation
+CASE_BYTES = 4e3  # a sweep case and its result row; a seed is up to 4 tasks x 5 sets of them
 
 
 def to_json(obj, **kw) -> str:
@@ -211,9 +213,9 @@ def add_parsers(sub) -> None:
 
     v = sub.add_parser("validate", help="sweep tasks x perturbations x seeds in parallel")
     v.add_argument("--tasks", nargs="+", choices=TASKS, default=list(TASKS))
-    v.add_argument("--workers", type=int, default=None)
+    v.add_argument("--workers", type=bounded_count(WORKER_BYTES, "worker process"), default=None)
     v.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler (default: local processes)")
-    v.add_argument("--seeds", type=int, default=3)
+    v.add_argument("--seeds", type=bounded_count(20 * CASE_BYTES, "seed of up to 20 cases"), default=3)
     v.add_argument("--sets", nargs="+", default=None, metavar="SET", help="perturbation sets (default: all)")
     v.add_argument("--out", default="validation", metavar="DIR")
     v.add_argument("--phase-stop", action="store_true", help="run every case with phase stopping (see simulate)")

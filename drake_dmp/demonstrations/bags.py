@@ -12,11 +12,13 @@ is used instead, with a warning.  Positions are ``pose.position`` (x, y, z), ori
 from __future__ import annotations
 
 import logging
+import sqlite3
+import struct
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import DemonstrationError, field_error
+from ..errors import DemonstrationError, DrakeDmpError, field_error
 from .types import Demonstration
 
 log = logging.getLogger(__name__)
@@ -67,7 +69,13 @@ def read_pose_bag(path, topic: str | None = None) -> Demonstration:
                 records.append(int(record_ns))
                 p, q = msg.pose.position, msg.pose.orientation
                 values.append((p.x, p.y, p.z, q.w, q.x, q.y, q.z))
-    except AnyReaderError as exc:
+    except DrakeDmpError:
+        raise
+    except UnicodeDecodeError as exc:  # rosbags reads metadata.yaml as text without wrapping this
+        raise field_error(DemonstrationError, "path", str(path),
+                          f"not a readable ROS bag (a file is not UTF-8 text: {exc.reason} at byte {exc.start})") from None
+    except (AnyReaderError, sqlite3.DatabaseError, struct.error, EOFError, IndexError, ValueError) as exc:
+        # rosbags wraps most damage in AnyReaderError; a damaged SQLite page or message escapes it
         raise field_error(DemonstrationError, "path", str(path), f"not a readable ROS bag ({exc})") from None
     if not values:
         raise field_error(DemonstrationError, "topic", topic, "has no messages")

@@ -56,9 +56,15 @@ def _parse_cells(rows, header) -> np.ndarray:
 
 
 def _read_csv(path: Path) -> Demonstration:
-    with open(path, newline="") as f:
-        rows = [(i + 1, r) for i, r in enumerate(csv.reader(f))
-                if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = [(i + 1, r) for i, r in enumerate(csv.reader(f))
+                    if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
+    except UnicodeDecodeError as exc:
+        raise field_error(DemonstrationError, "file", str(path),
+                          f"not a UTF-8 text CSV file ({exc.reason} at byte {exc.start})") from None
+    except csv.Error as exc:  # e.g. NUL bytes: a binary file that happens to decode
+        raise field_error(DemonstrationError, "file", str(path), f"not a text CSV file ({exc})") from None
     if not rows:
         raise field_error(DemonstrationError, "header", str(path), "the CSV file is empty")
     _, header = rows[0]

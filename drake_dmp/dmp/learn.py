@@ -23,7 +23,7 @@ half turn; ``"axes"`` the thesis's per-axis Euler DMPs.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, is_dataclass, replace
 
 import numpy as np
 
@@ -314,6 +314,27 @@ def _fit_axes(series, rotation_basis, cfg: Preset, horizon, smooth) -> Orientati
                           r_ref[-1].copy(), cfg.scaling, unit, axes)
 
 
+def _non_finite(obj) -> bool:
+    """Whether a learned part (dataclasses of arrays, tuples of them) holds a NaN or inf."""
+    if is_dataclass(obj):
+        return any(_non_finite(getattr(obj, f.name)) for f in fields(obj))
+    if isinstance(obj, (tuple, list)):
+        return any(_non_finite(v) for v in obj)
+    if isinstance(obj, (np.ndarray, float)):
+        return not np.all(np.isfinite(obj))
+    return False
+
+
+def _check_finite(learned, part: str, arrays) -> None:
+    """:class:`DemonstrationError` naming ``part`` when finite data gave a non-finite DMP (overflow)."""
+    if learned is not None and _non_finite(learned):
+        i, peak = max(((i, float(np.abs(a).max())) for i, a in enumerate(arrays) if a is not None),
+                      key=lambda item: item[1])
+        raise field_error(DemonstrationError, f"demos[{i}].{part}", f"max |value| {peak:.3g}",
+                          "the learned DMP is not finite (the values overflow float64 in its forcing "
+                          "targets); rescale the demonstration")
+
+
 # ---- public -------------------------------------------------------------------------------
 def fit(demo_or_demos, n_basis=None, rotation_basis=None, orientation: str = "matrix", preset: str = "default",
         scaling: str | None = None, smooth: float | None = None, regression: str | None = None,
@@ -371,22 +392,25 @@ def fit(demo_or_demos, n_basis=None, rotation_basis=None, orientation: str = "ma
                      settings={"placement": cfg.placement, "overlap": cfg.overlap, "unit_tol": cfg.unit_tol,
                                "ridge": _ridge(cfg), "smooth": smooth, "n_demos": len(demos),
                                "phase_horizon_rule": "H = T" if cfg.phase_horizon is None else "fixed"})
-    if pos[0] is not None:
-        cols = tuple(getattr(demos[0], "position_columns", None) or ("x", "y", "z")[:pos[0].shape[1]])
-        if len(cols) != pos[0].shape[1]:
-            raise field_error(DemonstrationError, "position_columns", cols, f"needs {pos[0].shape[1]} names")
-        size = float(np.ptp(pos[0], axis=0).max())
-        model.translation = _fit_linear(list(zip(times, pos)), cols, n_basis, cfg, horizon, size, smooth)
-    if rot[0] is not None:
-        for i, r in enumerate(rot):
-            rotations.check_rotations(r, f"demos[{i}].orientations")
-        series = list(zip(times, rot))
-        if orientation == "axes":
-            model.orientation = _fit_axes(series, rotation_basis if rotation_basis is not None else cfg.rotation_basis,
-                                          cfg, horizon, smooth)
-        else:
-            model.orientation = _fit_rotation(series, orientation, _count(rotation_basis, "rotation_basis",
-                                                                           cfg.rotation_basis), cfg, horizon, smooth)
+    with np.errstate(all="ignore"):  # overflow from huge values is refused below, with the field named
+        if pos[0] is not None:
+            cols = tuple(getattr(demos[0], "position_columns", None) or ("x", "y", "z")[:pos[0].shape[1]])
+            if len(cols) != pos[0].shape[1]:
+                raise field_error(DemonstrationError, "position_columns", cols, f"needs {pos[0].shape[1]} names")
+            size = float(np.ptp(pos[0], axis=0).max())
+            model.translation = _fit_linear(list(zip(times, pos)), cols, n_basis, cfg, horizon, size, smooth)
+        if rot[0] is not None:
+            for i, r in enumerate(rot):
+                rotations.check_rotations(r, f"demos[{i}].orientations")
+            series = list(zip(times, rot))
+            if orientation == "axes":
+                model.orientation = _fit_axes(series, rotation_basis if rotation_basis is not None else cfg.rotation_basis,
+                                              cfg, horizon, smooth)
+            else:
+                model.orientation = _fit_rotation(series, orientation, _count(rotation_basis, "rotation_basis",
+                                                                               cfg.rotation_basis), cfg, horizon, smooth)
+    _check_finite(model.translation, "positions", pos)
+    _check_finite(model.orientation, "orientations", rot)
     log.info("fit (%s preset, %s regression, H=%.3g): %d demonstration(s), T=%.3g s, %d samples; translation %s, orientation %s",
              preset, cfg.regression, horizon, len(demos), duration, times[0].size,
              "none" if model.translation is None else f"{model.translation.dim}-D N={n_basis}",

@@ -199,7 +199,12 @@ def load_scenario(filename: str | Path | None = None, *, scenario_name: str | No
         Naming the offending field, e.g. ``cubes[1].size=[0.045, -0.028, 0.045]: sizes must be positive``.
     """
     path = _scenario_file("default" if filename is None else filename)
-    base = _load_text(path.read_text(), Scenario(), str(path), scenario_name, check=overrides is None)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise field_error(ScenarioError, "scenario", str(path),
+                          f"not a UTF-8 text YAML file ({exc.reason} at byte {exc.start})") from None
+    base = _load_text(text, Scenario(), str(path), scenario_name, check=overrides is None)
     return base if overrides is None else apply_overrides(base, overrides, source="overrides")
 
 
@@ -255,6 +260,11 @@ def _scenario_file(filename: str | Path) -> Path:
     return path
 
 
+def _one_line(exc: Exception) -> str:
+    """The YAML parsers' messages span several lines (the excerpt and a caret): fold them."""
+    return " ".join(str(exc).split())
+
+
 def _load_text(text: str, defaults: Scenario, source: str, scenario_name: str | None = None,
                check: bool = True, check_target: bool = True) -> Scenario:
     """``yaml_load_typed`` of ``text`` over ``defaults``, after naming unknown keys and bad types
@@ -262,7 +272,7 @@ def _load_text(text: str, defaults: Scenario, source: str, scenario_name: str | 
     try:
         raw = yaml_load(data=text) if text.strip() else {}
     except Exception as exc:  # noqa: BLE001 - any YAML syntax error
-        raise ScenarioError(f"{source}: not valid YAML: {exc}") from None
+        raise ScenarioError(f"{source}: not valid YAML: {_one_line(exc)}") from None
     if scenario_name is not None:
         if not isinstance(raw, dict) or scenario_name not in raw:
             raise field_error(ScenarioError, "scenario_name", scenario_name, f"{source}: no such top-level key")
@@ -275,5 +285,5 @@ def _load_text(text: str, defaults: Scenario, source: str, scenario_name: str | 
         scenario = (yaml_load_typed(schema=Scenario, data=text, child_name=scenario_name, defaults=defaults)
                     if raw else copy.deepcopy(defaults))
     except Exception as exc:  # noqa: BLE001 - Drake raises RuntimeError/TypeError/ValueError
-        raise ScenarioError(f"{source}: {exc}") from None
+        raise ScenarioError(f"{source}: {_one_line(exc)}") from None
     return validate_scenario(scenario, check_target=check_target) if check else scenario
