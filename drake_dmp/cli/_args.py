@@ -19,7 +19,7 @@ from ..errors import ParameterError, field_error
 
 # a value that starts with a minus and a digit is never an option name; argparse takes the plain
 # ones ("-2", "-0.5") as values already, but not a list ("-0.02,0.01,0") nor "-1e-3"
-_NEGATIVE_VALUE = re.compile(r"^-\.?\d")
+_NEGATIVE_VALUE = re.compile(r"^-(\.?\d|inf|nan)", re.IGNORECASE)
 _PLAIN_NEGATIVE = re.compile(r"^-\d+$|^-\d*\.\d+$")
 MEMORY_FRACTION = 0.5  # counts are refused when their estimate exceeds this share of physical memory
 

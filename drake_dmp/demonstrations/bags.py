@@ -35,6 +35,15 @@ def _bag_path(path: Path) -> Path:
     return path
 
 
+def _storage_errors() -> tuple[type[Exception], ...]:
+    """The SQLite errors of a damaged ROS 2 ``.db3``: ``sqlite3``'s, and ``apsw``'s when rosbags uses it."""
+    try:
+        import apsw
+    except ImportError:
+        return (sqlite3.DatabaseError,)
+    return (sqlite3.DatabaseError, apsw.Error)
+
+
 def _is_pose_stamped(msgtype: str) -> bool:
     return msgtype.replace("/msg/", "/") == "geometry_msgs/PoseStamped"
 
@@ -74,7 +83,7 @@ def read_pose_bag(path, topic: str | None = None) -> Demonstration:
     except UnicodeDecodeError as exc:  # rosbags reads metadata.yaml as text without wrapping this
         raise field_error(DemonstrationError, "path", str(path),
                           f"not a readable ROS bag (a file is not UTF-8 text: {exc.reason} at byte {exc.start})") from None
-    except (AnyReaderError, sqlite3.DatabaseError, struct.error, EOFError, IndexError, ValueError) as exc:
+    except (AnyReaderError, *_storage_errors(), struct.error, EOFError, IndexError, ValueError) as exc:
         # rosbags wraps most damage in AnyReaderError; a damaged SQLite page or message escapes it
         raise field_error(DemonstrationError, "path", str(path), f"not a readable ROS bag ({exc})") from None
     if not values:

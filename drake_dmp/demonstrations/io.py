@@ -16,6 +16,7 @@ failure never leaves a partial file behind.
 from __future__ import annotations
 
 import csv
+import io
 import zipfile
 from pathlib import Path
 
@@ -58,13 +59,18 @@ def _parse_cells(rows, header) -> np.ndarray:
 def _read_csv(path: Path) -> Demonstration:
     try:
         with open(path, newline="", encoding="utf-8") as f:
-            rows = [(i + 1, r) for i, r in enumerate(csv.reader(f))
-                    if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
+            text = f.read()
     except UnicodeDecodeError as exc:
         raise field_error(DemonstrationError, "file", str(path),
                           f"not a UTF-8 text CSV file ({exc.reason} at byte {exc.start})") from None
-    except csv.Error as exc:  # e.g. NUL bytes: a binary file that happens to decode
-        raise field_error(DemonstrationError, "file", str(path), f"not a text CSV file ({exc})") from None
+    if "\x00" in text:  # a binary file that happens to decode
+        raise field_error(DemonstrationError, "file", str(path),
+                          f"not a text CSV file (NUL byte at character {text.index(chr(0))})")
+    try:
+        rows = [(i + 1, r) for i, r in enumerate(csv.reader(io.StringIO(text, newline="")))
+                if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")]
+    except csv.Error as exc:
+        raise field_error(DemonstrationError, "file", str(path), f"not a CSV file ({exc})") from None
     if not rows:
         raise field_error(DemonstrationError, "header", str(path), "the CSV file is empty")
     _, header = rows[0]

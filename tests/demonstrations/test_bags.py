@@ -101,3 +101,14 @@ def test_corrupt_bag_and_plain_folder(tmp_path):
     (tmp_path / "folder").mkdir()
     with pytest.raises(DemonstrationError, match="metadata.yaml"):
         load_demonstration(tmp_path / "folder")
+
+
+@pytest.mark.parametrize("keep", [0.5, 0.99])
+@pytest.mark.parametrize("kind", list(BAGS))
+def test_truncated_bag_is_a_demonstration_error(tmp_path, kind, keep):
+    path = BAGS[kind](tmp_path)
+    storage = path if path.is_file() else next(f for f in path.iterdir() if f.suffix in (".db3", ".mcap"))
+    data = storage.read_bytes()
+    storage.write_bytes(data[: int(keep * len(data))])
+    with pytest.raises(DemonstrationError, match="not a readable ROS bag"):
+        load_demonstration(path)
