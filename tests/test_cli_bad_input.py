@@ -91,6 +91,7 @@ READERS = {  # reader -> (file name, argv using it)
     "ros2 storage": ("bag/bag.db3", ["fit", "bag", "-o", "out.json"]),
     "model": ("bad.json", ["rollout", "bad.json", "-o", "out.csv"]),
     "scenario": ("bad.yaml", ["simulate", "reach", "--model", "model.json", "--scenario", "bad.yaml"]),
+    "segments": ("demo.csv.segments.json", ["simulate", "reach", "--demo", "demo.csv"]),
     "truncated csv": ("demo.csv", ["fit", "demo.csv", "-o", "out.json"]),
     "truncated npz": ("demo.npz", ["fit", "demo.npz", "-o", "out.json"]),
     "truncated model": ("model.json", ["rollout", "model.json", "-o", "out.csv"]),

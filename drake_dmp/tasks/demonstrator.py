@@ -17,7 +17,7 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
 from ..demonstrations.types import Demonstration
-from ..errors import ScenarioError, UnreachableGoalError, field_error
+from ..errors import DemonstrationError, ScenarioError, UnreachableGoalError, field_error
 from ..station.facts import FINGER_STROKE, JAW_GAP_CLOSED
 from .control import PoseSource
 from .geometry import SceneGeometry
@@ -68,8 +68,15 @@ def save_segments(segments: list[Segment], path) -> None:
 
 
 def load_segments(path) -> list[Segment] | None:
+    """The segments saved beside a demonstration, None when there is no such file."""
     p = Path(path)
-    return [Segment(**d) for d in json.loads(p.read_text())] if p.exists() else None
+    if not p.exists():
+        return None
+    try:
+        return [Segment(**d) for d in json.loads(p.read_text(encoding="utf-8"))]
+    except (UnicodeDecodeError, json.JSONDecodeError, TypeError) as exc:
+        why = " ".join(str(exc).split())
+        raise field_error(DemonstrationError, "segments", str(p), f"not a segments JSON file ({why})") from None
 
 
 def arm_side(geometry: SceneGeometry) -> str:
