@@ -110,11 +110,11 @@ def memory_limit() -> int:
 
 def human_bytes(n: float) -> str:
     """``1.5 GB``-style size (powers of 1000)."""
-    for unit in ("B", "kB", "MB", "GB", "TB", "PB"):
-        if abs(n) < 1000 or unit == "PB":
+    for unit in ("B", "kB", "MB", "GB", "TB"):
+        if abs(n) < 1000:
             return f"{n:.0f} {unit}" if unit == "B" else f"{n:.3g} {unit}"
         n /= 1000.0
-    return f"{n:.3g} PB"  # pragma: no cover
+    return f"{n:.3g} PB"
 
 
 def memory_problem(count: int, bytes_each: float, what: str) -> str | None:
