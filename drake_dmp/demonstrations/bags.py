@@ -12,11 +12,13 @@ is used instead, with a warning.  Positions are ``pose.position`` (x, y, z), ori
 from __future__ import annotations
 
 import logging
+import sqlite3
+import struct
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import DemonstrationError, field_error
+from ..errors import DemonstrationError, DrakeDmpError, field_error
 from .types import Demonstration
 
 log = logging.getLogger(__name__)
@@ -31,6 +33,15 @@ def _bag_path(path: Path) -> Path:
         raise field_error(DemonstrationError, "path", str(path),
                           "a folder must be a ROS 2 bag (no metadata.yaml found)")
     return path
+
+
+def _storage_errors() -> tuple[type[Exception], ...]:
+    """The SQLite errors of a damaged ROS 2 ``.db3``: ``sqlite3``'s, and ``apsw``'s when rosbags uses it."""
+    try:
+        import apsw
+    except ImportError:
+        return (sqlite3.DatabaseError,)
+    return (sqlite3.DatabaseError, apsw.Error)
 
 
 def _is_pose_stamped(msgtype: str) -> bool:
@@ -67,7 +78,13 @@ def read_pose_bag(path, topic: str | None = None) -> Demonstration:
                 records.append(int(record_ns))
                 p, q = msg.pose.position, msg.pose.orientation
                 values.append((p.x, p.y, p.z, q.w, q.x, q.y, q.z))
-    except AnyReaderError as exc:
+    except DrakeDmpError:
+        raise
+    except UnicodeDecodeError as exc:  # rosbags reads metadata.yaml as text without wrapping this
+        raise field_error(DemonstrationError, "path", str(path),
+                          f"not a readable ROS bag (a file is not UTF-8 text: {exc.reason} at byte {exc.start})") from None
+    except (AnyReaderError, *_storage_errors(), struct.error, EOFError, IndexError, ValueError) as exc:
+        # rosbags wraps most damage in AnyReaderError; a damaged SQLite page or message escapes it
         raise field_error(DemonstrationError, "path", str(path), f"not a readable ROS bag ({exc})") from None
     if not values:
         raise field_error(DemonstrationError, "topic", topic, "has no messages")
