@@ -38,7 +38,8 @@ from ..dmp.phase import tau_for
 from ..dmp.rollout import as_rotation, euler_rates_from_omega
 from ..errors import ParameterError, field_error
 from .canonical import CanonicalSystem
-from .common import TransformationDynamics
+from . import exact
+from .common import STEP_FRACTIONS, TransformationDynamics
 from .forcing import ForcingTerm
 from .goals import EulerGoal, euler_near
 from .log_rotation import LogQuaternionCombiner
@@ -64,7 +65,8 @@ class DmpDiagramOptions:
     start_angular_velocity: object = None
     duration: float | None = None          # rescales time: tau = duration / phase_horizon
     goal_port: bool = False                # export dmp.goal / dmp.goal_orientation inputs
-    time_step: float | None = None         # None: continuous; dt: the thesis's fixed-step update
+    time_step: float | None = None         # None: continuous; dt: a fixed-step update (see `step`)
+    step: str = "thesis"                   # with time_step: "thesis" (2.13) or "exact" (.exact)
     phase_stop_gain: float = 0.0           # alpha_e of phase stopping (0: off)
     coupling_size: int = 3                 # size of the dmp.coupling input
     fixed_position: tuple = (0.0, 0.0, 0.0)  # pose position of the columns the model lacks
@@ -89,12 +91,14 @@ class DmpDiagram(Diagram):
             raise field_error(ParameterError, "duration", o.duration, "must be positive")
         self.tau = tau_for(self.duration, model.phase_horizon)
         self.time_step = o.time_step
+        self.step = _step_mode(o)
         self.position_columns = () if model.translation is None else tuple(model.translation.columns)
         self.systems: dict[str, object] = {}
         self._b = DiagramBuilder()
         self._inputs: set[str] = set()
         self._canonical: dict[float, CanonicalSystem] = {}
         self._phase_stop = (float(o.phase_stop_gain), int(o.coupling_size))
+        self._goal_ports: dict[str, list] = {}
         b = self._b
         pose = self._add("pose", PoseAssembler(self.position_columns, model.orientation is not None,
                                                o.fixed_position))
@@ -117,7 +121,7 @@ class DmpDiagram(Diagram):
             b.ExportOutput(rot.angular_velocity_port, "dmp.angular_velocity")
         b.ExportOutput(pose.pose_port, "dmp.pose")
         b.ExportOutput(pose.spatial_velocity_port, "dmp.spatial_velocity")
-        b.ExportOutput(next(iter(self._canonical.values())).phase_port, "dmp.phase")
+        b.ExportOutput(next(iter(self._canonical.values()))[0], "dmp.phase")
         b.BuildInto(self)
         self.set_name(o.name)
         del self._b
@@ -141,18 +145,26 @@ class DmpDiagram(Diagram):
             self._b.ExportInput(port, name)
             self._inputs.add(name)
 
-    def _phase(self, alpha_x: float):
-        """The phase output for ``alpha_x`` (one canonical system per distinct gain)."""
+    def _phase(self, alpha_x: float, step: bool = False):
+        """The phase output for ``alpha_x`` (one canonical system per distinct gain); ``step``: the
+        phases across the step ``(x_k, x_{k+1/2}, x_{k+1})`` of the exact step."""
         key = float(alpha_x)
         if key not in self._canonical:
             gain, size = self._phase_stop
             suffix = "" if not self._canonical else f"_{len(self._canonical)}"
-            canonical = self._add(f"canonical{suffix}", CanonicalSystem(
-                key, self.tau, alpha_e=gain, coupling_size=size, time_step=self.time_step))
-            self._input("dmp.temporal_scale", canonical.temporal_scale_port)
-            self._input("dmp.coupling", canonical.coupling_port)
-            self._canonical[key] = canonical
-        return self._canonical[key].phase_port
+            if self.step == "exact" and gain == 0.0:  # linear: C++ (no coupling, no temporal scale)
+                canonical = self._add(f"canonical{suffix}", exact.canonical_linear(self.tau, key, self.time_step))
+                split = self._add(f"canonical{suffix}.phases", Demultiplexer([1, 3]))
+                self._b.Connect(canonical.get_output_port(), split.get_input_port())
+                self._canonical[key] = (split.get_output_port(0), split.get_output_port(1))
+            else:
+                canonical = self._add(f"canonical{suffix}", CanonicalSystem(
+                    key, self.tau, alpha_e=gain, coupling_size=size, time_step=self.time_step))
+                if self.step != "exact":  # the exact step's matrices hold the built tau
+                    self._input("dmp.temporal_scale", canonical.temporal_scale_port)
+                self._input("dmp.coupling", canonical.coupling_port)
+                self._canonical[key] = (canonical.phase_port, getattr(canonical, "phase_step_port", None))
+        return self._canonical[key][1 if step else 0]
 
     def _goal(self, exported: bool, ports, input_name: str) -> None:
         """Export ``ports`` as the goal input ``input_name``, or leave them unconnected: each system
@@ -171,6 +183,8 @@ class DmpDiagram(Diagram):
         """
         y0 = _vector("start" if prefix == "translation" else f"{prefix}.start", dmp.start, start)
         g = _vector("goal" if prefix == "translation" else f"{prefix}.goal", dmp.goal, goal)
+        if self.step == "exact":
+            return self._add_exact_translation(prefix, dmp, (y0, g, start_velocity), goal_port, wire_goal)
         forcing = self._add(f"{prefix}.forcing", ForcingTerm(
             dmp.weights, dmp.basis.centers, dmp.basis.widths,
             lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal), g))
@@ -179,9 +193,40 @@ class DmpDiagram(Diagram):
         self._b.Connect(self._phase(dmp.gains.alpha_x), forcing.phase_port)
         self._b.Connect(forcing.forcing_port, transformation.forcing_port)
         self._input("dmp.temporal_scale", transformation.temporal_scale_port)
+        self._goal_ports[prefix] = [forcing.goal_port, transformation.goal_port]
         if wire_goal:
-            self._goal(goal_port, (forcing.goal_port, transformation.goal_port), "dmp.goal")
+            self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
         return transformation.position_port, transformation.velocity_port, transformation.acceleration_port
+
+    def _add_exact_translation(self, prefix: str, dmp, state, goal_port: bool, wire_goal: bool):
+        """:meth:`_add_translation` in the exact step (:mod:`.exact`): the transformation system a
+        C++ ``AffineSystem`` fed the forcing across each step by a C++ table of the phase (fixed
+        goal, no phase stopping) or a ``ForcingTerm`` of the step's phases that appends the goal in use."""
+        y0, g, v0 = state
+        dim = y0.size
+        v0 = np.zeros(dim) if v0 is None else _vector(f"{prefix}.start_velocity", np.zeros(dim), v0)
+        gains = dmp.gains
+        transformation = self._add(f"{prefix}.transformation", exact.transformation_affine(
+            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port))
+        if goal_port or self._phase_stop[0] != 0.0:
+            forcing = self._add(f"{prefix}.forcing", ForcingTerm(
+                dmp.weights, dmp.basis.centers, dmp.basis.widths,
+                lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal), g, phases=len(STEP_FRACTIONS),
+                with_goal=goal_port))
+            self._b.Connect(self._phase(gains.alpha_x, step=True), forcing.phase_port)
+            self._b.Connect(forcing.forcing_port, transformation.get_input_port())
+            self._goal_ports[prefix] = [forcing.goal_port] if goal_port else []
+        else:
+            forcing = self._add(f"{prefix}.forcing", exact.forcing_table(
+                dmp, dmp.scaling_terms(y0, g), self.tau, self.duration, self.time_step))
+            self._b.Connect(self._phase(gains.alpha_x), forcing.get_input_port())
+            self._b.Connect(forcing.get_output_port(), transformation.get_input_port())
+            self._goal_ports[prefix] = []
+        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim, dim, dim]))
+        self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
+        if wire_goal:
+            self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
+        return outputs.get_output_port(0), outputs.get_output_port(1), outputs.get_output_port(2)
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
         r0 = dmp.start if start is None else as_rotation(start, "start_orientation")
@@ -192,6 +237,10 @@ class DmpDiagram(Diagram):
             return self._add_log_quaternion(dmp, r0, rg, start_angular_velocity, goal_port)
         if dmp.kind not in ("matrix", "quaternion"):
             raise field_error(ParameterError, "orientation.kind", dmp.kind, "has no Drake system")
+        if self.step == "exact":  # nonlinear on SO(3): no exact linear step
+            raise field_error(ParameterError, "step", self.step,
+                              f"is not available for orientation.kind '{dmp.kind}' (use 'thesis', the continuous "
+                              "mode, or the kinds 'log_quaternion' / 'axes')")
         q_goal = RotationMatrix(rg).ToQuaternion().wxyz()
 
         def scaling(q):  # the given goal matrix itself, not its round trip through a quaternion
@@ -245,16 +294,23 @@ class DmpDiagram(Diagram):
         for i, (axis, label) in enumerate(zip(dmp.axes, ("alpha", "beta", "gamma"))):
             prefix = f"orientation.{label}"
             position, velocity, _ = self._add_translation(
-                prefix, axis, [angles0[i]], [goals[i]], [rates0[i]], False, wire_goal=not goal_port)
+                prefix, axis, [angles0[i]], [goals[i]], [rates0[i]], goal_port, wire_goal=not goal_port)
             self._b.Connect(position, angle_mux.get_input_port(i))
             self._b.Connect(velocity, rate_mux.get_input_port(i))
-            if goal_port:
-                for system in ("forcing", "transformation"):
-                    self._b.Connect(split.get_output_port(i), self.systems[f"{prefix}.{system}"].goal_port)
+            if split is not None:
+                for port in self._goal_ports[prefix]:
+                    self._b.Connect(split.get_output_port(i), port)
         combiner = self._add("orientation.combiner", EulerAxesCombiner())
         self._b.Connect(angle_mux.get_output_port(), combiner.angles_port)
         self._b.Connect(rate_mux.get_output_port(), combiner.rates_port)
         return combiner
+
+
+def _step_mode(o: DmpDiagramOptions) -> str:
+    """The checked fixed-step scheme of ``o`` (``"thesis"`` or ``"exact"``; ``None`` when continuous)."""
+    if o.step not in ("thesis", "exact"):
+        raise field_error(ParameterError, "step", o.step, "must be 'thesis' or 'exact'")
+    return None if o.time_step is None else o.step
 
 
 def _vector(field: str, default, value) -> np.ndarray:

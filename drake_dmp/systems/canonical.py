@@ -14,7 +14,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..dmp.phase import phase, phase_rate
-from .common import check_positive, check_time_step, optional_tau, optional_vector
+from .common import STEP_FRACTIONS, check_positive, check_time_step, optional_tau, optional_vector
 
 
 class CanonicalSystem(LeafSystem):
@@ -47,6 +47,9 @@ class CanonicalSystem(LeafSystem):
             self._state = self.DeclareDiscreteState(np.ones(1))
             self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
         self.phase_port = self.DeclareStateOutputPort("phase", self._state)
+        if self.time_step is not None:  # the phase across the step, for the exact step
+            self.phase_step_port = self.DeclareVectorOutputPort(
+                "phase_step", len(STEP_FRACTIONS), self._calc_phase_step, {self.all_state_ticket(), self.all_input_ports_ticket()})
 
     def effective_tau(self, context) -> float:
         """``tau (1 + alpha_e |e|^2)``: the temporal scale slowed by phase stopping."""
@@ -62,6 +65,11 @@ class CanonicalSystem(LeafSystem):
         derivatives.get_mutable_vector().SetAtIndex(0, rate)
 
     def _discrete_update(self, context, discrete_state):
+        discrete_state.get_mutable_vector(0).SetAtIndex(0, self.phase_step_port.Eval(context)[-1])
+
+    def _calc_phase_step(self, context, output):
+        """``x_k exp(-alpha_x s / tau')`` at ``s`` = :data:`STEP_FRACTIONS` of the step (2.5); the
+        last is the update's ``x_{k+1}``."""
         x = context.get_discrete_state(0).GetAtIndex(0)
-        decay = float(phase(self.time_step, self.effective_tau(context), self.alpha_x))
-        discrete_state.get_mutable_vector(0).SetAtIndex(0, x * decay)
+        steps = self.time_step * np.asarray(STEP_FRACTIONS)
+        output.SetFromVector(x * phase(steps, self.effective_tau(context), self.alpha_x))

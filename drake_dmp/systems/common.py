@@ -22,6 +22,11 @@ from ..dmp.dynamics import check_thesis_step as check_stable_step
 from ..errors import ParameterError, field_error
 
 
+#: Where in a fixed step the exact step (:mod:`.exact`) reads the phase and forcing: start,
+#: middle and end.
+STEP_FRACTIONS = (0.0, 0.5, 1.0)
+
+
 @dc.dataclass(frozen=True)
 class TransformationDynamics:
     """Gains of a transformation system (2.3 / 2.14), its temporal scale while the

@@ -34,9 +34,14 @@ class ForcingTerm(LeafSystem):
         scaling: ``goal -> (S (D, D), b (D,))``; for translation ``goal`` is the goal position,
             for orientation the goal quaternion ``(w, x, y, z)``.
         default_goal: used while ``goal`` is not connected.
+        phases: size of the ``phase`` input; the output is ``F`` at each phase, concatenated
+            (``phases * D``; the exact step reads the forcing at the step's two ends).
+        with_goal: append the goal in use (input or ``default_goal``) to the output, for a
+            consumer without optional inputs (the exact step's C++ ``AffineSystem``).
     """
 
-    def __init__(self, weights, centers, widths, scaling: ScalingFn, default_goal):
+    def __init__(self, weights, centers, widths, scaling: ScalingFn, default_goal, phases: int = 1,
+                 with_goal: bool = False):
         super().__init__()
         self.weights = check_array("weights", weights, (-1, -1))
         n_basis, dim = self.weights.shape
@@ -45,7 +50,9 @@ class ForcingTerm(LeafSystem):
         self.default_goal = check_array("default_goal", default_goal, (-1,))
         self._scaling = scaling
         self.dim = dim
-        self.phase_port = self.DeclareVectorInputPort("phase", 1)
+        self.phases = int(phases)
+        self._with_goal = bool(with_goal)
+        self.phase_port = self.DeclareVectorInputPort("phase", self.phases)
         self.goal_port = self.DeclareVectorInputPort("goal", self.default_goal.size)
         self._scaling_cache = self.DeclareCacheEntry(
             "scaling (S, b) of the forcing term for the current goal",
@@ -53,8 +60,8 @@ class ForcingTerm(LeafSystem):
                           calc=self._calc_scaling),
             {self.goal_port.ticket()})
         self.forcing_port = self.DeclareVectorOutputPort(
-            "forcing", dim, self._calc_forcing,
-            {self.phase_port.ticket(), self._scaling_cache.ticket()})
+            "forcing", self.phases * dim + (self.default_goal.size if with_goal else 0), self._calc_forcing,
+            {self.phase_port.ticket(), self._scaling_cache.ticket(), self.goal_port.ticket()})
 
     def goal(self, context) -> np.ndarray:
         if self.goal_port.HasValue(context):
@@ -70,6 +77,7 @@ class ForcingTerm(LeafSystem):
         return self._scaling_cache.Eval(context)
 
     def _calc_forcing(self, context, output):
-        x = self.phase_port.Eval(context)[0]
+        x = self.phase_port.Eval(context)
         scale, offset = self.scaling_terms(context)
-        output.SetFromVector(forcing(x, self.weights, self.centers, self.widths, scale, offset))
+        value = forcing(x, self.weights, self.centers, self.widths, scale, offset).reshape(-1)
+        output.SetFromVector(np.concatenate([value, self.goal(context)]) if self._with_goal else value)

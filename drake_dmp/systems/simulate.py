@@ -9,7 +9,10 @@ reaches all of Drake's schemes by name):
 * any other Drake scheme name (``"runge_kutta5"``, ``"radau3"``, ``"implicit_euler"`` ...);
 * ``"thesis"``: the Diagram is built in discrete mode with ``dt = duration / (samples - 1)``, so
   each periodic update is the thesis's semi-implicit Euler step 2.13 / 2.21 and the exponential
-  map step 2.23; this equals ``model.rollout(method="thesis")``.
+  map step 2.23; this equals ``model.rollout(method="thesis")``;
+* ``"exact"``: discrete with the same ``dt``, each step the exact solution of the linear
+  transformation system with the forcing held first-order (:mod:`.exact`; translation and the
+  ``log_quaternion`` / ``axes`` orientations; see :mod:`.exact` for which parts run in C++).
 
 Outputs are sampled by ``VectorLogSink``s publishing every ``dt`` (``samples`` points from 0 to
 ``duration`` inclusive).
@@ -23,7 +26,7 @@ import time
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
 from ..dmp.dynamics import check_thesis_samples
 from ..dmp.model import Trajectory
@@ -34,6 +37,8 @@ from .builder import DmpDiagram, build_dmp_diagram
 log = logging.getLogger(__name__)
 
 THESIS = "thesis"
+EXACT = "exact"
+FIXED_STEP = (THESIS, EXACT)  # the integrators that build the Diagram in discrete mode
 ACCURACY = 1e-5  # of the error-controlled schemes: far below any fit's imitation error
 
 
@@ -52,8 +57,8 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
     samples : int, optional
         Samples from 0 to ``duration`` inclusive (>= 2); default: the demonstration's count.
     integrator : str
-        A Drake ``SimulatorConfig.integration_scheme`` (error-controlled), or ``"thesis"``: the
-        fixed-step update with ``dt = duration / (samples - 1)``.
+        A Drake ``SimulatorConfig.integration_scheme`` (error-controlled), or ``"thesis"`` /
+        ``"exact"``: the fixed-step update with ``dt = duration / (samples - 1)``.
     accuracy, max_step_size : float
         Settings of the error-controlled schemes.
     stats : dict, optional
@@ -80,7 +85,7 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
     # that it stays free to be wired into a station afterwards; our own one gets log sinks.
     logged = None if diagram is model_or_diagram else _logged_root(diagram, names, dt)
     simulator = Simulator(diagram if logged is None else logged[0])
-    if integrator != THESIS:
+    if integrator not in FIXED_STEP:
         ApplySimulatorConfig(SimulatorConfig(integration_scheme=integrator, accuracy=accuracy,
                                              max_step_size=max_step_size, use_error_control=True,
                                              target_realtime_rate=0.0), simulator)
@@ -114,7 +119,7 @@ def _diagram(model_or_diagram, duration, samples, integrator: str, build_options
     if isinstance(model_or_diagram, DmpDiagram):
         diagram = model_or_diagram
         model = diagram.model
-        if integrator == THESIS and diagram.time_step is None:
+        if integrator in FIXED_STEP and diagram.time_step is None:
             raise field_error(ParameterError, "integrator", integrator,
                               "needs a DmpDiagram built with time_step (or pass the model)")
         duration = diagram.duration if duration is None else duration
@@ -128,9 +133,11 @@ def _diagram(model_or_diagram, duration, samples, integrator: str, build_options
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
         raise field_error(ParameterError, "samples", samples, "must be an integer >= 2")
     if not isinstance(model_or_diagram, DmpDiagram):
-        time_step = duration / (samples - 1) if integrator == THESIS else None
+        time_step = duration / (samples - 1) if integrator in FIXED_STEP else None
         if integrator == THESIS:  # the caller chose samples and duration, not a step: name those
             _check_thesis_samples(model, duration, samples)
+        if integrator == EXACT:
+            build_options = {**build_options, "step": EXACT}
         diagram = build_dmp_diagram(model, duration=duration, time_step=time_step, **build_options)
     return diagram, model, duration, samples
 
@@ -147,28 +154,34 @@ def _check_thesis_samples(model, duration: float, samples: int) -> None:
 
 
 def _logged_root(diagram, names, dt):
-    """``(root, sinks)``: ``diagram`` inside a root Diagram with a ``VectorLogSink`` per output."""
+    """``(root, (sink, sizes))``: ``diagram`` inside a root Diagram whose outputs ``names`` are
+    multiplexed into one ``VectorLogSink`` (one publish per sample, not one per output)."""
     builder = DiagramBuilder()
     builder.AddSystem(diagram)
-    sinks = {n: LogVectorOutput(diagram.GetOutputPort(n), builder, dt) for n in names}
-    for name, sink in sinks.items():
-        sink.set_name(f"log[{name}]")
+    ports = [diagram.GetOutputPort(n) for n in names]
+    sizes = {n: port.size() for n, port in zip(names, ports)}
+    mux = builder.AddSystem(Multiplexer(list(sizes.values())))
+    mux.set_name("log_outputs")
+    for i, port in enumerate(ports):
+        builder.Connect(port, mux.get_input_port(i))
+    sink = LogVectorOutput(mux.get_output_port(), builder, dt)
+    sink.set_name("log[" + ", ".join(names) + "]")
     root = builder.Build()
     root.set_name("simulate_dmp")
-    return root, sinks
+    return root, (sink, sizes)
 
 
-def _read_logs(simulator, sinks, duration, samples):
+def _read_logs(simulator, logged, duration, samples):
+    sink, sizes = logged
     simulator.AdvanceTo(duration)
     context = simulator.get_context()
-    logs, t = {}, None
-    for name, sink in sinks.items():
-        sink_log = sink.FindLog(context)
-        if sink_log.num_samples() < samples:  # the last publish time rounded past `duration`
-            sink.ForcedPublish(sink.GetMyContextFromRoot(context))
-        logs[name] = sink_log.data().T[:samples]
-        t = sink_log.sample_times()[:samples]
-    return np.asarray(t), logs
+    sink_log = sink.FindLog(context)
+    if sink_log.num_samples() < samples:  # the last publish time rounded past `duration`
+        sink.ForcedPublish(sink.GetMyContextFromRoot(context))
+    data = sink_log.data().T[:samples]
+    ends = np.cumsum(list(sizes.values()))
+    logs = dict(zip(sizes, np.split(data, ends[:-1], axis=1)))
+    return np.asarray(sink_log.sample_times()[:samples]), logs
 
 
 def _sample_by_stepping(simulator, diagram, names, duration, samples):

@@ -1,0 +1,124 @@
+"""The DMP's linear parts as C++ systems, stepped exactly (the ``step="exact"`` mode of the builder).
+
+The transformation system (2.3/2.12) is linear in its state ``z = (y, v)`` with inputs goal and
+forcing: ``dz/dt = A z + B (g, F)``, ``A``/``B`` from the coefficients of
+:func:`drake_dmp.dmp.dynamics.affine_coefficients` (the one formula).  Over a step ``dt`` the
+forcing is held second-order (the parabola through ``F`` at the phases of the step's start,
+middle and end) and the goal zero-order, so ``z_{k+1} = Ad z_k + Bg g + B0 F_k + Bm F_{k+1/2} +
+B1 F_{k+1}`` exactly: the matrices are the top
+rows of ``expm`` of the augmented generator.  That map, with the acceleration as an output, is a
+discrete :class:`~pydrake.systems.primitives.AffineSystem` evaluated in C++.
+
+The phase step is the closed form 2.5, ``x(t_k + s) = x_k exp(-alpha_x s / tau')``; without
+phase stopping it is a C++ discrete :class:`~pydrake.systems.primitives.LinearSystem`
+(:func:`canonical_linear`).  The forcing at the three phases of a step (:data:`STEP_FRACTIONS`)
+comes, for a fixed goal without phase stopping, from a C++
+:class:`~pydrake.systems.primitives.BarycentricMeshSystem`: the three values tabulated against
+``x_k`` at the phases of the steps (:func:`forcing_table`, exact there); with a goal input or
+phase stopping, from :class:`.forcing.ForcingTerm` of the three phases (one Python evaluation
+per step).
+
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import BarycentricMesh
+from pydrake.systems.primitives import AffineSystem, BarycentricMeshSystem, LinearSystem
+
+from ..dmp.dynamics import affine_coefficients, forcing
+from ..dmp.phase import phase
+from .common import STEP_FRACTIONS
+
+#: Knots of a forcing table past the duration: geometric in time, out to this many durations
+#: (C++ lookups slow down with the knot count: the table has one knot per step only where the
+#: samples are).
+TAIL_KNOTS, TAIL_SPAN = 40, 6.0
+
+
+def _expm(m: np.ndarray) -> np.ndarray:
+    from scipy.linalg import expm  # scipy.linalg only when an exact Diagram is built
+
+    return expm(m)
+
+
+def step_matrices(tau: float, alpha_y_dot: float, alpha_y: float, dt: float):
+    """``(Ad, Bg, (B0, Bm, B1))`` (2x2, 2x1 each) of the exact step of one axis: goal held
+    constant, forcing the parabola through ``F_k``, ``F_{k+1/2}``, ``F_{k+1}``."""
+    k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
+    # augmented state (y, v, g, F, r, w): dF/dt = r, dr/dt = w, w constant over the step
+    m = np.zeros((6, 6))
+    m[0, 1] = 1.0
+    m[1, :4] = (-k, -d, k, u)
+    m[3, 4] = m[4, 5] = 1.0
+    e = _expm(m * dt)[:2]
+    ad, bg, bf, br, bw = e[:, :2], e[:, 2:3], e[:, 3:4], e[:, 4:5], e[:, 5:6]
+    # F(s) = F_k + r s + w s^2 / 2 through the three values: r, w linear in (F_k, F_{k+1/2}, F_{k+1})
+    r = np.array([-3.0, 4.0, -1.0]) / dt
+    w = np.array([4.0, -8.0, 4.0]) / dt**2
+    return ad, bg, tuple(bf * (i == 0) + br * r[i] + bw * w[i] for i in range(3))
+
+
+def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: float, alpha_y: float,
+                          dt: float, goal_input: bool) -> AffineSystem:
+    """The exact-step transformation system of ``D`` axes as a discrete ``AffineSystem``.
+
+    State ``(y, v)`` (2D, starting at ``(start, start_velocity)``); input the forcing at
+    :data:`STEP_FRACTIONS` of the step (3D) followed, with ``goal_input``, by the goal (D; else
+    ``goal`` is a constant); output
+    ``(y, v, a)`` (3D) with ``a`` the acceleration 2.3 at the step's state, goal and ``F_k``.
+    """
+    dim = len(start)
+    eye = np.eye(dim)
+    ad, bg, bf = step_matrices(tau, alpha_y_dot, alpha_y, dt)
+    k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
+    goal = np.asarray(goal, dtype=float)
+    a = np.kron(ad, eye)
+    b = np.hstack([np.kron(bi, eye) for bi in bf] + ([np.kron(bg, eye)] if goal_input else []))
+    f0 = np.zeros(2 * dim) if goal_input else np.kron(bg, eye) @ goal
+    c = np.vstack([np.eye(2 * dim), np.hstack([-k * eye, -d * eye])])
+    dd = np.zeros((3 * dim, b.shape[1]))
+    dd[2 * dim:, :dim] = u * eye
+    y0 = np.zeros(3 * dim)
+    if goal_input:
+        dd[2 * dim:, 3 * dim:] = k * eye
+    else:
+        y0[2 * dim:] = k * goal
+    system = AffineSystem(a, b, f0, c, dd, y0, dt)
+    system.configure_default_state(np.concatenate([start, start_velocity]))
+    return system
+
+
+def step_phases(tau: float, alpha_x: float, dt: float) -> np.ndarray:
+    """``(3,)``: the unstopped phase ratio ``x(t_k + s) / x_k`` at :data:`STEP_FRACTIONS` of a step (2.5)."""
+    return phase(dt * np.asarray(STEP_FRACTIONS), tau, alpha_x)
+
+
+def canonical_linear(tau: float, alpha_x: float, dt: float) -> LinearSystem:
+    """The canonical system without phase stopping, stepped exactly: state ``x`` (from 1), output
+    ``(x, x_k, x_{k+1/2}, x_{k+1})``, the phase and the phases across the step."""
+    ratios = step_phases(tau, alpha_x, dt)
+    c = np.concatenate([[1.0], ratios])[:, None]
+    system = LinearSystem(ratios[-1:, None], np.zeros((1, 0)), c, np.zeros((4, 0)), dt)
+    system.configure_default_state(np.ones(1))
+    return system
+
+
+def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> BarycentricMeshSystem:
+    """Input ``x_k``; output the forcing ``(F_k, F_{k+1/2}, F_{k+1})`` (3D) of the step starting at
+    phase ``x_k``, tabulated at the phases of the unstopped steps up to ``duration`` (exact there),
+    at :data:`TAIL_KNOTS` later times and at ``x = 0``.  ``scaling``: the part's ``(S, b)``; the
+    values are :func:`drake_dmp.dmp.dynamics.forcing`."""
+    def values(t):  # the forcing at the phases of times t (one vectorised call on a monotone grid)
+        return forcing(phase(t, tau, dmp.gains.alpha_x), dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
+
+    count = int(np.ceil(duration / dt)) + 2
+    half = values(np.arange(2 * count + 1) * (dt / 2))  # step k reads rows 2k, 2k + 1, 2k + 2
+    tail = duration * np.geomspace(1.0, TAIL_SPAN, TAIL_KNOTS + 1)[1:]
+    tail_values = values((tail[:, None] + dt * np.asarray(STEP_FRACTIONS)).reshape(-1))
+    rows = np.vstack([np.hstack([half[0:-1:2], half[1::2], half[2::2]]),
+                      tail_values.reshape(TAIL_KNOTS, -1)])
+    # the mesh's points ascend: x = 0 (no forcing), then the steps' phases from the last to 1
+    values = np.vstack([np.zeros(rows.shape[1]), rows[::-1]])
+    knots = np.append(phase(np.concatenate([np.arange(count) * dt, tail]), tau, dmp.gains.alpha_x), 0.0)
+    return BarycentricMeshSystem(BarycentricMesh([set(knots.tolist())]), np.asfortranarray(values.T))
