@@ -37,7 +37,6 @@ import math
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.signal import lfilter
 from scipy.spatial.transform import Rotation
 
 from ..errors import ParameterError, field_error
@@ -52,6 +51,7 @@ from .translation import (
     exact_propagator,
     fine_times,
     hold_drive,
+    lfilter,
     refine_uniform,
     translation_rollout,
 )

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.signal import lfilter
 
 from ..errors import ParameterError, field_error
 from . import dynamics
@@ -161,6 +160,14 @@ def hold_drive(prop: np.ndarray, u: np.ndarray, step: float) -> np.ndarray:
         row += b1 * (gu[s, 1] / step)
         row += b2 * (gu[s, 2] / step**2)
     return out
+
+
+def lfilter(b, a, x, axis: int = -1):
+    """:func:`scipy.signal.lfilter`, imported on first use: scipy.signal takes ~0.5 s to import,
+    which the Drake systems and most cli commands never need."""
+    from scipy.signal import lfilter as scipy_lfilter
+
+    return scipy_lfilter(b, a, x, axis=axis)
 
 
 def linear_recursion(phi: np.ndarray, z0: np.ndarray, drive: np.ndarray) -> np.ndarray:

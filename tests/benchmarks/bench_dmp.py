@@ -97,7 +97,22 @@ def _err_pair(ty):
     return bc.translation_errors(*ty)
 
 
-def _diagram_contenders(section, n, model, integrators, err_fn):
+#: The exact fixed step's variants (``simulate_dmp(integrator="exact", **options)``): all C++; the goal
+#: input (Python forcing per step); phase stopping (Python phase and forcing); both inputs live.
+EXACT_VARIANTS = {"exact": {}, "exact goal": {"goal_port": True}, "exact phase-stop": {"phase_stop_gain": 1.0},
+                  "exact live": {"goal_port": True, "phase_stop_gain": 1.0}}
+
+
+def _simulate(model, integrator, stats, options):
+    from drake_dmp.systems.simulate import simulate_dmp
+
+    kw = {} if integrator is None else {"integrator": integrator}
+    return simulate_dmp(model, bc.DURATION, bc.N_SAMPLES, stats=stats, **kw, **options)
+
+
+def _diagram_contenders(section, n, model, integrators, err_fn, exact=()):
+    """Diagram rows: ``integrators`` (None: the default RK3) and the :data:`EXACT_VARIANTS` named in
+    ``exact`` (build time not timed: ``simulate_dmp`` builds its own Diagram, timed in ``rollout_s``)."""
     why = ours.diagram_available()
     if why is not None:
         c = Contender(section, "drake-dmp", "diagram", n, None, None, None)
@@ -110,6 +125,25 @@ def _diagram_contenders(section, n, model, integrators, err_fn):
                              lambda m=model, i=integ: ours.build_diagram(m, i),
                              lambda _d, m=model, i=integ, s=stats: ours.simulate(m, integrator=i, stats=s),
                              err_fn, fit_key="build_s", stats=stats))
+    continuous = {}
+    for name in exact:
+        stats = {}
+        out.append(Contender(section, "drake-dmp", "diagram " + name, n, lambda m=model: m,
+                             lambda m, s=stats, o=EXACT_VARIANTS[name]: _simulate(m, "exact", s, o),
+                             lambda tr, m=model: {**err_fn(tr), **_vs_continuous(m, tr, continuous)},
+                             time_fit=False, stats=stats))
+    return out
+
+
+def _vs_continuous(model, traj, cache: dict) -> dict:
+    """``max_vs_rk`` (m) and ``rot_max_vs_rk`` (rad): the largest deviation from the continuous solution
+    (the numpy rollout's solve_ivp reference on the same samples)."""
+    if "ref" not in cache:
+        cache["ref"] = model.rollout(duration=bc.DURATION, samples=bc.N_SAMPLES, method="rk")
+    ref = cache["ref"]
+    out = {"max_vs_rk": float(abs(traj.positions - ref.positions).max())}
+    if ref.orientations is not None:
+        out["rot_max_vs_rk"] = float(bc.rotation_angles(ref.orientations, traj.orientations).max())
     return out
 
 
@@ -121,7 +155,8 @@ def translation(repeats: int, basis_counts=(100, 800)) -> list[dict]:
         group = [Contender("translation", "drake-dmp", "api", n, lambda n=n: ours.fit(t, y, n), ours.rollout,
                            _err_traj)]
         try:
-            group += _diagram_contenders("translation", n, ours.fit(t, y, n), (None, "thesis"), _err_traj)
+            group += _diagram_contenders("translation", n, ours.fit(t, y, n), (None, "thesis"), _err_traj,
+                                         exact=tuple(EXACT_VARIANTS))
         except Exception as exc:  # noqa: BLE001 - our fit failing is shown in the api row already
             log.warning("no Diagram rows: %s", exc)
         group.append(Contender("translation", "pydmps", "0.2 euler", n, lambda n=n: peers.pydmps_fit(t, y, n),
@@ -156,6 +191,9 @@ def pose(repeats: int, basis_counts=(100, 800)) -> list[dict]:
         try:
             group += _diagram_contenders("pose", n, ours.fit(t, y, n, r, orientation="quaternion"), (None,),
                                          err_ours)
+            # the exact step serves the linear orientation kinds: log_quaternion (nothing live)
+            group += _diagram_contenders("pose", n, ours.fit(t, y, n, r, orientation="log_quaternion"), (),
+                                         err_ours, exact=("exact", "exact phase-stop"))
         except Exception as exc:  # noqa: BLE001
             log.warning("no Diagram rows: %s", exc)
         group.append(Contender("pose", "movement_primitives", "CartesianDMP (its defaults)", n,

@@ -116,9 +116,11 @@ def station(results, path: Path) -> Path | None:
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4), gridspec_kw={"width_ratios": [2, 1]})
     names = [t["task"] for t in tasks]
     x = range(len(names))
-    a.bar([i - 0.2 for i in x], [t["rtf"] for t in tasks], 0.4, label="wall clock")
-    a.bar([i + 0.2 for i in x], [t.get("rtf_cpu") or 0.0 for t in tasks], 0.4, label="per CPU second")
-    a.axhline(3.0, color="k", ls="--", lw=0.8, label="goal 3x")
+    a.bar([i - 0.27 for i in x], [t["rtf"] for t in tasks], 0.27, label="wall clock")
+    a.bar(list(x), [t.get("rtf_cpu") or 0.0 for t in tasks], 0.27, label="per CPU second")
+    a.bar([i + 0.27 for i in x], [t.get("limit_rtf") or 0.0 for t in tasks], 0.27, color="tab:gray",
+          label="station-limit (plant alone, wall)")
+    a.axhline(8.0, color="k", ls="--", lw=0.8, label="goal 8x")
     a.set_xticks(list(x), names)
     a.set_ylabel("real-time factor")
     a.legend(fontsize=8)

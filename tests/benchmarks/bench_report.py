@@ -108,14 +108,39 @@ def _translation_goals(rows, dur) -> list[dict]:
     return out
 
 
+def _diagram_goals(rows, section: str, dur) -> list[dict]:
+    """The DMP Diagram's exact step against ``model.rollout`` (the api row) measured side by side:
+    <= 3x with nothing connected, <= 10x with the inputs live, 1e-6 m / rad from the continuous solution."""
+    out = []
+    for n in sorted({r["n"] for r in rows if r.get("duration") == dur}):
+        api = next((r for r in rows if r["section"] == section and r["n"] == n and r.get("duration") == dur
+                    and r["library"] == "drake-dmp" and r["variant"].startswith("api") and "error" not in r), None)
+        for variant, target in (("diagram exact", 3.0), ("diagram exact live", 10.0),
+                                ("diagram exact phase-stop", 10.0)):
+            row = next((r for r in rows if r["section"] == section and r["n"] == n and r.get("duration") == dur
+                        and r["variant"] == variant), None)
+            if row is None or api is None:
+                continue
+            val = _ratio(row.get("rollout_s"), api.get("rollout_s")) if "error" not in row else None
+            err = max(row.get("max_vs_rk", float("inf")), row.get("rot_max_vs_rk", 0.0)) if val is not None else None
+            note = "" if err is None else f"max error vs the continuous solution {err:.1e} (goal <= 1e-6)"
+            out.append({"goal": f"{section} {variant} n={n}{_on(dur)} vs {api['variant']}",
+                        "target": f"time/api <= {target:.0f}, error <= 1e-6", "value": val,
+                        "met": None if val is None else bool(val <= target and err <= 1e-6), "note": note})
+    return out
+
+
 def goals(results) -> list[dict]:
     """Each goal: name, target, measured value, met (True/False/None when not measured), note."""
     out = []
     rows = results.get("translation", [])
     for dur in _durations(rows) or [None]:
         out += _translation_goals(rows, dur)
+        out += _diagram_goals(rows, "translation", dur)
     prow = results.get("pose", [])
     for dur in _durations(prow):
+        out += _diagram_goals([r for r in prow if "quaternion" not in r["variant"] or "log" in r["variant"]],
+                              "pose", dur)
         for n in sorted({r["n"] for r in prow if r.get("duration") == dur}):
             o = _ours(prow, "pose", n, dur)
             peer = next(iter(_peer_rows(prow, "pose", n, ("movement_primitives",), dur)), None)
@@ -134,6 +159,12 @@ def goals(results) -> list[dict]:
         rtf = task.get("rtf")
         out.append({"goal": f"station {task['task']} real-time factor", "target": ">= 3.0",
                     "value": rtf, "met": None if rtf is None else rtf >= 3.0, "note": task.get("note", "")})
+        out.append({"goal": f"station {task['task']} real-time factor (speed goal)", "target": ">= 8.0",
+                    "value": rtf, "met": None if rtf is None else rtf >= 8.0})
+        frac, limit = task.get("of_limit"), task.get("limit_rtf")
+        out.append({"goal": f"station {task['task']} of the station-limit", "target": ">= 0.70",
+                    "value": frac, "met": None if frac is None else frac >= 0.7,
+                    "note": "" if limit is None else f"plant alone replaying the run: {limit:.2f}x real time"})
     sweep = results.get("sweep")
     if sweep is not None:
         sp = sweep.get("speedup")

@@ -7,6 +7,11 @@
   learned DMP with contact (``tasks.execution.execute``).  The real-time factor is simulated seconds
   per wall second of the contact simulation itself (``Simulator.AdvanceTo`` loop, as the task
   layer times it), for the demonstration run and for the DMP run;
+  Each task also gets a ``station-limit`` real-time factor: the plant alone (same scenario and
+  contact settings, no Python system) with the DMP run's logged arm angles replayed as the joint
+  command through C++ systems (``TrajectorySource`` -> ``StateInterpolatorWithDiscreteDerivative`` ->
+  the station's desired-state selector); the other arm and the grippers hold their initial values;
+  ``rtf / limit_rtf`` is the task's fraction of the physical limit;
 * ``sweep``: the same small validation sweep (``tasks.validate.run_cases``, nominal cases of
   reach and push-one, 2 seeds each; quick: reach only; cases prepared as ``drake-dmp validate``
   prepares them) on 1 and on 2 workers.  One worker runs
@@ -25,6 +30,8 @@ import tempfile
 import time
 from contextlib import redirect_stdout
 from pathlib import Path
+
+import numpy as np
 
 log = logging.getLogger("drake_dmp.bench")
 
@@ -72,10 +79,62 @@ def _one_task(task: str, scenario, seed: int = 0) -> dict:
            "rtf_cpu": out.sim_seconds / cpu if cpu else None,
            "demo_sim_seconds": demo_sim, "demo_wall_seconds": demo_wall,
            "demo_rtf": demo_sim / demo_wall if demo_wall else None}
+    try:
+        row["limit_rtf"] = station_limit(scenario, out.log)
+        row["of_limit"] = rtf / row["limit_rtf"] if rtf else None
+    except Exception as exc:  # noqa: BLE001 - the limit is extra information
+        log.warning("station-limit of %s not measured: %s", task, exc)
+        row["limit_rtf"] = row["of_limit"] = None
     row["note"] = (f"DMP run {out.sim_seconds:.1f} s simulated in {out.wall_seconds:.1f} s wall; per CPU second "
                    f"{row['rtf_cpu']:.2f}x; task {'succeeded' if out.success else 'FAILED'}")
     log.info("task %s", row)
     return row
+
+
+def station_limit(scenario, task_log) -> float:
+    """Real-time factor of the plant alone replaying ``task_log``'s arm angles (see the module doc)."""
+    from pydrake.math import RigidTransform
+    from pydrake.multibody.plant import AddMultibodyPlant
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import MatrixGain, StateInterpolatorWithDiscreteDerivative, TrajectorySource
+    from pydrake.trajectories import PiecewisePolynomial
+
+    from drake_dmp.station import controllers as ctl
+    from drake_dmp.station import scene
+    from drake_dmp.station.baxter import add_baxter
+    from drake_dmp.station.builder import make_simulator
+    from drake_dmp.station.facts import SIDES
+
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
+    baxter = add_baxter(plant, X_WB=RigidTransform([0, 0, scenario.baxter.base_height]))
+    handles = scene.add_scene(plant, scenario)
+    ctl.configure_actuators(plant, baxter, scenario.control)
+    plant.Finalize()
+    scene.filter_scene_collisions(scene_graph, handles, scenario.plant.contact_model)
+    scene.configure_finger_pads(plant, scene_graph, baxter, scenario)
+    for cube in scenario.cubes:
+        plant.SetDefaultFloatingBaseBodyPose(handles.cube_bodies[cube.name], scene.cube_initial_pose(scenario, cube))
+    ctrl_plant, ctrl_baxter = ctl.make_controller_plant(scenario)
+    arms = ctl.initial_arm_positions(scenario, ctrl_baxter)
+    widths = {s: ctl.initial_gripper_width(scenario, ctrl_baxter, s) for s in SIDES}
+    side = min(arms, key=lambda s: float(np.abs(arms[s] - task_log.q[0]).max()))  # the logged arm
+    q = np.stack([ctl.full_positions(ctrl_baxter, {**arms, side: qk}, widths) for qk in task_log.q])
+    plant.SetDefaultPositions(baxter.model_instance, q[0])
+    source = builder.AddSystem(TrajectorySource(PiecewisePolynomial.FirstOrderHold(task_log.t, q.T)))
+    interp = builder.AddSystem(StateInterpolatorWithDiscreteDerivative(q.shape[1], scenario.control.diff_ik_period,
+                                                                        True))
+    selector = builder.AddSystem(MatrixGain(ctl.desired_state_selector(plant, baxter, ctrl_plant)))
+    builder.Connect(source.get_output_port(), interp.get_input_port())
+    builder.Connect(interp.get_output_port(), selector.get_input_port())
+    builder.Connect(selector.get_output_port(), plant.get_desired_state_input_port(baxter.model_instance))
+    diagram = builder.Build()
+    simulator = make_simulator(diagram, scenario)
+    interp.set_initial_position(interp.GetMyMutableContextFromRoot(simulator.get_mutable_context()), q[0])
+    simulator.Initialize()
+    wall = time.perf_counter()
+    simulator.AdvanceTo(float(task_log.t[-1]))
+    return float(task_log.t[-1] - task_log.t[0]) / (time.perf_counter() - wall)
 
 
 def tasks(quick: bool) -> dict:
@@ -91,13 +150,17 @@ def tasks(quick: bool) -> dict:
             rows.append({"task": task, "rtf": None, "note": f"not measured: {type(exc).__name__}: {exc}"})
     lines = ["Station, task simulations (real-time factor = simulated s / wall s of the contact simulation;",
              "  'per CPU s' = simulated s / CPU s of the whole execute call, Diagram build included):",
-             f"  {'task':11} {'DMP run RTF':>11} {'per CPU s':>9} {'demo RTF':>9} {'sim s':>6} {'wall s':>7}  outcome"]
+             "  'station-limit' = the plant alone replaying the run's arm angles (no Python system), same run;",
+             f"  {'task':11} {'DMP run RTF':>11} {'per CPU s':>9} {'demo RTF':>9} {'sim s':>6} {'wall s':>7} "
+             f"{'station-limit':>13} {'of limit':>8}  outcome"]
     for r in rows:
         if r.get("rtf") is None:
             lines.append(f"  {r['task']:11} {r['note']}")
             continue
+        limit = "-" if r.get("limit_rtf") is None else f"{r['limit_rtf']:.2f}"
+        frac = "-" if r.get("of_limit") is None else f"{r['of_limit']:.2f}"
         lines.append(f"  {r['task']:11} {r['rtf']:11.2f} {r['rtf_cpu']:9.2f} {r['demo_rtf']:9.2f} {r['sim_seconds']:6.1f} "
-                     f"{r['wall_seconds']:7.1f}  {'success' if r['success'] else 'failure: ' + r['reason']}")
+                     f"{r['wall_seconds']:7.1f} {limit:>13} {frac:>8}  {'success' if r['success'] else 'failure: ' + r['reason']}")
     return {"tasks": rows, "table": "\n".join(lines)}
 
 
