@@ -7,9 +7,10 @@
 * :mod:`.rotation` - ``RotationalTransformationSystem`` on SO(3) (2.14-2.23, Ude et al. 2014) and
   ``EulerAxesCombiner`` for the per-axis variant;
 * :mod:`.pose` - ``PoseAssembler``: ``X_WE`` (RigidTransform) and ``V_WE`` (SpatialVelocity);
+* :mod:`.exact` - the linear parts as C++ systems for the exact fixed step (``step="exact"``);
 * :mod:`.builder` - ``build_dmp_diagram(model, ...)`` -> ``DmpDiagram`` with dotted ports;
 * :mod:`.simulate` - ``simulate_dmp(model or diagram, ...)`` -> the model's ``Trajectory``.
 
 Every system runs continuous (any Drake integrator) or, with ``time_step``, as the thesis's
-fixed-step update (see :mod:`.common`).
+fixed-step update (see :mod:`.common`) or the exact step of :mod:`.exact`.
 """

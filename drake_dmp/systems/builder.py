@@ -18,6 +18,10 @@ ports (dotted names):
   ``dmp.goal`` and ``dmp.goal_orientation`` (quaternion) so the goal may change while running
   (unconnected: the goal given to the builder).
 
+With ``step="exact"`` (and a ``time_step``) the linear parts are C++ systems (:mod:`.exact`):
+there is no ``dmp.temporal_scale`` input (tau is the built one), ``dmp.coupling`` exists only with
+phase stopping on, and the matrix / quaternion orientations are refused.
+
 :func:`drake_dmp.systems.simulate.simulate_dmp` runs such a Diagram in Drake's ``Simulator``.
 """
 
@@ -37,8 +41,8 @@ from ..dmp.orientation_log import log_state
 from ..dmp.phase import tau_for
 from ..dmp.rollout import as_rotation, euler_rates_from_omega
 from ..errors import ParameterError, field_error
-from .canonical import CanonicalSystem
 from . import exact
+from .canonical import CanonicalSystem
 from .common import STEP_FRACTIONS, TransformationDynamics
 from .forcing import ForcingTerm
 from .goals import EulerGoal, euler_near

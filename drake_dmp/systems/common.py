@@ -21,7 +21,6 @@ import numpy as np
 from ..dmp.dynamics import check_thesis_step as check_stable_step
 from ..errors import ParameterError, field_error
 
-
 #: Where in a fixed step the exact step (:mod:`.exact`) reads the phase and forcing: start,
 #: middle and end.
 STEP_FRACTIONS = (0.0, 0.5, 1.0)

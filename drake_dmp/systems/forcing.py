@@ -35,7 +35,7 @@ class ForcingTerm(LeafSystem):
             for orientation the goal quaternion ``(w, x, y, z)``.
         default_goal: used while ``goal`` is not connected.
         phases: size of the ``phase`` input; the output is ``F`` at each phase, concatenated
-            (``phases * D``; the exact step reads the forcing at the step's two ends).
+            (``phases * D``; the exact step reads it at the start, middle and end of each step).
         with_goal: append the goal in use (input or ``default_goal``) to the output, for a
             consumer without optional inputs (the exact step's C++ ``AffineSystem``).
     """

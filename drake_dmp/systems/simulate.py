@@ -11,10 +11,11 @@ reaches all of Drake's schemes by name):
   each periodic update is the thesis's semi-implicit Euler step 2.13 / 2.21 and the exponential
   map step 2.23; this equals ``model.rollout(method="thesis")``;
 * ``"exact"``: discrete with the same ``dt``, each step the exact solution of the linear
-  transformation system with the forcing held first-order (:mod:`.exact`; translation and the
-  ``log_quaternion`` / ``axes`` orientations; see :mod:`.exact` for which parts run in C++).
+  transformation system with the forcing held second-order, as ``model.rollout()`` steps it
+  (:mod:`.exact`: translation and the ``log_quaternion`` / ``axes`` orientations, no
+  ``dmp.temporal_scale`` input).
 
-Outputs are sampled by ``VectorLogSink``s publishing every ``dt`` (``samples`` points from 0 to
+Outputs are sampled by one ``VectorLogSink`` publishing every ``dt`` (``samples`` points from 0 to
 ``duration`` inclusive).
 """
 

@@ -96,7 +96,11 @@ def station_limit(scenario, task_log) -> float:
     from pydrake.math import RigidTransform
     from pydrake.multibody.plant import AddMultibodyPlant
     from pydrake.systems.framework import DiagramBuilder
-    from pydrake.systems.primitives import MatrixGain, StateInterpolatorWithDiscreteDerivative, TrajectorySource
+    from pydrake.systems.primitives import (
+        MatrixGain,
+        StateInterpolatorWithDiscreteDerivative,
+        TrajectorySource,
+    )
     from pydrake.trajectories import PiecewisePolynomial
 
     from drake_dmp.station import controllers as ctl
@@ -151,8 +155,8 @@ def tasks(quick: bool) -> dict:
     lines = ["Station, task simulations (real-time factor = simulated s / wall s of the contact simulation;",
              "  'per CPU s' = simulated s / CPU s of the whole execute call, Diagram build included):",
              "  'station-limit' = the plant alone replaying the run's arm angles (no Python system), same run;",
-             f"  {'task':11} {'DMP run RTF':>11} {'per CPU s':>9} {'demo RTF':>9} {'sim s':>6} {'wall s':>7} "
-             f"{'station-limit':>13} {'of limit':>8}  outcome"]
+             (f"  {'task':11} {'DMP run RTF':>11} {'per CPU s':>9} {'demo RTF':>9} {'sim s':>6} {'wall s':>7} "
+              f"{'station-limit':>13} {'of limit':>8}  outcome")]
     for r in rows:
         if r.get("rtf") is None:
             lines.append(f"  {r['task']:11} {r['note']}")
