@@ -45,7 +45,9 @@ def test_matrix_to_euler_zyx_agrees_with_scipy_off_gimbal_lock(a, b, c):
     angles = so3.matrix_to_euler_zyx(r)
     np.testing.assert_allclose(Rotation.from_euler("ZYX", angles).as_matrix(), r, atol=1e-7)
     if abs(b) < 1.5:
-        np.testing.assert_allclose(angles, Rotation.from_matrix(r).as_euler("ZYX"), atol=1e-9)
+        # equal up to a full turn per angle (-pi and pi are one angle)
+        d = angles - Rotation.from_matrix(r).as_euler("ZYX")
+        np.testing.assert_allclose(rotations.wrap_angle(d), 0.0, atol=1e-9)
 
 
 def test_gimbal_lock_cases_a8_a9():
@@ -101,7 +103,8 @@ def test_conversions_are_scipys_with_w_first(q):
     np.testing.assert_allclose(rotations.quat_to_matrix(q[None])[0], r, atol=1e-12)
     back = rotations.matrix_to_quat(r)
     assert back[0] >= 0 and abs(abs(back @ u) - 1.0) < 1e-9
-    np.testing.assert_allclose(RotationMatrix(r).ToQuaternion().wxyz() @ back, 1.0, atol=1e-9)
+    # the same rotation as Drake's (q and -q are one rotation: at w = 0 the sign is a convention)
+    np.testing.assert_allclose(abs(RotationMatrix(r).ToQuaternion().wxyz() @ back), 1.0, atol=1e-9)
     if back[0] > 1e-6:  # the sign convention w >= 0 is ambiguous only at w = 0
         np.testing.assert_allclose(rotations.matrix_to_quat(r[None])[0], back, atol=1e-12)
 
