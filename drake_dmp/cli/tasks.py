@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ParameterError
 from ..fileio import plain
 from ._args import floats
 
@@ -157,30 +158,25 @@ def demo_command(args) -> int:
 
 
 def validate_command(args) -> int:
-    from ..demonstrations.io import save_demonstration
-    from ..station.scenario import load_scenario
-    from ..tasks.demonstrator import record, save_segments
-    from ..tasks.execution import learn
-    from ..tasks.validate import Case, markdown, plan, run_cases, summarize, write_tables
+    """Start a sweep in ``--out`` (or continue the one in ``--resume``), run its pending cases, summarize."""
+    from ..tasks.sweep_store import RESULTS, SUMMARY, SweepParams, prepare, reopen, run_pending
+    from ..tasks.validate import markdown, summarize
 
-    out = Path(args.out)
-    triples = plan(args.tasks, args.sets, args.seeds)
-    scenario = load_scenario("default")
-    paths = {}
-    (out / "demos").mkdir(parents=True, exist_ok=True)
-    (out / "models").mkdir(parents=True, exist_ok=True)
-    for task in sorted({t for t, _, _ in triples}):
-        _say(f"recording and learning the {task} demonstration ...")
-        rec = record(task, scenario, 0)
-        demo = save_demonstration(rec.demo, out / "demos" / f"{task}.npz")
-        save_segments(rec.segments, f"{demo}.segments.json")
-        model = learn(rec.demo, task).save(out / "models" / f"{task}.json")
-        paths[task] = (str(model), str(demo))
-    cases = [Case(t, s, seed, *paths[t], coupling=args.phase_stop) for t, s, seed in triples]
-    rows = run_cases(cases, workers=args.workers, scheduler=args.scheduler)
-    csv_path, md = write_tables(rows, out)
+    if args.resume:
+        out = Path(args.resume)
+        if args.out is not None and Path(args.out) != out:
+            raise ParameterError(f"--out={args.out}: contradicts --resume={args.resume} (a resumed sweep "
+                                 "writes into its own directory)")
+        cases = reopen(out, {"tasks": args.tasks, "sets": args.sets, "seeds": args.seeds,
+                             "phase_stop": args.phase_stop or None})
+    else:
+        out = Path(args.out or "validation")
+        params = SweepParams(tuple(args.tasks or TASKS), tuple(args.sets) if args.sets else None,
+                             3 if args.seeds is None else args.seeds, args.phase_stop)
+        cases = prepare(out, params, say=_say)
+    rows = run_pending(out, cases, workers=args.workers, scheduler=args.scheduler, say=_say)
     print(markdown(summarize(rows)))
-    print(f"results: {csv_path.resolve()}, {md.resolve()}")
+    print(f"results: {(out / RESULTS).resolve()}, {(out / SUMMARY).resolve()}")
     return 0
 
 
@@ -210,11 +206,14 @@ def add_parsers(sub) -> None:
     d.set_defaults(handler=demo_command)
 
     v = sub.add_parser("validate", help="sweep tasks x perturbations x seeds in parallel")
-    v.add_argument("--tasks", nargs="+", choices=TASKS, default=list(TASKS))
+    v.add_argument("--tasks", nargs="+", choices=TASKS, default=None, help="default: all")
     v.add_argument("--workers", type=int, default=None)
-    v.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler (default: local processes)")
-    v.add_argument("--seeds", type=int, default=3)
+    v.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="Dask scheduler, e.g. tcp://host:8786 (default: local processes)")
+    v.add_argument("--seeds", type=int, default=None, help="seeds per random set (default: 3)")
     v.add_argument("--sets", nargs="+", default=None, metavar="SET", help="perturbation sets (default: all)")
-    v.add_argument("--out", default="validation", metavar="DIR")
+    v.add_argument("--out", default=None, metavar="DIR", help="the sweep's directory (default: validation)")
+    v.add_argument("--resume", default=None, metavar="DIR",
+                   help="continue the sweep in DIR: run only the cases not yet in DIR/results.csv")
     v.add_argument("--phase-stop", action="store_true", help="run every case with phase stopping (see simulate)")
     v.set_defaults(handler=validate_command)

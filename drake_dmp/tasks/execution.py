@@ -11,6 +11,7 @@ discrete mode, two steps per diff-IK period, with only the task arm active.
 from __future__ import annotations
 
 import dataclasses as dc
+import json
 import logging
 import time
 from dataclasses import dataclass, field
@@ -18,19 +19,18 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
-from ..demonstrations.io import load_demonstration
 from ..dmp.learn import fit
-from ..dmp.model import load
+from ..dmp.model import DmpModel
 from ..dmp.phase import tau_for
 from ..errors import ParameterError, UnreachableGoalError, field_error
-from ..station.scenario import apply_overrides, load_scenario, placement_overrides
+from ..station.scenario import apply_overrides, placement_overrides, scenario_from_yaml
 from ..station.workspace import reach_margin
 from ..systems.builder import build_dmp_diagram
 from . import success
 from .control import PoseSource
-from .demonstrator import load_segments, open_gripper, task_arm, task_tool
+from .demonstrator import open_gripper, task_arm, task_tool
 from .geometry import SceneGeometry
-from .perturbations import Perturbation, draw
+from .perturbations import Perturbation
 from .rig import TaskLog, build_rig
 from .scene import scene_geometry, task_scene
 from .sequence import plan_sequence
@@ -374,14 +374,13 @@ def judge(task: str, run: TaskLog, geometry, rig, side: str, goal_height: float,
 
 
 def run_case(case) -> dict:
-    """One validation case (see :mod:`.validate`): load model and demo, perturb, execute, judge."""
-    scenario = task_scene(case.task, load_scenario(case.scenario))
-    demo = load_demonstration(case.demo)
-    model = load(case.model)
-    euler = np.degrees(np.ptp(np.unwrap(demo.euler_zyx, axis=0), axis=0))[::-1]  # roll, pitch, yaw
-    side = 1.0 if task_arm(scenario) == "left" else -1.0
-    pert = draw(case.set, case.task, case.seed, scene_geometry(scenario), euler_range_deg=euler, side=side)
-    out = execute(case.task, scenario, model, demo, pert, segments=load_segments(case.demo + ".segments.json"),
+    """One validation case (see :mod:`.validate`), from what it carries: the scenario's and the
+    model's text, the demonstration and segments, the perturbation; execute and judge."""
+    inputs = case.inputs
+    scenario = task_scene(case.task, scenario_from_yaml(inputs.scenario_yaml, f"{case.task} sweep scenario"))
+    model = DmpModel.from_dict(json.loads(inputs.model_json))
+    segments = list(inputs.segments) if inputs.segments is not None else None
+    out = execute(case.task, scenario, model, inputs.demo, case.perturbation, segments=segments,
                   coupling=case.coupling)
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)

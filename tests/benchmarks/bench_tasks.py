@@ -102,24 +102,19 @@ def tasks(quick: bool) -> dict:
 
 
 def _prepare_cases(task_names, seeds: int, folder: Path):
-    from drake_dmp.demonstrations.io import save_demonstration
+    """The sweep's cases as ``drake-dmp validate`` prepares them (``folder`` is unused: cases carry
+    their inputs)."""
     from drake_dmp.station.scenario import load_scenario
     from drake_dmp.tasks.demonstrator import record
     from drake_dmp.tasks.execution import learn
-    from drake_dmp.tasks.validate import Case, plan
+    from drake_dmp.tasks.validate import make_cases, plan, task_inputs
 
     scenario = load_scenario("default")
-    files = {}
+    inputs = {}
     for task in task_names:
         rec = record(task, scenario, 0)
-        demo_path = save_demonstration(rec.demo, folder / f"{task}.npz")
-        if getattr(rec, "segments", None) is not None:  # as `drake-dmp validate` prepares a case
-            from drake_dmp.tasks.demonstrator import save_segments
-
-            save_segments(rec.segments, f"{demo_path}.segments.json")
-        model_path = learn(rec.demo, task).save(folder / f"{task}.json")
-        files[task] = (str(model_path), str(demo_path))
-    return [Case(task, s, seed, *files[task]) for task, s, seed in plan(task_names, ["nominal"], seeds)]
+        inputs[task] = task_inputs(task, learn(rec.demo, task), rec.demo, rec.segments, scenario)
+    return make_cases(plan(task_names, ["nominal"], seeds), inputs, scenario)
 
 
 def sweep(quick: bool) -> dict:

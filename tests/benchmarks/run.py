@@ -3,7 +3,8 @@
 Sections (``--only`` picks some; default all): ``translation``, ``pose`` (ours vs pydmps and
 movement_primitives, issue 5 item 1), ``scaling``, ``memory`` (item 2), ``station`` (H5's
 contact options), ``tasks`` (real-time factor per task), ``sweep`` (1 vs 2 workers) (item 3),
-``profile`` (item 5), ``lasa`` (the LASA handwriting set, extra ``[lasa]``).  Prints the tables
+``profile`` (item 5), ``lasa`` (the LASA handwriting set, extra ``[lasa]``), ``soak`` (memory over
+many consecutive simulations; not in the default run).  Prints the tables
 and the goals of item 4 marked met / not met, and writes everything to ``--json FILE`` if asked.  See ``tests/benchmarks/README.md``.
 
 Exit code 0 when the run completed (goals not met are reported, not failures); 2 when a needed
@@ -28,7 +29,8 @@ try:  # the installed package if there is one, else the checkout this harness be
 except ImportError:
     sys.path.insert(1, str(HERE.parent.parent))
 
-SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile", "lasa")
+SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile", "lasa", "soak")
+DEFAULT_SECTIONS = SECTIONS[:-1]  # soak takes most of an hour: only with --only soak
 DURATIONS = (1.0, 10.0)
 log = logging.getLogger("drake_dmp.bench")
 
@@ -47,6 +49,8 @@ def _parser():
                         "thesis_demo, and 10 s, the span the issue's peer table was evidently measured on)")
     p.add_argument("--blas-threads", type=int, default=1, metavar="N",
                    help="BLAS/OpenMP threads for every library (default 1; 0 keeps the environment's)")
+    p.add_argument("--soak-runs", type=int, default=None, metavar="N",
+                   help="simulations of the soak section (default 200, or DRAKE_DMP_SOAK_RUNS)")
     p.add_argument("-v", "--verbose", action="store_true")
     return p
 
@@ -115,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
     durations = list(dict.fromkeys(args.durations))
     shim = peers.numpy_compat()
     missing = {k: v for k, v in peers.available().items() if v}
-    sections = args.only or list(SECTIONS)
+    sections = args.only or list(DEFAULT_SECTIONS)
     needs_peers = {"translation", "pose", "scaling", "lasa"} & set(sections)
     if missing and needs_peers:
         print("drake-dmp bench: error: peer libraries missing: "
@@ -160,6 +164,10 @@ def main(argv: list[str] | None = None) -> int:
         import bench_lasa
 
         _run("lasa", bench_lasa.lasa, results)
+    if "soak" in sections:
+        import bench_soak
+
+        _run("soak", lambda: bench_soak.soak(args.soak_runs), results)
 
     results["goals"] = rep.goals(results)
     _print(results, rep)
@@ -208,7 +216,7 @@ def _print(results, rep):
         print(rep.scaling_table(results["scaling"]))
     if "memory" in results:
         print("\n" + rep.memory_line(results["memory"]))
-    for key in ("station_contact", "tasks", "sweep"):
+    for key in ("station_contact", "tasks", "sweep", "soak"):
         if key in results and results[key].get("table"):
             print(f"\n{results[key]['table']}")
     if "profile" in results:

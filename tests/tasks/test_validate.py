@@ -5,18 +5,23 @@ import pytest
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.tasks.demonstrator import record
 from drake_dmp.tasks.execution import learn
-from drake_dmp.tasks.validate import Case, markdown, plan, run_cases, summarize, write_tables
+from drake_dmp.tasks.validate import (
+    make_cases,
+    markdown,
+    plan,
+    run_cases,
+    summarize,
+    task_inputs,
+    write_tables,
+)
 
 
 @pytest.fixture(scope="module")
-def cases(tmp_path_factory):
-    from drake_dmp.demonstrations.io import save_demonstration
-
-    d = tmp_path_factory.mktemp("val")
-    rec = record("reach", load_scenario("default"), seed=0)
-    demo = save_demonstration(rec.demo, d / "reach.npz")
-    model = learn(rec.demo, "reach").save(d / "reach.json")
-    return [Case("reach", s, seed, str(model), str(demo)) for s, seed in (("nominal", 0), ("start", 3))]
+def cases():
+    scenario = load_scenario("default")
+    rec = record("reach", scenario, seed=0)
+    inputs = {"reach": task_inputs("reach", learn(rec.demo, "reach"), rec.demo, rec.segments, scenario)}
+    return make_cases([("reach", "nominal", 0), ("reach", "start", 3)], inputs, scenario)
 
 
 def test_plan_skips_sets_that_do_not_apply():
