@@ -25,7 +25,7 @@ from ..errors import ParameterError
 from ..station.scenario import load_scenario, scenario_from_yaml
 from .demonstrator import load_segments, record, save_segments
 from .execution import learn
-from .validate import COLUMNS, Case, TaskInputs, make_cases, markdown, plan, run_cases, summarize
+from .validate import COLUMNS, Case, TaskInputs, make_cases, markdown, plan, run_cases, summarize, write_csv
 
 log = logging.getLogger(__name__)
 PARAMS, RESULTS, SUMMARY, SCENARIO = "sweep.json", "results.csv", "summary.md", "scenario.yaml"
@@ -119,7 +119,7 @@ def run_pending(out, cases: list[Case], workers: int | None = None, scheduler: s
     out = Path(out)
     path = out / RESULTS
     done = _rows(path)
-    _write_rows(path, list(done.values()))  # drops a row cut short by a killed run
+    write_csv(list(done.values()), path)  # drops a row cut short by a killed run
     todo = [c for c in cases if c.key not in done]
     if done:
         say(f"resuming {out}: {len(cases) - len(todo)} of {len(cases)} cases done, running {len(todo)}")
@@ -136,7 +136,7 @@ def run_pending(out, cases: list[Case], workers: int | None = None, scheduler: s
     rows = _rows(path)
     order = {c.key: k for k, c in enumerate(cases)}
     ordered = sorted(rows.values(), key=lambda r: order.get(_key(r), len(order)))
-    _write_rows(path, ordered)
+    write_csv(ordered, path)
     typed = [_typed(r) for r in ordered]
     _write_atomic(out / SUMMARY, markdown(summarize(typed)))
     return typed
@@ -176,16 +176,6 @@ def _typed(row: dict) -> dict:
     for k in _NUMBERS:
         out[k] = float(row[k]) if row[k] not in ("", None) else None
     return out
-
-
-def _write_rows(path: Path, rows: list[dict]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
-    os.replace(tmp, path)
 
 
 def _write_atomic(path: Path, text: str) -> None:

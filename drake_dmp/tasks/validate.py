@@ -204,7 +204,11 @@ def _run_dask(cases, scheduler: str, run, emit, retries: int) -> None:
     from distributed import Client
     from distributed import as_completed as dask_completed
 
-    with Client(scheduler) as client:
+    try:
+        client = Client(scheduler)
+    except (OSError, ValueError) as exc:  # unreachable, or not an address
+        raise field_error(ParameterError, "--scheduler", scheduler, f"no Dask scheduler there ({exc})") from None
+    with client:
         futures = client.map(run, cases, pure=False, retries=retries)
         index = {f.key: i for i, f in enumerate(futures)}
         for fut in dask_completed(futures):
@@ -264,13 +268,15 @@ def _pool_pass(cases, todo: deque, workers: int | None, run, emit) -> list[int]:
 
 
 def write_csv(rows: list[dict], path: Path) -> Path:
+    """``rows`` as a CSV of :data:`COLUMNS` at ``path``, replaced atomically (a reader never sees half)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as f:
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
         w.writeheader()
-        for r in rows:
-            w.writerow(r)
+        w.writerows(rows)
+    os.replace(tmp, path)
     return path
 
 

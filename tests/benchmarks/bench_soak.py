@@ -8,12 +8,14 @@ each run; the goal is that it stays within 10 % of its level after the first 20 
 
 from __future__ import annotations
 
+import logging
 import os
 import time
 
 DEFAULT_RUNS = 200
 WARMUP = 20
 TOLERANCE = 0.10
+log = logging.getLogger("drake_dmp.bench")
 
 
 def rss_mb() -> float:
@@ -37,13 +39,14 @@ def soak(runs: int | None = None, task: str = "reach") -> dict:
     demo = record(task, scenario, 0).demo
     model = learn(demo, task)
     rss, walls, failures = [rss_mb()], [], 0
-    for _ in range(runs):
+    for k in range(1, runs + 1):
         t0 = time.perf_counter()
         out = execute(task, scenario, model, demo)
         failures += not out.success
         del out
         walls.append(time.perf_counter() - t0)
         rss.append(rss_mb())
+        log.info("soak run %d/%d: RSS %.1f MB, %.1f s", k, runs, rss[-1], walls[-1])
     base = rss[min(WARMUP, runs)]
     later = rss[min(WARMUP, runs):]
     growth = max(later) / base - 1.0
