@@ -212,8 +212,8 @@ def demo_command(args) -> int:
 
 def validate_command(args) -> int:
     """Start a sweep in ``--out`` (or continue the one in ``--resume``), run its pending cases, summarize."""
-    from ..tasks.sweep_store import RESULTS, SUMMARY, SweepParams, prepare, reopen, run_pending
     from ..reports.sweep_figures import plot_sweep
+    from ..tasks.sweep_store import RESULTS, SUMMARY, SweepParams, prepare, reopen, run_pending
     from ..tasks.validate import markdown, summarize
 
     if args.resume:
