@@ -31,7 +31,7 @@ FILE_OPTIONS = {
     "fit": ((("demo", "DEMO"),), (("output", "--output"),)),
     "rollout": ((("model", "MODEL"),), (("output", "--output"),)),
     "simulate": ((("scenario", "--scenario"), ("demo", "--demo"), ("model", "--model")),
-                 (("html", "--html"), ("figures", "--figures"))),
+                 (("html", "--html"), ("figures", "--figures"), ("video", "--video"))),
     "teleop": ((("scenario", "--scenario"),), (("out", "--out"), ("html", "--html"))),
     "bench": ((), (("json", "--json"), ("plots", "--plots"))),
 }

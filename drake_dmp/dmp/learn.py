@@ -167,7 +167,7 @@ def _regress(rows, basis: Basis, cfg: Preset) -> np.ndarray:
 
 #: Warn when the narrowest basis function's deviation in time is below this fraction of the
 #: sample spacing: the regression then only sees the forcing at the samples, and the rollout's
-#: forcing steps from one sample's value to the next (docs/decisions: the errors per sigma/dt).
+#: forcing steps from one sample's value to the next (docs/decisions.md: the errors per sigma/dt).
 NARROW_BASIS = 0.1
 
 

@@ -195,7 +195,7 @@ def sparse_forcing(force, tf: np.ndarray, sigma: float) -> np.ndarray:
     ``k`` is the largest divisor of the fine intervals with ``k`` fine spacings at most
     ``sigma / FORCING_SPACING`` (``sigma``: the narrowest basis function's deviation in time);
     the others come from :func:`.translation.refine_uniform` (degree 5, error ~ ``(k h / sigma)^6``,
-    negligible at ``FORCING_SPACING``, see docs/decisions).  With bases
+    negligible at ``FORCING_SPACING``, see docs/decisions.md).  With bases
     narrower than ``FORCING_SPACING`` fine spacings ``k = 1``: every fine time is evaluated.
     """
     fine = fine_times(tf)
@@ -215,7 +215,7 @@ def _etd_rollout(o, z0, t, tau, force, n_sub, fine_forcing):
     Hairer, Norsett & Wanner, *Solving ODEs I*, III.1; the fifth backward difference of the ``n``
     the pass computed, none across a re-wrap), accumulated as the step map carries it: decaying
     at the slowest rate of ``Phi``; its maximum over the motion.  It tracks the true error on the
-    thesis demos and is low where a turn beyond 250 deg amplifies errors (docs/decisions); a
+    thesis demos and is low where a turn beyond 250 deg amplifies errors (docs/decisions.md); a
     refined pass also takes the forcing on its finer grid (:func:`sparse_forcing`).
     """
     gains, wrap = o.gains, o.kind == "matrix"

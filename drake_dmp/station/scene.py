@@ -6,7 +6,7 @@ Baxter's links fall back to point contact; with ``point`` each cube touches the 
 eight small corner spheres (box-on-box point contact rocks between corners) and keeps its box,
 filtered against the table, for the fingers and the other cubes.  Static geometry is registered
 on the world body, so it costs no DOFs.  The measured comparison of the options is in
-``docs/decisions/scenario.md``.
+``docs/decisions.md``.
 """
 
 from __future__ import annotations
