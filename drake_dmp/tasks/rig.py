@@ -125,7 +125,7 @@ class Rig:
         return TaskLog(slog.endpoints[self.side], slog.arm_q(self.side), slog.cubes, slog.contacts, wall)
 
 
-def build_rig(scenario, side: str, command_system=None, gripper=None, shove=None, meshcat=None,
+def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=None, meshcat=None,
               coupling: bool = False, rate_hz: float | None = None, video=None) -> Rig:
     """The station with arm ``side`` tracking ``command_system``'s pose output.
 
