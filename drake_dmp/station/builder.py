@@ -178,17 +178,7 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | Path | None 
     scenario = as_scenario(scenario)
     if meshcat is None and scenario.visualization.enable_meshcat_creation:
         meshcat = start_meshcat()
-    plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
-    plant.set_name("plant")
-    scene_graph.set_name("scene_graph")
-    baxter = add_baxter(plant, X_WB=RigidTransform([0, 0, scenario.baxter.base_height]))
-    handles = scene.add_scene(plant, scenario)
-    ctl.configure_actuators(plant, baxter, scenario.control)
-    plant.Finalize()
-    scene.filter_scene_collisions(scene_graph, handles, scenario.plant.contact_model)
-    scene.configure_finger_pads(plant, scene_graph, baxter, scenario)
-    for cube in scenario.cubes:
-        plant.SetDefaultFloatingBaseBodyPose(handles.cube_bodies[cube.name], scene.cube_initial_pose(scenario, cube))
+    plant, scene_graph, baxter, handles = add_station_plant(builder, scenario)
 
     ctrl_plant, ctrl_baxter = ctl.make_controller_plant(scenario)
     arms = ctl.initial_arm_positions(scenario, ctrl_baxter)
@@ -232,6 +222,25 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | Path | None 
     log.info("station: %d cubes, active arms %s, contact %s, dt %.4f s", len(scenario.cubes),
              scenario.baxter.active_arms, scenario.plant.contact_model, scenario.plant.time_step)
     return st
+
+
+def add_station_plant(builder: DiagramBuilder, scenario: Scenario):
+    """The finalized plant of the station (Baxter, table, cubes at rest) and its SceneGraph.
+
+    Returns ``(plant, scene_graph, baxter, handles)``; no controllers, no Python systems.
+    """
+    plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
+    plant.set_name("plant")
+    scene_graph.set_name("scene_graph")
+    baxter = add_baxter(plant, X_WB=RigidTransform([0, 0, scenario.baxter.base_height]))
+    handles = scene.add_scene(plant, scenario)
+    ctl.configure_actuators(plant, baxter, scenario.control)
+    plant.Finalize()
+    scene.filter_scene_collisions(scene_graph, handles, scenario.plant.contact_model)
+    scene.configure_finger_pads(plant, scene_graph, baxter, scenario)
+    for cube in scenario.cubes:
+        plant.SetDefaultFloatingBaseBodyPose(handles.cube_bodies[cube.name], scene.cube_initial_pose(scenario, cube))
+    return plant, scene_graph, baxter, handles
 
 
 def _add_arm(builder: DiagramBuilder, st: Station, side: str, command, endpoints) -> None:

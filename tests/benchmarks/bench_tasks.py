@@ -93,8 +93,6 @@ def _one_task(task: str, scenario, seed: int = 0) -> dict:
 
 def station_limit(scenario, task_log) -> float:
     """Real-time factor of the plant alone replaying ``task_log``'s arm angles (see the module doc)."""
-    from pydrake.math import RigidTransform
-    from pydrake.multibody.plant import AddMultibodyPlant
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import (
         MatrixGain,
@@ -104,21 +102,11 @@ def station_limit(scenario, task_log) -> float:
     from pydrake.trajectories import PiecewisePolynomial
 
     from drake_dmp.station import controllers as ctl
-    from drake_dmp.station import scene
-    from drake_dmp.station.baxter import add_baxter
-    from drake_dmp.station.builder import make_simulator
+    from drake_dmp.station.builder import add_station_plant, make_simulator
     from drake_dmp.station.facts import SIDES
 
     builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
-    baxter = add_baxter(plant, X_WB=RigidTransform([0, 0, scenario.baxter.base_height]))
-    handles = scene.add_scene(plant, scenario)
-    ctl.configure_actuators(plant, baxter, scenario.control)
-    plant.Finalize()
-    scene.filter_scene_collisions(scene_graph, handles, scenario.plant.contact_model)
-    scene.configure_finger_pads(plant, scene_graph, baxter, scenario)
-    for cube in scenario.cubes:
-        plant.SetDefaultFloatingBaseBodyPose(handles.cube_bodies[cube.name], scene.cube_initial_pose(scenario, cube))
+    plant, _, baxter, _ = add_station_plant(builder, scenario)
     ctrl_plant, ctrl_baxter = ctl.make_controller_plant(scenario)
     arms = ctl.initial_arm_positions(scenario, ctrl_baxter)
     widths = {s: ctl.initial_gripper_width(scenario, ctrl_baxter, s) for s in SIDES}
