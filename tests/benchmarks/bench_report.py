@@ -1,4 +1,4 @@
-"""The printed tables and the goal checks (issue 5 item 4), from the measured results.
+"""The printed tables and the goal checks from the measured results.
 
 Ratios are *ours / peer* measured side by side in the same run: below 1 means drake-dmp is
 faster, ``0.10`` means ten times faster.  The reference "ours" of a peer row is the Python-API

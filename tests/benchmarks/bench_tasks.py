@@ -1,6 +1,6 @@
-"""Sections ``station``, ``tasks`` and ``sweep`` (issue 5 item 3): the speed of the simulated station.
+"""Sections ``station``, ``tasks`` and ``sweep``: the speed of the simulated station.
 
-* ``station``: H5's ``bench_station.py`` (real-time factor of the default scene for each contact
+* ``station``: ``bench_station.py`` (real-time factor of the default scene for each contact
   option), run from here so one command measures everything;
 * ``tasks``: for each task (reach, push-one, push-two, pick-place) record the scripted
   demonstration (``tasks.demonstrator.record``), learn it (``tasks.execution.learn``) and execute the
@@ -40,10 +40,10 @@ HERE = Path(__file__).resolve().parent
 
 
 def station_contact(quick: bool) -> dict:
-    """H5's contact-option benchmark; its printed table is kept as it is."""
+    """The contact-option benchmark; its printed table is kept as it is."""
     path = HERE / "bench_station.py"
     if not path.exists():
-        raise FileNotFoundError(f"{path.name} (H5's station benchmark) is not in {HERE} yet")
+        raise FileNotFoundError(f"{path.name} is not in {HERE} yet")
     spec = importlib.util.spec_from_file_location("bench_station", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)

@@ -1,11 +1,11 @@
 """drake-dmp benchmark harness: ``python tests/benchmarks/run.py`` or ``drake-dmp bench``.
 
-Sections (``--only`` picks some; default all): ``translation``, ``pose`` (ours vs pydmps and
-movement_primitives, issue 5 item 1), ``scaling``, ``memory`` (item 2), ``station`` (H5's
-contact options), ``tasks`` (real-time factor per task), ``sweep`` (1 vs 2 workers) (item 3),
-``profile`` (item 5), ``lasa`` (the LASA handwriting set, extra ``[lasa]``), ``soak`` (memory over
-many consecutive simulations; not in the default run).  Prints the tables
-and the goals of item 4 marked met / not met, and writes everything to ``--json FILE`` if asked.  See ``tests/benchmarks/README.md``.
+Sections (``--only`` picks some; default all but ``soak``): ``translation`` and ``pose`` (ours vs
+pydmps and movement_primitives), ``scaling``, ``memory``, ``station`` (the contact options),
+``tasks`` (real-time factor per task, and the plant-only limit), ``sweep`` (1 vs 2 workers),
+``profile``, ``lasa`` (the LASA handwriting set, extra ``[lasa]``) and ``soak`` (memory over many
+consecutive simulations).  Prints the tables and the speed and accuracy goals marked met / not
+met, and writes everything to ``--json FILE`` if asked.  See ``tests/benchmarks/README.md``.
 
 Exit code 0 when the run completed (goals not met are reported, not failures); 2 when a needed
 library is missing.
@@ -229,7 +229,7 @@ def _print(results, rep):
         print(bench_lasa.table(results["lasa"]))
     for name, why in results.get("not_measured", {}).items():
         print(f"\nsection {name}: not measured ({why})")
-    print("\nGoals (issue 5 item 4; ratios ours/peer measured side by side in this run):")
+    print("\nGoals (ratios ours/peer measured side by side in this run):")
     print(rep.goals_table(results["goals"]))
 
 
