@@ -1,4 +1,4 @@
-"""The DMP Diagram simulated by Drake against an independent ODE solution, H1's numpy rollout and
+"""The DMP Diagram simulated by Drake against an independent ODE solution, the numpy rollout and
 the thesis's fixed-step update."""
 
 import logging
@@ -75,7 +75,7 @@ def max_errors(traj, ref) -> dict:
 
 @pytest.mark.parametrize("kind", ["matrix", "quaternion", "axes"])
 def test_diagram_agrees_with_numpy_rollout(fitted, kind):
-    """Against H1's solve_ivp reference (``method="rk"``) tightly, and its fast default loosely
+    """Against the numpy solve_ivp reference (``method="rk"``) tightly, and its fast default loosely
     (a fixed-step RK4 / first-order-hold scheme of its own: positions to ~1e-6, velocities ~1e-4
     at this sample spacing)."""
     model = fitted(kind)
