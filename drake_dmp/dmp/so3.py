@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 
 def _log_rotation(e: np.ndarray) -> np.ndarray:
@@ -48,7 +47,26 @@ def rotation_error(r_goal, r) -> np.ndarray:
     e = r_goal @ np.swapaxes(r, -1, -2)
     if e.shape == (3, 3):
         return _log_rotation(e)
-    return Rotation.from_matrix(e.reshape(-1, 3, 3), assume_valid=True).as_rotvec().reshape(e.shape[:-1])
+    return _log_rotations(e)
+
+
+def _log_rotations(e: np.ndarray) -> np.ndarray:
+    """:func:`_log_rotation` of ``(..., 3, 3)`` matrices as array operations.
+
+    Written out rather than scipy's ``as_rotvec``: the fit's error series costs 0.4 ms per call
+    through scipy and 0.05 ms here (``docs/decisions.md``, fit speed).
+    """
+    c = np.clip(0.5 * (np.trace(e, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
+    s = 0.5 * np.stack([e[..., 2, 1] - e[..., 1, 2], e[..., 0, 2] - e[..., 2, 0], e[..., 1, 0] - e[..., 0, 1]], -1)
+    theta = np.arctan2(np.linalg.norm(s, axis=-1), c)
+    sin = np.sin(theta)
+    tiny = theta < 1e-4
+    k = np.where(tiny, 1.0 + theta * theta / 6.0, theta / np.where(tiny, 1.0, sin))
+    out = k[..., None] * s
+    near_pi = c < -0.9
+    if np.any(near_pi):  # sin(theta) vanishes: the axis from the symmetric part, as in _log_rotation
+        out[near_pi] = [_log_rotation(m) for m in e[near_pi]]
+    return out
 
 
 def matrix_to_euler_zyx(r, lock_tol: float = 1e-9) -> np.ndarray:
@@ -80,10 +98,8 @@ def relative_quaternion(q_goal, q) -> np.ndarray:
     q_goal, q = np.asarray(q_goal, dtype=float), np.asarray(q, dtype=float)
     if q_goal.shape == (4,) and q.shape == (4,):
         return np.array(_product(*q_goal.tolist(), q[0], -q[1], -q[2], -q[3]))
-    q_goal, q = np.broadcast_arrays(q_goal, q)
-    turn = Rotation.from_quat(q_goal.reshape(-1, 4), scalar_first=True) * Rotation.from_quat(
-        q.reshape(-1, 4), scalar_first=True).inv()  # both keep the quaternions' signs
-    return turn.as_quat(scalar_first=True).reshape(q.shape)
+    # the same product on component arrays: scipy's Rotation product costs 0.9 ms for a fit's series
+    return np.stack(_product(*np.moveaxis(q_goal, -1, 0), q[..., 0], -q[..., 1], -q[..., 2], -q[..., 3]), -1)
 
 
 def quat_error(q_goal, q) -> np.ndarray:

@@ -39,6 +39,14 @@ def test_euler_zyx_is_scipys_intrinsic_zyx_and_drakes_roll_pitch_yaw():
     np.testing.assert_allclose(RollPitchYaw(c, b, a).ToRotationMatrix().matrix(), thesis, atol=1e-15)
 
 
+@given(st.lists(st.tuples(unit, angle_near_pi), min_size=2, max_size=8))
+def test_rotation_error_of_a_series_is_the_one_sample_formula(turns):
+    rg = np.stack([Rotation.from_rotvec(theta * n).as_matrix() for n, theta in turns])
+    r = np.broadcast_to(np.eye(3), rg.shape)
+    expected = np.stack([so3.rotation_error(a, b) for a, b in zip(rg, r)])
+    np.testing.assert_allclose(so3.rotation_error(rg, r), expected, atol=1e-12)
+
+
 @given(st.floats(-np.pi, np.pi), st.floats(-1.5707, 1.5707), st.floats(-np.pi, np.pi))
 def test_matrix_to_euler_zyx_agrees_with_scipy_off_gimbal_lock(a, b, c):
     r = Rotation.from_euler("ZYX", [a, b, c]).as_matrix()
