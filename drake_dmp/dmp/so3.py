@@ -45,26 +45,18 @@ def rotation_error(r_goal, r) -> np.ndarray:
     """
     r_goal, r = np.asarray(r_goal, dtype=float), np.asarray(r, dtype=float)
     e = r_goal @ np.swapaxes(r, -1, -2)
-    if e.shape == (3, 3):
-        return _log_rotation(e)
-    return _log_rotations(e)
+    return _log_rotation(e) if e.shape == (3, 3) else _log_rotations(e)
 
 
 def _log_rotations(e: np.ndarray) -> np.ndarray:
-    """:func:`_log_rotation` of ``(..., 3, 3)`` matrices as array operations.
-
-    Written out rather than scipy's ``as_rotvec``: the fit's error series costs 0.4 ms per call
-    through scipy and 0.05 ms here (``docs/decisions.md``, fit speed).
-    """
+    """:func:`_log_rotation` of ``(..., 3, 3)`` arrays: scipy's ``as_rotvec`` is 8x slower on a fit's series."""
     c = np.clip(0.5 * (np.trace(e, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
     s = 0.5 * np.stack([e[..., 2, 1] - e[..., 1, 2], e[..., 0, 2] - e[..., 2, 0], e[..., 1, 0] - e[..., 0, 1]], -1)
     theta = np.arctan2(np.linalg.norm(s, axis=-1), c)
-    sin = np.sin(theta)
     tiny = theta < 1e-4
-    k = np.where(tiny, 1.0 + theta * theta / 6.0, theta / np.where(tiny, 1.0, sin))
-    out = k[..., None] * s
-    near_pi = c < -0.9
-    if np.any(near_pi):  # sin(theta) vanishes: the axis from the symmetric part, as in _log_rotation
+    out = np.where(tiny, 1.0 + theta * theta / 6.0, theta / np.where(tiny, 1.0, np.sin(theta)))[..., None] * s
+    near_pi = c < -0.9  # sin(theta) vanishes: the one-sample formula's axis from the symmetric part
+    if np.any(near_pi):
         out[near_pi] = [_log_rotation(m) for m in e[near_pi]]
     return out
 
