@@ -32,6 +32,7 @@ Each flag change is logged (warning when raised).
 from __future__ import annotations
 
 import logging
+import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -41,8 +42,6 @@ from pydrake.multibody.inverse_kinematics import (
     DoDifferentialInverseKinematics,
 )
 from pydrake.systems.framework import LeafSystem
-
-from ..dmp.rotations import rotation_angle
 
 log = logging.getLogger(__name__)
 
@@ -62,8 +61,14 @@ def pose_errors(X_a: RigidTransform, X_b: RigidTransform) -> tuple[float, float]
     The angle from the trace, cos = (tr(R_a^T R_b) - 1) / 2 (resolution ~1e-8 rad near 0, far
     below any tolerance here; cheaper than an angle-axis conversion at every diff-IK step).
     """
-    dp = float(np.linalg.norm(X_a.translation() - X_b.translation()))
-    return dp, float(rotation_angle(X_a.rotation().matrix(), X_b.rotation().matrix()))
+    return _pose_errors((X_a.rotation().matrix(), X_a.translation()), (X_b.rotation().matrix(), X_b.translation()))
+
+
+def _pose_errors(a, b) -> tuple[float, float]:
+    """:func:`pose_errors` of ``(R, p)`` pairs, in plain floats: the monitor calls it three times a step."""
+    d = (a[1] - b[1]).tolist()
+    c = 0.5 * (float(np.vdot(a[0], b[0])) - 1.0)
+    return math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), math.acos(max(-1.0, min(1.0, c)))
 
 
 class ReachabilityMonitor(LeafSystem):
@@ -95,8 +100,12 @@ class ReachabilityMonitor(LeafSystem):
 
     def errors(self, context) -> tuple[float, float]:
         """Target vs FK of the diff-IK command: (position [m], angle [rad])."""
+        return pose_errors(self._desired.Eval(context), self._command_pose(context))
+
+    def _command_pose(self, context) -> RigidTransform:
+        """FK of the diff-IK command (left in ``self._context`` for the diff-IK status query)."""
         self._plant.SetPositions(self._context, self._q.Eval(context))
-        return pose_errors(self._desired.Eval(context), self._frame.CalcPoseInWorld(self._context))
+        return self._frame.CalcPoseInWorld(self._context)
 
     def _diff_ik_code(self, X_des: RigidTransform) -> float:
         result = DoDifferentialInverseKinematics(self._plant, self._context, X_des, self._frame, self._params)
@@ -105,15 +114,15 @@ class ReachabilityMonitor(LeafSystem):
     def _update(self, context, discrete_state):
         x = np.array(context.get_discrete_state(0).get_value())
         X_des = self._desired.Eval(context)
-        dp, da = self.errors(context)                     # leaves the command in self._context
-        X_cmd = self._frame.CalcPoseInWorld(self._context)
-        X_meas = self._measured.Eval(context)
-        dpm, dam = pose_errors(X_des, X_meas)
+        X_cmd, X_meas = self._command_pose(context), self._measured.Eval(context)
+        des, cmd, meas = ((X.rotation().matrix(), X.translation()) for X in (X_des, X_cmd, X_meas))
+        dp, da = _pose_errors(des, cmd)
+        dpm, dam = _pose_errors(des, meas)
         far = dp > self._tol_p or da > self._tol_a
         code = self._diff_ik_code(X_des) if far else 0.0
 
         # the target's window: restart it whenever the target moves
-        target = np.concatenate([X_des.rotation().matrix().ravel(), X_des.translation()])
+        target = np.concatenate([des[0].ravel(), des[1]])
         moved = float(np.abs(target - x[_TARGET:_TARGET + 12]).max()) > 1e-9   # (np.allclose is slow here)
         static = 0.0 if moved else x[_STATIC] + 1
         # one error in metres (the angle weighted by the tolerances), appended to the window
@@ -123,7 +132,7 @@ class ReachabilityMonitor(LeafSystem):
         t_stuck = x[_T_STUCK] + self._period if far and code != 0.0 else 0.0
         flag = 1.0 if far and (t_stuck >= self._after - 1e-9 or no_progress) else 0.0
 
-        dpb, dab = pose_errors(X_cmd, X_meas)
+        dpb, dab = _pose_errors(cmd, meas)
         t_blocked = x[_T_BLOCKED] + self._period if dpb > self._blk_p or dab > self._blk_a else 0.0
         blocked = 1.0 if t_blocked >= self._after - 1e-9 else 0.0
         v = self._state_in.Eval(context)[self._nq:][self._v_idx]
