@@ -14,13 +14,17 @@ ports (dotted names):
   ``dmp.acceleration``; with an orientation part ``dmp.quaternion`` (w, x, y, z),
   ``dmp.rotation_matrix`` (9, row-major), ``dmp.euler_zyx``, ``dmp.angular_velocity``;
 * inputs ``dmp.temporal_scale`` (tau; unconnected: ``duration / phase_horizon``), ``dmp.coupling``
-  (tracking error for phase stopping; unconnected: none) and, with ``goal_port=True``,
+  (tracking error for phase stopping; unconnected: none), with a translation part
+  ``dmp.coupling_acceleration`` (D, [m/s^2] added to the position's ``dv/dt``, e.g.
+  :func:`drake_dmp.dmp.coupling.signed_distance_coupling`; unconnected: zero; the position and
+  velocity outputs do not feed through from it) and, with ``goal_port=True``,
   ``dmp.goal`` and ``dmp.goal_orientation`` (quaternion) so the goal may change while running
   (unconnected: the goal given to the builder).
 
 With ``step="exact"`` (and a ``time_step``) the linear parts are C++ systems (:mod:`.exact`):
 there is no ``dmp.temporal_scale`` input (tau is the built one), ``dmp.coupling`` exists only with
-phase stopping on, and the matrix / quaternion orientations are refused.
+phase stopping on, ``dmp.coupling_acceleration`` is held over each step, and the matrix /
+quaternion orientations are refused.
 
 :func:`drake_dmp.systems.simulate.simulate_dmp` runs such a Diagram in Drake's ``Simulator``.
 """
@@ -49,7 +53,7 @@ from .goals import EulerGoal, euler_near
 from .log_rotation import LogQuaternionCombiner
 from .pose import PoseAssembler
 from .rotation import EulerAxesCombiner, RotationalTransformationSystem
-from .transformation import TransformationSystem
+from .transformation import OptionalInput, TransformationSystem
 
 log = logging.getLogger(__name__)
 
@@ -197,6 +201,8 @@ class DmpDiagram(Diagram):
         self._b.Connect(self._phase(dmp.gains.alpha_x), forcing.phase_port)
         self._b.Connect(forcing.forcing_port, transformation.forcing_port)
         self._input("dmp.temporal_scale", transformation.temporal_scale_port)
+        if prefix == "translation":
+            self._input("dmp.coupling_acceleration", transformation.coupling_port)
         self._goal_ports[prefix] = [forcing.goal_port, transformation.goal_port]
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
@@ -205,32 +211,50 @@ class DmpDiagram(Diagram):
     def _add_exact_translation(self, prefix: str, dmp, state, goal_port: bool, wire_goal: bool):
         """:meth:`_add_translation` in the exact step (:mod:`.exact`): the transformation system a
         C++ ``AffineSystem`` fed the forcing across each step by a C++ table of the phase (fixed
-        goal, no phase stopping) or a ``ForcingTerm`` of the step's phases that appends the goal in use."""
+        goal, no phase stopping) or a ``ForcingTerm`` of the step's phases that appends the goal in
+        use; the position part also takes ``dmp.coupling_acceleration`` (zero while unconnected)."""
         y0, g, v0 = state
         dim = y0.size
         v0 = np.zeros(dim) if v0 is None else _vector(f"{prefix}.start_velocity", np.zeros(dim), v0)
         gains = dmp.gains
+        coupled = prefix == "translation"
         transformation = self._add(f"{prefix}.transformation", exact.transformation_affine(
-            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port))
+            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled))
+        acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
+            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled))
+        forcing_size = dim * (len(STEP_FRACTIONS) + goal_port)
         if goal_port or self._phase_stop[0] != 0.0:
             forcing = self._add(f"{prefix}.forcing", ForcingTerm(
                 dmp.weights, dmp.basis.centers, dmp.basis.widths,
                 lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal), g, phases=len(STEP_FRACTIONS),
                 with_goal=goal_port))
             self._b.Connect(self._phase(gains.alpha_x, step=True), forcing.phase_port)
-            self._b.Connect(forcing.forcing_port, transformation.get_input_port())
+            forcing_port = forcing.forcing_port
             self._goal_ports[prefix] = [forcing.goal_port] if goal_port else []
         else:
             forcing = self._add(f"{prefix}.forcing", exact.forcing_table(
                 dmp, dmp.scaling_terms(y0, g), self.tau, self.duration, self.time_step))
             self._b.Connect(self._phase(gains.alpha_x), forcing.get_input_port())
-            self._b.Connect(forcing.get_output_port(), transformation.get_input_port())
+            forcing_port = forcing.get_output_port()
             self._goal_ports[prefix] = []
-        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim, dim, dim]))
+        inputs = forcing_port
+        if coupled:
+            coupling = self._add(f"{prefix}.coupling", OptionalInput(dim))
+            self._input("dmp.coupling_acceleration", coupling.input_port)
+            mux = self._add(f"{prefix}.inputs", Multiplexer([forcing_size, dim]))
+            self._b.Connect(forcing_port, mux.get_input_port(0))
+            self._b.Connect(coupling.output_port, mux.get_input_port(1))
+            inputs = mux.get_output_port()
+        self._b.Connect(inputs, transformation.get_input_port())
+        stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([2 * dim, inputs.size()]))
+        self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
+        self._b.Connect(inputs, stacked.get_input_port(1))
+        self._b.Connect(stacked.get_output_port(), acceleration.get_input_port())
+        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim, dim]))
         self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
-        return outputs.get_output_port(0), outputs.get_output_port(1), outputs.get_output_port(2)
+        return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
         r0 = dmp.start if start is None else as_rotation(start, "start_orientation")

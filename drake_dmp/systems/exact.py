@@ -6,8 +6,10 @@ forcing: ``dz/dt = A z + B (g, F)``, ``A``/``B`` from the coefficients of
 forcing is held second-order (the parabola through ``F`` at the phases of the step's start,
 middle and end) and the goal zero-order, so ``z_{k+1} = Ad z_k + Bg g + B0 F_k + Bm F_{k+1/2} +
 B1 F_{k+1}`` exactly: the matrices are the top
-rows of ``expm`` of the augmented generator.  That map, with the acceleration as an output, is a
-discrete :class:`~pydrake.systems.primitives.AffineSystem` evaluated in C++.
+rows of ``expm`` of the augmented generator.  That map is a discrete :class:`~pydrake.systems.primitives.AffineSystem` evaluated in C++, whose
+state outputs have no direct feedthrough; a stateless one gives the acceleration.  The position
+part may take a coupling acceleration ``c`` (:mod:`drake_dmp.dmp.coupling`) as one more input,
+held over the step: ``dv/dt`` gains ``+ c`` and the step map ``+ Bc c_k``.
 
 The phase step is the closed form 2.5, ``x(t_k + s) = x_k exp(-alpha_x s / tau')``; without
 phase stopping it is a C++ discrete :class:`~pydrake.systems.primitives.LinearSystem`
@@ -43,50 +45,64 @@ def _expm(m: np.ndarray) -> np.ndarray:
 
 
 def step_matrices(tau: float, alpha_y_dot: float, alpha_y: float, dt: float):
-    """``(Ad, Bg, (B0, Bm, B1))`` (2x2, 2x1 each) of the exact step of one axis: goal held
-    constant, forcing the parabola through ``F_k``, ``F_{k+1/2}``, ``F_{k+1}``."""
+    """``(Ad, Bg, (B0, Bm, B1), Bc)`` (2x2, 2x1 each) of the exact step of one axis: goal and
+    coupling acceleration held constant, forcing the parabola through ``F_k``, ``F_{k+1/2}``,
+    ``F_{k+1}``."""
     k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
-    # augmented state (y, v, g, F, r, w): dF/dt = r, dr/dt = w, w constant over the step
-    m = np.zeros((6, 6))
+    # augmented state (y, v, g, F, r, w, c): dF/dt = r, dr/dt = w; w, g and c constant over the step
+    m = np.zeros((7, 7))
     m[0, 1] = 1.0
     m[1, :4] = (-k, -d, k, u)
+    m[1, 6] = 1.0
     m[3, 4] = m[4, 5] = 1.0
     e = _expm(m * dt)[:2]
-    ad, bg, bf, br, bw = e[:, :2], e[:, 2:3], e[:, 3:4], e[:, 4:5], e[:, 5:6]
+    ad, bg, bf, br, bw, bc = e[:, :2], e[:, 2:3], e[:, 3:4], e[:, 4:5], e[:, 5:6], e[:, 6:7]
     # F(s) = F_k + r s + w s^2 / 2 through the three values: r, w linear in (F_k, F_{k+1/2}, F_{k+1})
     r = np.array([-3.0, 4.0, -1.0]) / dt
     w = np.array([4.0, -8.0, 4.0]) / dt**2
-    return ad, bg, tuple(bf * (i == 0) + br * r[i] + bw * w[i] for i in range(3))
+    return ad, bg, tuple(bf * (i == 0) + br * r[i] + bw * w[i] for i in range(3)), bc
 
 
 def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: float, alpha_y: float,
-                          dt: float, goal_input: bool) -> AffineSystem:
+                          dt: float, goal_input: bool, coupling_input: bool = False) -> AffineSystem:
     """The exact-step transformation system of ``D`` axes as a discrete ``AffineSystem``.
 
     State ``(y, v)`` (2D, starting at ``(start, start_velocity)``); input the forcing at
     :data:`STEP_FRACTIONS` of the step (3D) followed, with ``goal_input``, by the goal (D; else
-    ``goal`` is a constant); output
-    ``(y, v, a)`` (3D) with ``a`` the acceleration 2.3 at the step's state, goal and ``F_k``.
+    ``goal`` is a constant) and, with ``coupling_input``, by the coupling acceleration (D
+    [m/s^2], held over the step); output the state ``(y, v)`` (2D, no direct feedthrough: the
+    acceleration is :func:`acceleration_affine`).
     """
     dim = len(start)
     eye = np.eye(dim)
-    ad, bg, bf = step_matrices(tau, alpha_y_dot, alpha_y, dt)
-    k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
+    ad, bg, bf, bc = step_matrices(tau, alpha_y_dot, alpha_y, dt)
     goal = np.asarray(goal, dtype=float)
     a = np.kron(ad, eye)
-    b = np.hstack([np.kron(bi, eye) for bi in bf] + ([np.kron(bg, eye)] if goal_input else []))
+    b = np.hstack([np.kron(bi, eye) for bi in bf] + ([np.kron(bg, eye)] if goal_input else [])
+                  + ([np.kron(bc, eye)] if coupling_input else []))
     f0 = np.zeros(2 * dim) if goal_input else np.kron(bg, eye) @ goal
-    c = np.vstack([np.eye(2 * dim), np.hstack([-k * eye, -d * eye])])
-    dd = np.zeros((3 * dim, b.shape[1]))
-    dd[2 * dim:, :dim] = u * eye
-    y0 = np.zeros(3 * dim)
-    if goal_input:
-        dd[2 * dim:, 3 * dim:] = k * eye
-    else:
-        y0[2 * dim:] = k * goal
-    system = AffineSystem(a, b, f0, c, dd, y0, dt)
+    system = AffineSystem(a, b, f0, np.eye(2 * dim), np.zeros((2 * dim, b.shape[1])), np.zeros(2 * dim), dt)
     system.configure_default_state(np.concatenate([start, start_velocity]))
     return system
+
+
+def acceleration_affine(goal, tau: float, alpha_y_dot: float, alpha_y: float, goal_input: bool,
+                        coupling_input: bool = False) -> AffineSystem:
+    """The acceleration 2.3 (+ the coupling) at the step's start, a stateless ``AffineSystem``.
+
+    Input ``(y, v)`` (2D) followed by the input of :func:`transformation_affine` (the forcing
+    across the step, then the goal and the coupling acceleration as it has them); output ``a``
+    (D) at ``y, v``, the goal and ``F_k``.
+    """
+    goal = np.asarray(goal, dtype=float)
+    dim = goal.size
+    eye = np.eye(dim)
+    k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
+    blocks = [-k * eye, -d * eye, u * eye, 0 * eye, 0 * eye]
+    blocks += ([k * eye] if goal_input else []) + ([eye] if coupling_input else [])
+    dd = np.hstack(blocks)
+    y0 = np.zeros(dim) if goal_input else k * goal
+    return AffineSystem(np.zeros((0, 0)), np.zeros((0, dd.shape[1])), np.zeros(0), np.zeros((dim, 0)), dd, y0, 0.0)
 
 
 def step_phases(tau: float, alpha_x: float, dt: float) -> np.ndarray:

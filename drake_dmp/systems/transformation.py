@@ -1,8 +1,9 @@
 """The translational transformation system (thesis eq. 2.3 / 2.12, update 2.13) as a LeafSystem.
 
-``tau^2 dv/dt = alpha_y_dot (alpha_y (g - y) - tau v) + F``, ``dy/dt = v``: the acceleration is
-:func:`drake_dmp.dmp.dynamics.transformation_acceleration`, the function the learner inverts
-(:func:`~drake_dmp.dmp.dynamics.forcing_target`, 2.8) to build its regression targets.
+``tau^2 dv/dt = alpha_y_dot (alpha_y (g - y) - tau v) + F + tau^2 c``, ``dy/dt = v``: the
+acceleration is :func:`drake_dmp.dmp.dynamics.transformation_acceleration` (the function the
+learner inverts, :func:`~drake_dmp.dmp.dynamics.forcing_target`, 2.8, to build its regression
+targets) plus the optional coupling acceleration ``c`` [m/s^2] (:mod:`drake_dmp.dmp.coupling`).
 """
 
 from __future__ import annotations
@@ -25,9 +26,11 @@ from .common import (
 
 
 class TransformationSystem(LeafSystem):
-    """State ``(y, v)`` (2D); inputs ``goal``, ``forcing`` (D), ``temporal_scale`` (1, optional).
+    """State ``(y, v)`` (2D); inputs ``goal``, ``forcing`` (D), ``temporal_scale`` (1, optional),
+    ``coupling_acceleration`` (D, optional: added to ``dv/dt``; unconnected: zero).
 
-    Outputs ``position``, ``velocity`` and ``acceleration`` (D each).
+    Outputs ``position``, ``velocity`` (state only: no direct feedthrough) and ``acceleration``
+    (D each).
 
     Args:
         start: initial position ``y0`` (D,); the movement starts at rest unless
@@ -56,6 +59,8 @@ class TransformationSystem(LeafSystem):
         self.goal_port = self.DeclareVectorInputPort("goal", dim)
         self.forcing_port = self.DeclareVectorInputPort("forcing", dim)
         self.temporal_scale_port = self.DeclareVectorInputPort("temporal_scale", 1)
+        self.coupling_port = self.DeclareVectorInputPort("coupling_acceleration", dim)
+        self._no_coupling = np.zeros(dim)
         initial = BasicVector(np.concatenate([start, velocity]))
         if self.time_step is None:
             self.DeclareContinuousState(initial)
@@ -80,7 +85,8 @@ class TransformationSystem(LeafSystem):
         goal = optional_vector(self.goal_port, context, self.default_goal)
         force = self.forcing_port.Eval(context)
         tau = optional_tau(self.temporal_scale_port, context, self.tau)
-        return transformation_acceleration(goal - y, v, force, tau, self.alpha_y_dot, self.alpha_y)
+        coupling = optional_vector(self.coupling_port, context, self._no_coupling)
+        return transformation_acceleration(goal - y, v, force, tau, self.alpha_y_dot, self.alpha_y) + coupling
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         state = context.get_continuous_state_vector().CopyToVector()
@@ -102,3 +108,19 @@ class TransformationSystem(LeafSystem):
             context.SetContinuousState(value)
         else:
             context.SetDiscreteState(0, value)
+
+
+class OptionalInput(LeafSystem):
+    """Passes its vector input ``u`` through to output ``y``; zero while ``u`` is unconnected.
+
+    The output depends on the input's ticket only, so when nothing is connected it is computed
+    once per context: the exact step's C++ chain reads an optional input at no per-step cost.
+    """
+
+    def __init__(self, size: int):
+        super().__init__()
+        self.input_port = self.DeclareVectorInputPort("u", size)
+        zero = np.zeros(size)
+        self.output_port = self.DeclareVectorOutputPort(
+            "y", size, lambda c, o: o.SetFromVector(optional_vector(self.input_port, c, zero)),
+            {self.input_port.ticket()})

@@ -34,12 +34,13 @@ def test_port_and_system_names(fitted, kind):
     diagram = build_dmp_diagram(model, goal_port=True)
     inputs, outputs = port_names(diagram)
     assert outputs == OUTPUTS
-    assert inputs == {"dmp.temporal_scale", "dmp.coupling", "dmp.goal", "dmp.goal_orientation"}
+    assert inputs == {"dmp.temporal_scale", "dmp.coupling", "dmp.coupling_acceleration", "dmp.goal",
+                      "dmp.goal_orientation"}
     assert diagram.get_name() == "dmp"
     names = [s.get_name() for s in diagram.GetSystems()]
     assert len(set(names)) == len(names) and not any(n.startswith("drake/") for n in names)
     assert {"canonical", "translation.forcing", "translation.transformation", "pose"} <= set(names)
-    assert build_dmp_diagram(model).num_input_ports() == 2  # goals only on request
+    assert build_dmp_diagram(model).num_input_ports() == 3  # goals only on request
 
 
 def test_translation_only_and_orientation_only_models(fitted):

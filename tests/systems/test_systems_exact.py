@@ -109,8 +109,8 @@ def test_exact_step_refuses_what_it_cannot_step(fitted):
 
 
 def test_exact_step_ports(fitted):
-    """The C++ variant exports no inputs (its matrices hold the built tau); phase stopping adds
-    dmp.coupling, the goal input dmp.goal and dmp.goal_orientation; the outputs stay."""
+    """The C++ variant exports only the coupling acceleration (its matrices hold the built tau);
+    phase stopping adds dmp.coupling, the goal input dmp.goal and dmp.goal_orientation; the outputs stay."""
     model = fitted("axes")
 
     def names(**options):
@@ -119,8 +119,9 @@ def test_exact_step_ports(fitted):
                 {d.get_output_port(i).get_name() for i in range(d.num_output_ports())})
 
     inputs, outputs = names()
-    assert inputs == set()
+    assert inputs == {"dmp.coupling_acceleration"}
     assert {"dmp.pose", "dmp.spatial_velocity", "dmp.position", "dmp.velocity", "dmp.acceleration",
             "dmp.phase", "dmp.rotation_matrix", "dmp.angular_velocity"} <= outputs
-    assert names(phase_stop_gain=1.0)[0] == {"dmp.coupling"}
-    assert names(goal_port=True, phase_stop_gain=1.0)[0] == {"dmp.coupling", "dmp.goal", "dmp.goal_orientation"}
+    assert names(phase_stop_gain=1.0)[0] == {"dmp.coupling", "dmp.coupling_acceleration"}
+    assert names(goal_port=True, phase_stop_gain=1.0)[0] == {"dmp.coupling", "dmp.coupling_acceleration", "dmp.goal",
+                                                            "dmp.goal_orientation"}
