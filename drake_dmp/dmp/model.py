@@ -6,7 +6,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from . import model_file
@@ -51,7 +51,8 @@ class DmpModel:
     regression: str = "lwr"  # .lwr.REGRESSIONS; files without the field: "lwr"
 
     def rollout(self, start=None, goal=None, start_orientation=None, goal_orientation=None,
-                duration=None, samples=None, method=None, options: RolloutOptions | None = None) -> Trajectory:
+                duration=None, samples=None, method=None, options: RolloutOptions | None = None,
+                obstacles=None, coupling=None) -> Trajectory:
         """Regenerate the motion; every argument defaults to the demonstration's own value.
 
         Parameters
@@ -67,12 +68,22 @@ class DmpModel:
         method : str, optional
             One of :data:`.rollout.METHODS` (``None``: "exact" translation, "etd" orientation).
         options : RolloutOptions, optional
-            Start velocities (default: at rest) and substeps.
+            Start velocities (default: at rest), substeps, obstacles and coupling gains.
+        obstacles : sequence, optional
+            Spheres to avoid: :class:`~drake_dmp.dmp.coupling.Sphere` or ``(x, y, z, r)`` in the
+            model's units (replaces ``options.obstacles``).
+        coupling : str, optional
+            The coupling term, one of :data:`~drake_dmp.dmp.coupling.COUPLINGS` (default
+            ``"distance"``; replaces ``options.coupling``).
 
         Returns
         -------
         Trajectory
         """
+        if obstacles is not None or coupling is not None:
+            options = options or RolloutOptions()
+            options = replace(options, obstacles=options.obstacles if obstacles is None else tuple(obstacles),
+                              coupling=options.coupling if coupling is None else coupling)
         return rollout(self, Movement(start, goal, start_orientation, goal_orientation, duration, samples),
                        method, options)
 

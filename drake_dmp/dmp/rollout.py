@@ -36,6 +36,7 @@ from .orientation import (  # noqa: F401 (API)
     omega_from_euler_rates,
     orientation_rollout,
 )
+from .coupling import COUPLINGS, SphereCoupling, sphere_arrays
 from .orientation_log import log_quaternion_rollout
 from .phase import phase, tau_for
 from .trajectory import PoseTrajectory
@@ -43,6 +44,7 @@ from .translation import (  # noqa: F401 (API)
     DEFAULT_SUBSTEPS,
     TRANSLATION_METHODS,
     Integration,
+    _affine,
     _grid,
     fine_times,
     linear_recursion,
@@ -51,6 +53,10 @@ from .translation import (  # noqa: F401 (API)
 
 METHODS = (None, "exact", "etd", "rk4", "thesis", "rk")  # rollout(method=...): see the module doc
 MAX_SAMPLES = 10_000_000  # a rollout holds ~20 floats per sample: 10 M samples are ~2 GB
+DEFAULT_COUPLING = "distance"  # rollout(obstacles=..., coupling=None): see docs/decisions
+OBSTACLE_STEPS = 1000  # with obstacles, the translation steps at least this often per rollout
+MIN_DISTANCE = 1e-4  # the distance term's clamp, in units of the movement's size
+MAX_ACCELERATION = 10.0  # its bound, in units of the spring's stiffness times the movement's size
 
 
 #: A rollout's output: the one pose-trajectory type, with the integrated rates known.
@@ -75,11 +81,20 @@ class Movement:
 
 @dataclass(frozen=True)
 class RolloutOptions:
-    """Start velocities (default: at rest; angular velocity in the world frame) and substeps."""
+    """Start velocities (default: at rest; angular velocity in the world frame), substeps, and
+    spherical obstacles to avoid.
+
+    ``obstacles``: :class:`.coupling.Sphere` or ``(x, y, z, r)`` values in the model's units (a
+    3-D translation part); ``coupling``: the term, one of :data:`.coupling.COUPLINGS` (default
+    ``"distance"``); ``coupling_gains``: keyword arguments of the term's function.
+    """
 
     start_velocity: object = None
     start_angular_velocity: object = None
     substeps: int | None = None
+    obstacles: tuple = ()
+    coupling: str | None = None
+    coupling_gains: dict | None = None
 
 
 def rollout(model, movement: Movement | None = None, method=None, options: RolloutOptions | None = None):
@@ -113,15 +128,21 @@ def rollout(model, movement: Movement | None = None, method=None, options: Rollo
     omethod = "etd" if method in (None, "exact", "etd") else method
     t = np.linspace(0.0, duration, samples)
     tau = tau_for(duration, model.phase_horizon)
+    coupling, tsub = None, substeps
+    if options.obstacles is not None and len(options.obstacles):
+        coupling = _sphere_coupling(p, options, (y0, g), tau)
+        tsub = substeps or -(-OBSTACLE_STEPS // (samples - 1))
+    elif options.coupling is not None or options.coupling_gains:
+        raise field_error(ParameterError, "coupling", options.coupling, "needs obstacles")
     parts = {}
     fp = fo = None
     if p is not None and o is not None and o.kind != "axes" and omethod == "etd" and _same_basis(p, o):
         n_sub = substeps or etd_substeps(t, tau, o.gains)  # the orientation's first pass
-        if n_sub == (substeps or DEFAULT_SUBSTEPS["exact"]):  # the two parts step on one grid
+        if n_sub == (tsub or DEFAULT_SUBSTEPS["exact"]):  # the two parts step on one grid
             fp, fo = _pose_forcing(p, o, t, tau, n_sub, (S, b), o.scaling_terms(r0, rg))
     if p is not None:
         parts["positions"], parts["velocities"], parts["accelerations"] = translation_rollout(
-            p, t, tau, (y0, g, v0), (S, b), Integration(tmethod, substeps, fp))
+            p, t, tau, (y0, g, v0), (S, b), Integration(tmethod, tsub, fp), coupling)
         parts["position_columns"] = tuple(p.columns)
     if o is not None:
         parts["orientations"], parts["angular_velocities"] = ORIENTATION_ROLLOUTS[o.kind](
@@ -132,6 +153,31 @@ def rollout(model, movement: Movement | None = None, method=None, options: Rollo
 #: The rollout of each orientation kind; each takes the orientation methods (module doc).
 ORIENTATION_ROLLOUTS = {"matrix": orientation_rollout, "quaternion": orientation_rollout,
                         "log_quaternion": log_quaternion_rollout, "axes": axes_rollout}
+
+
+def _sphere_coupling(p, options, state, tau) -> SphereCoupling:
+    """The :class:`.coupling.SphereCoupling` of ``options``, checked; the distance term's length
+    and acceleration bounds scaled to the movement (the model's units need not be metres)."""
+    if p is None or p.dim != 3:
+        raise field_error(ParameterError, "obstacles", "given", "need a 3-D translation part")
+    try:
+        centers, radii = sphere_arrays(options.obstacles)
+    except (TypeError, IndexError, ValueError) as exc:
+        raise field_error(ParameterError, "obstacles", list(options.obstacles)[:3], str(exc)) from None
+    term = options.coupling or DEFAULT_COUPLING
+    if term not in COUPLINGS:
+        raise field_error(ParameterError, "coupling", term, f"must be one of {COUPLINGS}")
+    gains = dict(options.coupling_gains or {})
+    if term == "distance":
+        y0, g = state
+        size = max(float(np.linalg.norm(g - y0)), float(radii.max()))
+        k, _, _ = _affine(float(tau), float(p.gains.alpha_y_dot), float(p.gains.alpha_y))
+        gains.setdefault("min_distance", MIN_DISTANCE * size)
+        gains.setdefault("max_acceleration", MAX_ACCELERATION * k * size)
+    try:
+        return SphereCoupling(centers, radii, term, gains)
+    except TypeError as exc:
+        raise field_error(ParameterError, "coupling_gains", gains, str(exc)) from None
 
 
 def _translation_state(p, movement, options):

@@ -23,6 +23,7 @@ from .phase import phase
 
 TRANSLATION_METHODS = ("exact", "thesis", "rk")
 DEFAULT_SUBSTEPS = {"exact": 1}
+PREDICTION_WINDOW = 32  # steps of free motion predicted after leaving an obstacle's influence
 
 
 @dataclass(frozen=True)
@@ -187,11 +188,50 @@ def linear_recursion(phi: np.ndarray, z0: np.ndarray, drive: np.ndarray) -> np.n
     return z[1:]
 
 
-def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFAULT_INTEGRATION):
+def coupled_recursion(phi: np.ndarray, gain: np.ndarray, z0: np.ndarray, drive: np.ndarray, goal: np.ndarray,
+                      coupling) -> np.ndarray:
+    """:func:`linear_recursion` plus a coupling acceleration held over each step,
+    ``z_{k+1} = phi z_k + drive_k + gain c(y_k, v_k)`` (``gain (2,)``: the step's response to a
+    unit acceleration), ``coupling`` a :class:`.coupling.SphereCoupling`.
+
+    Where the coupling is zero (``coupling.near`` false) the recursion is linear: the free motion
+    is predicted by :func:`linear_recursion` and only the steps where it acts are taken one by
+    one (``coupling.acceleration`` is exactly zero where ``near`` is false).  Returns ``(M + 1, 2, D)``.
+    """
+    m = drive.shape[0]
+    z = np.empty((m + 1,) + drive.shape[1:])
+    z[0] = z0
+    j, window = 0, m
+    while j < m:
+        stop = min(m, j + window)
+        free = linear_recursion(phi, z[j], drive[j:stop])
+        hits = np.flatnonzero(coupling.near(free[:, 0] + goal, free[:, 1]))
+        if hits.size == 0:
+            z[j:stop + 1] = free
+            j, window = stop, 2 * window
+            continue
+        first = int(hits[0])
+        z[j:j + first + 1] = free[:first + 1]
+        j += first
+        stepped = False
+        while j < m:
+            c = coupling.acceleration(z[j, 0] + goal, z[j, 1])
+            if stepped and not c.any():  # left the obstacles' reach: linear again
+                break
+            z[j + 1] = phi @ z[j] + drive[j] + gain[:, None] * c
+            j += 1
+            stepped = True
+        window = PREDICTION_WINDOW  # it may come back soon: predict a short stretch first
+    return z
+
+
+def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFAULT_INTEGRATION, coupling=None):
     """``(y, v, a)`` of a :class:`.primitives.TranslationDmp` on uniform times ``t``.
 
     ``state`` is ``(y0, g, v0)``, ``terms`` the forcing's scaling ``(S, b)``; ``integration.method``
-    one of :data:`TRANSLATION_METHODS` (default "exact").
+    one of :data:`TRANSLATION_METHODS` (default "exact"); ``coupling`` (optional) a
+    :class:`.coupling.SphereCoupling` whose acceleration is added to ``dv/dt`` (held over each
+    (sub)step in "exact" and "thesis", as the Drake systems' coupling input).
     """
     (y0, g, v0), (S, b) = state, terms
     method, substeps, fine_forcing = integration.method or "exact", integration.substeps, integration.fine_forcing
@@ -211,7 +251,11 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
         f = force(fine_times(tf)) if fine_forcing is None else fine_forcing
         f_t = f[::2 * n_sub]  # the samples t are every 2 n_sub-th fine time
         prop = exact_propagator(kk, dd, step)
-        z = linear_recursion(prop[:2, :2], z0, hold_drive(prop, uu * f, step))[::n_sub]
+        if coupling is None:
+            z = linear_recursion(prop[:2, :2], z0, hold_drive(prop, uu * f, step))[::n_sub]
+        else:
+            z = coupled_recursion(prop[:2, :2], prop[:2, 2], z0, hold_drive(prop, uu * f, step), g,
+                                  coupling)[::n_sub]
         y, v = z[:, 0] + g, z[:, 1]
     elif method == "thesis":
         # 2.12/2.13 (semi-implicit Euler), a linear map of (y - g, v) per step:
@@ -221,7 +265,8 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
         u = uu * force(t)
         phi, gain = _thesis_map(kk, dd, dt)
         drive = gain[None, :, None] * u[:-1, None, :]
-        z = linear_recursion(phi, z0, drive)
+        z = linear_recursion(phi, z0, drive) if coupling is None else coupled_recursion(phi, gain, z0, drive, g,
+                                                                                         coupling)
         y, v = z[:, 0] + g, z[:, 1]
     elif method == "rk":
         dim = p.dim
@@ -230,6 +275,8 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
             f = force(np.array([time]))[0]
             acc = dynamics.transformation_acceleration(g - s[:dim], s[dim:], f, tau, gains.alpha_y_dot,
                                                        gains.alpha_y)
+            if coupling is not None:
+                acc = acc + coupling.acceleration(s[:dim], s[dim:])
             return np.concatenate([s[dim:], acc])
 
         sol = solve_ivp(rhs, (t[0], t[-1]), np.concatenate([y0, v0]), method="DOP853", t_eval=t,
@@ -239,4 +286,7 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
         raise field_error(ParameterError, "method", method, f"translation methods are {TRANSLATION_METHODS}")
     f_t = force(t) if f_t is None else f_t
     acc = dynamics.transformation_acceleration(g - y, v, f_t, tau, gains.alpha_y_dot, gains.alpha_y)
+    if coupling is not None:
+        for k in np.flatnonzero(coupling.near(y, v)):
+            acc[k] += coupling.acceleration(y[k], v[k])
     return y, v, acc
