@@ -17,6 +17,7 @@ import numpy as np
 from ..demonstrations import lasa
 from ..demonstrations.io import load_demonstration, write_rollout_csv
 from ..dmp import rotations
+from ..dmp.coupling import COUPLINGS, Sphere
 from ..dmp.learn import fit
 from ..dmp.model import load
 from ..dmp.rollout import MAX_SAMPLES
@@ -139,6 +140,22 @@ def _point(value, option: str, columns: tuple[str, ...] | None):
     return np.asarray(value, dtype=float)
 
 
+def _spheres(values, columns) -> list[Sphere] | None:
+    """The ``--obstacle X,Y,Z,R`` spheres, checked (a positive radius, a 3-D translation part)."""
+    if not values:
+        return None
+    text = ",".join(map(str, values[0]))
+    if columns is None or len(columns) != 3:
+        raise field_error(ParameterError, "--obstacle", text,
+                          f"needs a model with 3 position columns (this one has {len(columns or ())})")
+    spheres = []
+    for value in values:
+        if not value[3] > 0:
+            raise field_error(ParameterError, "--obstacle", ",".join(map(str, value)), "the radius R must be positive")
+        spheres.append(Sphere(value[:3], value[3]))
+    return spheres
+
+
 def rollout_command(args) -> int:
     """``drake-dmp rollout MODEL.json -o OUT.csv``: regenerate a motion and write it as CSV.
 
@@ -162,11 +179,13 @@ def rollout_command(args) -> int:
             if value is not None:
                 raise field_error(ParameterError, option, ",".join(map(str, value)),
                                   "the model has no orientation (it was learned from positions only)")
+    obstacles = _spheres(getattr(args, "obstacle", None), columns)
     tic = time.perf_counter()
     try:
         with np.errstate(all="ignore"):  # a diverging rollout is refused below, without warnings
             traj = model.rollout(start=start, goal=goal, start_orientation=start_r, goal_orientation=goal_r,
-                                 duration=duration, samples=samples, method=getattr(args, "method", None))
+                                 duration=duration, samples=samples, method=getattr(args, "method", None),
+                                 obstacles=obstacles, coupling=getattr(args, "coupling", None))
         log.info("rolled out in %.3f s", time.perf_counter() - tic)
         for name in ("positions", "velocities", "orientations", "angular_velocities"):
             value = getattr(traj, name)
@@ -219,4 +238,8 @@ def add_parsers(sub) -> None:
     r.add_argument("--samples", type=int, default=None, metavar="N")
     r.add_argument("--method", choices=ROLLOUT_METHODS, default=None,
                    help="integrator (default: 'exact' translation, 'etd' orientation; see dmp.rollout)")
+    r.add_argument("--obstacle", type=floats(4), action="append", default=None, metavar="X,Y,Z,R",
+                   help="a sphere to avoid, centre and radius in the model's units (repeatable)")
+    r.add_argument("--coupling", choices=COUPLINGS, default=None,
+                   help="the obstacle coupling term (default: distance; see dmp.coupling)")
     r.set_defaults(handler=rollout_command)

@@ -20,6 +20,7 @@ positive work (``v . c <= 0``): the transformation system's energy
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -143,6 +144,8 @@ def signed_distance_coupling(distance, gradient, velocity, *, influence: float =
     if not active.any():  # also at rest: approach = 0
         return np.zeros(3)
     speed = float(np.sqrt(v @ v))
+    if speed == 0.0:  # underflow of a tiny velocity
+        return np.zeros(3)
     gap = np.maximum(d, min_distance)
     weight = np.where(active, (reach - gap) ** 2 / (reach * gap**2) * approach * speed, 0.0)
     direction = v / speed
@@ -323,6 +326,10 @@ def volumetric_coupling(position, velocity, centers, semi_axes, *, exponent: int
     return _bounded(c, max_acceleration)
 
 
+_TERMS = {"distance": signed_distance_coupling, "park": park_coupling, "steering": steering_coupling,
+          "volumetric": volumetric_coupling}
+
+
 @dataclass(frozen=True)
 class SphereCoupling:
     """One coupling term (:data:`COUPLINGS`) of a set of spheres, as the numpy rollout calls it.
@@ -342,6 +349,11 @@ class SphereCoupling:
         if self.term not in COUPLINGS:
             raise field_error(ParameterError, "coupling", self.term, f"must be one of {COUPLINGS}")
         gains = dict(self.gains or {})
+        known = [name for name, p in inspect.signature(_TERMS[self.term]).parameters.items()
+                 if p.kind is p.KEYWORD_ONLY]
+        unknown = sorted(set(gains) - set(known))
+        if unknown:
+            raise field_error(ParameterError, "coupling_gains", unknown, f"the {self.term} term's gains are {known}")
         if self.term == "distance":
             gains.setdefault("influence", self.radii)
         object.__setattr__(self, "gains", gains)

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..errors import DemonstrationError, ParameterError, field_error
 from . import dynamics, rotations
+from .coupling import COUPLINGS, SphereCoupling, sphere_arrays
 from .orientation import (  # noqa: F401 (API)
     ORIENTATION_METHODS,
     axes_rollout,
@@ -36,7 +37,6 @@ from .orientation import (  # noqa: F401 (API)
     omega_from_euler_rates,
     orientation_rollout,
 )
-from .coupling import COUPLINGS, SphereCoupling, sphere_arrays
 from .orientation_log import log_quaternion_rollout
 from .phase import phase, tau_for
 from .trajectory import PoseTrajectory
@@ -174,10 +174,7 @@ def _sphere_coupling(p, options, state, tau) -> SphereCoupling:
         k, _, _ = _affine(float(tau), float(p.gains.alpha_y_dot), float(p.gains.alpha_y))
         gains.setdefault("min_distance", MIN_DISTANCE * size)
         gains.setdefault("max_acceleration", MAX_ACCELERATION * k * size)
-    try:
-        return SphereCoupling(centers, radii, term, gains)
-    except TypeError as exc:
-        raise field_error(ParameterError, "coupling_gains", gains, str(exc)) from None
+    return SphereCoupling(centers, radii, term, gains)
 
 
 def _translation_state(p, movement, options):
