@@ -7,6 +7,7 @@ pydrake until a Drake system is asked for::
     demo = drake_dmp.Demonstration(t, positions)          # or drake_dmp.load_demonstration(path)
     model = drake_dmp.fit(demo, n_basis=100)
     traj = model.rollout(goal=[1.0, 1.0, 1.0], duration=2.0)
+    traj = model.rollout(obstacles=[drake_dmp.Sphere((0.5, 0.5, 0.5), 0.1)])  # avoid a sphere
     model.save("model.json"); model = drake_dmp.load("model.json")
     diagram = drake_dmp.build_dmp_diagram(model)          # a pydrake Diagram
     station = drake_dmp.build_station(drake_dmp.load_scenario("default"))  # Baxter, table, cubes
@@ -27,6 +28,8 @@ _EXPORTS = {
     "DmpModel": "drake_dmp.dmp.model",
     "PoseTrajectory": "drake_dmp.dmp.trajectory",
     "Trajectory": "drake_dmp.dmp.rollout",
+    "Sphere": "drake_dmp.dmp.coupling",
+    "signed_distance_coupling": "drake_dmp.dmp.coupling",
     "build_dmp_diagram": "drake_dmp.systems.builder",
     "simulate_dmp": "drake_dmp.systems.simulate",
     "add_station": "drake_dmp.station.builder",
@@ -38,6 +41,7 @@ __all__ = [  # the names of _EXPORTS
     "Demonstration",
     "DmpModel",
     "PoseTrajectory",
+    "Sphere",
     "Trajectory",
     "add_station",
     "build_dmp_diagram",
@@ -47,6 +51,7 @@ __all__ = [  # the names of _EXPORTS
     "load_demonstration",
     "load_scenario",
     "save_demonstration",
+    "signed_distance_coupling",
     "simulate_dmp",
 ]
 

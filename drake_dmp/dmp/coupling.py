@@ -32,7 +32,13 @@ COUPLINGS = ("distance", "park", "steering", "volumetric")  # rollout(coupling=.
 
 @dataclass(frozen=True)
 class Sphere:
-    """A spherical obstacle: ``center`` (3,) [m] and ``radius`` [m] (> 0)."""
+    """A spherical obstacle: ``center`` (3,) [m] and ``radius`` [m] (> 0).
+
+    Parameters
+    ----------
+    center : array_like, shape (3,)
+    radius : float
+    """
 
     center: tuple
     radius: float
@@ -97,14 +103,17 @@ def _bounded(c: np.ndarray, max_acceleration: float) -> np.ndarray:
 
 
 def signed_distance_coupling(distance, gradient, velocity, *, influence: float = 0.05, braking: float = 3.0,
-                             steering: float = 3.0, min_distance: float = 1e-4,
-                             max_acceleration: float = 500.0) -> np.ndarray:
+                             steering: float = 3.0, min_distance: float = 1e-4, max_acceleration: float = 500.0,
+                             time_step: float | None = None) -> np.ndarray:
     """Coupling acceleration [m/s^2] from the signed distances to ``K`` obstacle geometries.
 
-    For each pair closer than ``influence`` and approaching (``s = -v . n > 0``, ``n`` the
-    gradient), ``c_k = w_k s |v| (braking n + steering p)`` with ``w_k = 1 / d - 1 / influence``
-    (``d`` clamped to ``min_distance``) and ``p`` the unit vector perpendicular to ``v`` in the
-    plane of ``v`` and ``n``, on ``n``'s side (any perpendicular when head-on).  The braking part
+    For each pair closer than ``influence`` ``rho`` and approaching (``s = -v . n > 0``, ``n`` the
+    gradient), ``c_k = r_k s (braking n + steering p)`` with the rate
+    ``r_k = |v| (rho - d)^2 / (rho d^2)`` (``d`` clamped to ``min_distance``) and ``p`` the unit
+    vector perpendicular to ``v`` in the plane of ``v`` and ``n``, on ``n``'s side (any
+    perpendicular when head-on).  With ``time_step`` (the caller holds ``c`` over steps of that
+    length) the rate is ``r / (1 + max(braking, steering) time_step r)``: the held braking then
+    removes at most the approach speed in a step, as a backward-Euler step would.  The braking part
     removes the approach speed before contact (its stopping distance shrinks with ``d``), the
     steering part turns the motion around the obstacle without changing its speed.
 
@@ -129,6 +138,8 @@ def signed_distance_coupling(distance, gradient, velocity, *, influence: float =
         Distances are clamped to this [m] (the weight stays finite in contact).
     max_acceleration : float
         Bound on ``|c|`` [m/s^2].
+    time_step : float, optional
+        Period [s] over which the caller holds ``c`` (``None``: continuous use).
 
     Returns
     -------
@@ -147,7 +158,11 @@ def signed_distance_coupling(distance, gradient, velocity, *, influence: float =
     if speed == 0.0:  # underflow of a tiny velocity
         return np.zeros(3)
     gap = np.maximum(d, min_distance)
-    weight = np.where(active, (reach - gap) ** 2 / (reach * gap**2) * approach * speed, 0.0)
+    rate = np.where(active, (reach - gap) ** 2 / (reach * gap**2) * speed, 0.0)  # [1/s] per unit gain
+    if time_step is not None:  # the rate a step held over time_step can follow (backward Euler)
+        top = max(braking, steering)
+        rate = rate / (1.0 + top * time_step * rate)
+    weight = rate * approach
     direction = v / speed
     p = n + (approach / speed)[:, None] * direction  # n minus its component along v
     norm = np.sqrt((p * p).sum(axis=1))
@@ -358,11 +373,12 @@ class SphereCoupling:
             gains.setdefault("influence", self.radii)
         object.__setattr__(self, "gains", gains)
 
-    def acceleration(self, position, velocity) -> np.ndarray:
-        """The term's coupling acceleration ``(3,)`` at ``(y, v)``."""
+    def acceleration(self, position, velocity, time_step: float | None = None) -> np.ndarray:
+        """The term's coupling acceleration ``(3,)`` at ``(y, v)``, held over ``time_step`` [s]
+        by the caller (the distance term's ``time_step``; the others do not use it)."""
         if self.term == "distance":
             return signed_distance_coupling(*sphere_distances(position, self.centers, self.radii), velocity,
-                                            **self.gains)
+                                            **{"time_step": time_step, **self.gains})
         if self.term == "park":
             return park_coupling(position, velocity, self.centers, self.radii, **self.gains)
         if self.term == "steering":

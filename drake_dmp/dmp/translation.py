@@ -189,10 +189,12 @@ def linear_recursion(phi: np.ndarray, z0: np.ndarray, drive: np.ndarray) -> np.n
 
 
 def coupled_recursion(phi: np.ndarray, gain: np.ndarray, z0: np.ndarray, drive: np.ndarray, goal: np.ndarray,
-                      coupling) -> np.ndarray:
-    """:func:`linear_recursion` plus a coupling acceleration held over each step,
-    ``z_{k+1} = phi z_k + drive_k + gain c(y_k, v_k)`` (``gain (2,)``: the step's response to a
-    unit acceleration), ``coupling`` a :class:`.coupling.SphereCoupling`.
+                      coupling, step: float) -> np.ndarray:
+    """:func:`linear_recursion` plus a coupling acceleration held over each step of length ``step``,
+    ``z_{k+1} = phi z_k + drive_k + gain c(y_k, v~_{k+1})`` (``gain (2,)``: the step's response to
+    a unit acceleration; ``v~_{k+1}``: the velocity the step reaches without the coupling, so that
+    the coupling acts on the approach the step would make), ``coupling`` a
+    :class:`.coupling.SphereCoupling`.
 
     Where the coupling is zero (``coupling.near`` false) the recursion is linear: the free motion
     is predicted by :func:`linear_recursion` and only the steps where it acts are taken one by
@@ -215,10 +217,11 @@ def coupled_recursion(phi: np.ndarray, gain: np.ndarray, z0: np.ndarray, drive: 
         j += first
         stepped = False
         while j < m:
-            c = coupling.acceleration(z[j, 0] + goal, z[j, 1])
+            ahead = phi @ z[j] + drive[j]  # the step without the coupling: its velocity is the one to act on
+            c = coupling.acceleration(z[j, 0] + goal, ahead[1], step)
             if stepped and not c.any():  # left the obstacles' reach: linear again
                 break
-            z[j + 1] = phi @ z[j] + drive[j] + gain[:, None] * c
+            z[j + 1] = ahead + gain[:, None] * c
             j += 1
             stepped = True
         window = PREDICTION_WINDOW  # it may come back soon: predict a short stretch first
@@ -255,7 +258,7 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
             z = linear_recursion(prop[:2, :2], z0, hold_drive(prop, uu * f, step))[::n_sub]
         else:
             z = coupled_recursion(prop[:2, :2], prop[:2, 2], z0, hold_drive(prop, uu * f, step), g,
-                                  coupling)[::n_sub]
+                                  coupling, step)[::n_sub]
         y, v = z[:, 0] + g, z[:, 1]
     elif method == "thesis":
         # 2.12/2.13 (semi-implicit Euler), a linear map of (y - g, v) per step:
@@ -266,7 +269,7 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
         phi, gain = _thesis_map(kk, dd, dt)
         drive = gain[None, :, None] * u[:-1, None, :]
         z = linear_recursion(phi, z0, drive) if coupling is None else coupled_recursion(phi, gain, z0, drive, g,
-                                                                                         coupling)
+                                                                                         coupling, dt)
         y, v = z[:, 0] + g, z[:, 1]
     elif method == "rk":
         dim = p.dim

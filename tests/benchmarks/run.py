@@ -3,7 +3,8 @@
 Sections (``--only`` picks some; default all but ``soak``): ``translation`` and ``pose`` (ours vs
 pydmps and movement_primitives), ``scaling``, ``memory``, ``station`` (the contact options),
 ``tasks`` (real-time factor per task, and the plant-only limit), ``sweep`` (1 vs 2 workers),
-``profile``, ``lasa`` (the LASA handwriting set, extra ``[lasa]``) and ``soak`` (memory over many
+``profile``, ``lasa`` (the LASA handwriting set, extra ``[lasa]``), ``obstacles`` (spheres on the
+demonstrated paths, our coupling terms vs movement_primitives') and ``soak`` (memory over many
 consecutive simulations).  Prints the tables and the speed and accuracy goals marked met / not
 met, and writes everything to ``--json FILE`` if asked.  See ``tests/benchmarks/README.md``.
 
@@ -29,7 +30,8 @@ try:  # the installed package if there is one, else the checkout this harness be
 except ImportError:
     sys.path.insert(1, str(HERE.parent.parent))
 
-SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile", "lasa", "soak")
+SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile", "lasa", "obstacles",
+            "soak")
 DEFAULT_SECTIONS = SECTIONS[:-1]  # soak takes most of an hour: only with --only soak
 DURATIONS = (1.0, 10.0)
 log = logging.getLogger("drake_dmp.bench")
@@ -120,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     shim = peers.numpy_compat()
     missing = {k: v for k, v in peers.available().items() if v}
     sections = args.only or list(DEFAULT_SECTIONS)
-    needs_peers = {"translation", "pose", "scaling", "lasa"} & set(sections)
+    needs_peers = {"translation", "pose", "scaling", "lasa", "obstacles"} & set(sections)
     if missing and needs_peers:
         print("drake-dmp bench: error: peer libraries missing: "
               + "; ".join(f"{k} ({v})" for k, v in missing.items())
@@ -164,12 +166,16 @@ def main(argv: list[str] | None = None) -> int:
         import bench_lasa
 
         _run("lasa", bench_lasa.lasa, results)
+    if "obstacles" in sections:
+        import bench_obstacles
+
+        _run("obstacles", bench_obstacles.obstacles, results)
     if "soak" in sections:
         import bench_soak
 
         _run("soak", lambda: bench_soak.soak(args.soak_runs), results)
 
-    results["goals"] = rep.goals(results)
+    results["goals"] = rep.goals(results) + results.get("obstacles", {}).get("goals", [])
     _print(results, rep)
     if args.json:
         path = Path(args.json)
@@ -216,7 +222,7 @@ def _print(results, rep):
         print(rep.scaling_table(results["scaling"]))
     if "memory" in results:
         print("\n" + rep.memory_line(results["memory"]))
-    for key in ("station_contact", "tasks", "sweep", "soak"):
+    for key in ("station_contact", "tasks", "sweep", "obstacles", "soak"):
         if key in results and results[key].get("table"):
             print(f"\n{results[key]['table']}")
     if "profile" in results:

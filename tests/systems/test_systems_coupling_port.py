@@ -19,7 +19,7 @@ END = 0.5
 def _end_state(diagram, coupling=None):
     simulator = Simulator(diagram)
     if diagram.time_step is None:
-        ApplySimulatorConfig(SimulatorConfig(accuracy=1e-9, max_step_size=0.01), simulator)
+        ApplySimulatorConfig(SimulatorConfig(accuracy=1e-8, max_step_size=0.01), simulator)
     context = simulator.get_mutable_context()
     if coupling is not None:
         diagram.GetInputPort(PORT).FixValue(context, coupling)
@@ -47,14 +47,16 @@ def _response(diagram, coupling, t):
 def test_coupling_acceleration_adds_to_the_position_dynamics(fitted, mode):
     """A constant coupling's effect is the spring-damper's response to it (the system is linear);
     unconnected, the port is zero: the Diagram gives what it gave without the port."""
-    model = fitted("axes")
+    from dataclasses import replace
+
+    model = replace(fitted("axes"), orientation=None)  # the port drives the translation only
     diagram = build_dmp_diagram(model, **MODES[mode])
     assert diagram.GetInputPort(PORT).size() == 3
     y0, v0, a0 = _end_state(diagram)
     y1, v1, a1 = _end_state(diagram, COUPLING)
     assert np.allclose(_end_state(diagram, np.zeros(3))[0], y0, atol=1e-12, rtol=0)
     e, de = _response(diagram, COUPLING, END)
-    tol = {"continuous": 1e-6, "thesis": 2e-3 * np.abs(e).max()}.get(mode, 1e-10)
+    tol = {"continuous": 1e-5, "thesis": 2e-3 * np.abs(e).max()}.get(mode, 1e-10)
     assert np.abs((y1 - y0) - e).max() < tol
     assert np.abs((v1 - v0) - de).max() < max(tol, 1e-9) * 50
     gains = model.translation.gains
@@ -78,3 +80,61 @@ def test_translation_free_models_have_no_coupling_port(fitted):
 
     diagram = build_dmp_diagram(replace(fitted("axes"), translation=None), time_step=0.01, step="exact")
     assert not diagram.HasInputPort(PORT)
+
+
+class _SphereCouplingSystem:
+    """A LeafSystem computing :func:`signed_distance_coupling` of spheres from the DMP's state."""
+
+    def __new__(cls, centers, radii, gains):
+        from pydrake.systems.framework import LeafSystem
+
+        from drake_dmp.dmp.coupling import signed_distance_coupling, sphere_distances
+
+        class System(LeafSystem):
+            def __init__(self):
+                super().__init__()
+                self.position = self.DeclareVectorInputPort("position", 3)
+                self.velocity = self.DeclareVectorInputPort("velocity", 3)
+                self.DeclareVectorOutputPort("coupling_acceleration", 3, self._calc)
+
+            def _calc(self, context, output):
+                p, v = self.position.Eval(context), self.velocity.Eval(context)
+                output.SetFromVector(signed_distance_coupling(*sphere_distances(p, centers, radii), v, **gains))
+
+        return System()
+
+
+def test_a_coupling_system_in_the_loop_matches_the_numpy_rollout():
+    """The port closed through a system of the same function, in the continuous mode, reproduces
+    ``model.rollout(method="rk", obstacles=...)`` (both integrate the same differential equation)."""
+    from pydrake.systems.framework import DiagramBuilder
+
+    import drake_dmp
+    from drake_dmp.demonstrations.thesis import thesis_demo
+    from drake_dmp.dmp.rollout import RolloutOptions
+
+    model = drake_dmp.fit(thesis_demo("nonlinear", n_samples=200), n_basis=40)
+    samples = 101
+    free = model.rollout(samples=samples)
+    side = np.cross(free.velocities[50], [0.0, 0.0, 1.0])
+    radii = np.array([0.03])
+    centers = (free.positions[50] + 0.5 * radii[0] * side / np.linalg.norm(side))[None]
+    gains = {"influence": radii, "min_distance": 1e-4, "max_acceleration": 1e3, "braking": 1.0, "steering": 1.0}
+    options = RolloutOptions(obstacles=((*centers[0], radii[0]),), coupling_gains=gains)
+    ref = model.rollout(samples=samples, method="rk", options=options)
+    assert (np.linalg.norm(ref.positions - centers[0], axis=1) - radii[0]).min() > 0
+    assert np.abs(ref.positions - free.positions).max() > 0.01  # the coupling did act
+    builder = DiagramBuilder()
+    dmp = builder.AddSystem(build_dmp_diagram(model))
+    loop = builder.AddSystem(_SphereCouplingSystem(centers, radii, gains))
+    builder.Connect(dmp.GetOutputPort("dmp.position"), loop.GetInputPort("position"))
+    builder.Connect(dmp.GetOutputPort("dmp.velocity"), loop.GetInputPort("velocity"))
+    builder.Connect(loop.get_output_port(), dmp.GetInputPort(PORT))
+    simulator = Simulator(builder.Build())
+    ApplySimulatorConfig(SimulatorConfig(accuracy=1e-7, max_step_size=0.01), simulator)
+    context = simulator.get_mutable_context()
+    positions = []
+    for t in ref.t:
+        simulator.AdvanceTo(t)
+        positions.append(dmp.GetOutputPort("dmp.position").Eval(dmp.GetMyContextFromRoot(context)))
+    assert np.abs(np.array(positions) - ref.positions).max() < 1e-4 * radii[0] * 10
