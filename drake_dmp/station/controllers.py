@@ -30,9 +30,10 @@ from pydrake.multibody.inverse_kinematics import (
 )
 from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector
 
 from ..errors import ParameterError, field_error
+from ..systems.collectable import LeafSystem
 from .baxter import HEAD_JOINT, BaxterInstance, add_baxter
 from .facts import SIDES
 

@@ -22,10 +22,10 @@ from pydrake.common.value import AbstractValue
 from pydrake.geometry import QueryObject
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import ContactResults
-from pydrake.systems.framework import LeafSystem
 
 from ..dmp.rotations import matrix_to_quat
 from ..dmp.trajectory import PoseTrajectory
+from ..systems.collectable import LeafSystem
 from .contacts import contact_pairs
 from .facts import SIDES
 

@@ -40,9 +40,9 @@ from pydrake.multibody.inverse_kinematics import (
     DifferentialInverseKinematicsStatus,
     DoDifferentialInverseKinematics,
 )
-from pydrake.systems.framework import LeafSystem
 
 from ..dmp.rotations import rotation_angle
+from ..systems.collectable import LeafSystem
 
 log = logging.getLogger(__name__)
 

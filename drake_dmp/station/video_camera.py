@@ -16,10 +16,10 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import MakeRenderEngineVtk, RenderEngineVtkParams
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.systems.framework import LeafSystem
 from pydrake.systems.sensors import CameraConfig, ImageRgba8U, RgbdSensor
 
 from ..errors import ParameterError, field_error
+from ..systems.collectable import LeafSystem
 from .camera import station_view
 
 RENDERER = "drake_dmp.video"

@@ -33,7 +33,7 @@ import logging
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, Multiplexer
 
 from ..dmp import so3
@@ -43,6 +43,7 @@ from ..dmp.rollout import as_rotation, euler_rates_from_omega
 from ..errors import ParameterError, field_error
 from . import exact
 from .canonical import CanonicalSystem
+from .collectable import Diagram
 from .common import STEP_FRACTIONS, TransformationDynamics
 from .forcing import ForcingTerm
 from .goals import EulerGoal, euler_near

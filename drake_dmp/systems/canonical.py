@@ -11,9 +11,10 @@ With ``alpha_e = 0`` or nothing connected to ``coupling`` this is 2.3 verbatim.
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector
 
 from ..dmp.phase import phase, phase_rate
+from .collectable import LeafSystem
 from .common import STEP_FRACTIONS, check_positive, check_time_step, optional_tau, optional_vector
 
 

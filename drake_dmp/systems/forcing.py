@@ -17,9 +17,10 @@ from collections.abc import Callable
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import ValueProducer
 
 from ..dmp.dynamics import forcing
+from .collectable import LeafSystem, weak_method
 from .common import check_array
 
 ScalingFn = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -57,7 +58,7 @@ class ForcingTerm(LeafSystem):
         self._scaling_cache = self.DeclareCacheEntry(
             "scaling (S, b) of the forcing term for the current goal",
             ValueProducer(allocate=lambda: AbstractValue.Make((np.eye(dim), np.zeros(dim))),
-                          calc=self._calc_scaling),
+                          calc=weak_method(self._calc_scaling)),
             {self.goal_port.ticket()})
         self.forcing_port = self.DeclareVectorOutputPort(
             "forcing", self.phases * dim + (self.default_goal.size if with_goal else 0), self._calc_forcing,

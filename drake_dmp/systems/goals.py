@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
-from pydrake.systems.framework import LeafSystem
 
 from ..dmp import rotations, so3
+from .collectable import LeafSystem
 
 
 def euler_near(rotation, reference) -> np.ndarray:

@@ -10,9 +10,9 @@ on ``y`` (goal 0) and this stateless system turns ``(y, y')`` into the orientati
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
 from ..dmp import so3
+from .collectable import LeafSystem
 from .rotation import _declare_orientation_outputs
 
 

@@ -13,9 +13,9 @@ from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import LeafSystem
 
 from ..errors import ParameterError, field_error
+from .collectable import LeafSystem
 from .common import check_array
 
 AXES = ("x", "y", "z")

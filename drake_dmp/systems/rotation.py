@@ -32,12 +32,13 @@ import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
 from pydrake.math import RollPitchYaw, RotationMatrix
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, ValueProducer
 
 from ..dmp import rotations, so3
 from ..dmp.dynamics import thesis_step, transformation_acceleration
 from ..dmp.rollout import omega_from_euler_rates
 from ..errors import ParameterError, field_error
+from .collectable import LeafSystem, weak_method
 from .common import (
     TransformationDynamics,
     check_array,
@@ -110,11 +111,11 @@ class RotationalTransformationSystem(LeafSystem):
             self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
         self._rotation_cache = self.DeclareCacheEntry(
             "rotation matrix of the state", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.eye(3)), calc=self._calc_rotation),
+                allocate=lambda: AbstractValue.Make(np.eye(3)), calc=weak_method(self._calc_rotation)),
             {self.all_state_ticket()})
         self._goal_cache = self.DeclareCacheEntry(
             "goal rotation (9, row-major) and quaternion (4)", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros(13)), calc=self._calc_goal),
+                allocate=lambda: AbstractValue.Make(np.zeros(13)), calc=weak_method(self._calc_goal)),
             {self.goal_port.ticket()})
         _declare_orientation_outputs(self, self.rotation, self.angular_velocity, {self.all_state_ticket()})
         self.angular_acceleration_port = self.DeclareVectorOutputPort(

@@ -10,9 +10,10 @@ from __future__ import annotations
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector
 
 from ..dmp.dynamics import thesis_step, transformation_acceleration
+from .collectable import LeafSystem
 from .common import (
     TransformationDynamics,
     check_array,

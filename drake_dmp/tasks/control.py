@@ -15,8 +15,9 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
-from pydrake.systems.framework import LeafSystem
 from pydrake.trajectories import PiecewisePose
+
+from ..systems.collectable import LeafSystem
 
 
 class PoseSource(LeafSystem):

@@ -11,6 +11,7 @@ discrete mode, two steps per diff-IK period, with only the task arm active.
 from __future__ import annotations
 
 import dataclasses as dc
+import gc
 import json
 import logging
 import time
@@ -251,6 +252,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     """
     opts = dc.replace(options or ExecutionOptions(), **option_fields)
     pert = perturbation or Perturbation()
+    gc.collect()  # frees earlier runs' diagrams (reference cycles; decisions: "Long runs")
     setup = _setup(task, scenario, demo, pert)
     side = setup.side
     probe = build_rig(setup.run_scenario, side)

@@ -36,7 +36,7 @@ import numpy as np
 from pydrake.geometry import Rgba, Sphere
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.visualization import MeshcatPoseSliders
 
 from ..demonstrations.io import save_demonstration
@@ -49,6 +49,7 @@ from ..station.controllers import initial_gripper_width
 from ..station.monitor import IK_STATUS_FIELDS
 from ..station.scenario import Scenario, as_scenario
 from ..station.visualization import save_recording, start_meshcat, start_recording
+from ..systems.collectable import LeafSystem
 from .operator import THESIS_STEP
 
 _UNREACHABLE = IK_STATUS_FIELDS.index("unreachable")
