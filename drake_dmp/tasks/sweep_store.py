@@ -4,8 +4,9 @@
 ``demos/<task>.npz`` (with ``.segments.json``) and ``models/<task>.json`` the recorded
 demonstrations and their models; the cases of a run and of its resumption are built from these
 files alike, so both run the same plan on the same inputs.  ``results.csv`` gets one row per case
-as the case finishes (flushed); a resumed sweep runs only the cases not in it.  At the end the CSV
-is rewritten in plan order (atomically) and ``summary.md`` written from it.
+as the case finishes (flushed); a resumed sweep runs only the cases not in it, and again those
+whose row is an error row.  At the end the CSV is rewritten in plan order (atomically) and
+``summary.md`` written from it.
 """
 
 from __future__ import annotations
@@ -114,15 +115,19 @@ def _cases(out: Path, params: SweepParams, triples) -> list[Case]:
 
 def run_pending(out, cases: list[Case], workers: int | None = None, scheduler: str | None = None,
                 progress: bool = True, say: Callable[[str], None] = log.info, run=None) -> list[dict]:
-    """Run the cases of ``cases`` not yet in ``out``'s CSV, appending each row as it finishes; then
+    """Run the cases of ``cases`` not yet in ``out``'s CSV, or there only as an error row (its run
+    raised or its worker died: the row is replaced), appending each row as it finishes; then
     rewrite the CSV in plan order and write the summary.  Returns every row of the sweep (typed)."""
     out = Path(out)
     path = out / RESULTS
-    done = _rows(path)
-    write_csv(list(done.values()), path)  # drops a row cut short by a killed run
+    rows = _rows(path)
+    done = {k: r for k, r in rows.items() if not r.get("error")}
+    write_csv(list(done.values()), path)  # drops a row cut short by a killed run, and error rows
     todo = [c for c in cases if c.key not in done]
-    if done:
-        say(f"resuming {out}: {len(cases) - len(todo)} of {len(cases)} cases done, running {len(todo)}")
+    if rows:
+        retried = len(rows) - len(done)
+        say(f"resuming {out}: {len(cases) - len(todo)} of {len(cases)} cases done, running {len(todo)}"
+            + (f" ({retried} of them after an error)" if retried else ""))
     with open(path, "a", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
 
@@ -152,7 +157,8 @@ def _key(row: dict) -> tuple[str, str, int]:
 
 
 def _rows(path: Path) -> dict:
-    """The complete rows of the CSV at ``path`` by case key, as text; the first of duplicates."""
+    """The complete rows of the CSV at ``path`` by case key, as text; of duplicates the first that
+    is not an error row (else the first)."""
     if not path.exists():
         return {}
     rows = {}
@@ -161,9 +167,11 @@ def _rows(path: Path) -> dict:
             if any(r.get(k) is None for k in COLUMNS):
                 continue  # cut short
             try:
-                rows.setdefault(_key(r), r)
+                key = _key(r)
             except ValueError:
                 continue
+            if key not in rows or (rows[key].get("error") and not r.get("error")):
+                rows[key] = r
     return rows
 
 

@@ -69,3 +69,30 @@ def test_a_dying_worker_process_loses_no_case():
     assert sorted(seen) == list(range(6))  # each case reported once
     assert [r["success"] for r in rows] == [True, True, False, True, True, True]
     assert rows[2]["reason"] == "error" and "died in 3 runs" in rows[2]["error"]
+
+
+def succeed(case):
+    return {"task": case.task, "set": case.set, "seed": case.seed, "success": True, "reason": ""}
+
+
+def test_resume_reruns_error_rows_without_duplicates(tmp_path):
+    from drake_dmp.tasks.sweep_store import run_pending
+    from drake_dmp.tasks.validate import COLUMNS, error_row, write_csv
+
+    cases = [FakeCase("reach", "start", seed) for seed in range(3)]
+    blank = dict.fromkeys(COLUMNS, "")
+    write_csv([{**blank, **succeed(cases[0])},
+               {**blank, **error_row(cases[1], "BrokenProcessPool: the worker process died in 3 runs")}],
+              tmp_path / "results.csv")
+    ran, said = [], []
+
+    def run(case):
+        ran.append(case.seed)
+        return succeed(case)
+
+    rows = run_pending(tmp_path, cases, workers=1, progress=False, say=said.append, run=run)
+    assert sorted(ran) == [1, 2]  # the error row's case again, the missing one; not the done one
+    assert keys(tmp_path) == [c.key for c in cases]  # each case once, in plan order
+    assert all(r["success"] and not r["error"] for r in rows)
+    assert "1 of them after an error" in said[0]
+    assert run_pending(tmp_path, cases, workers=1, progress=False, run=run) and sorted(ran) == [1, 2]
