@@ -70,22 +70,21 @@ def simulate_command(args) -> int:
     pert = Perturbation("cli", args.seed, start_offset=tuple(args.start_offset or (0.0,) * 6),
                         cubes_xy=tuple(tuple(c) for c in (args.cube_xy or ())),
                         target_xy=tuple(args.target_xy) if args.target_xy else None)
-    meshcat = None
-    if args.html:
-        from ..reports.replay import new_meshcat
-
-        meshcat = new_meshcat()
+    meshcat = _meshcat(args, np.asarray(demo.positions), pert)
     with _video(args.video, camera) as video:
         out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
                       coupling=args.phase_stop, video=video)
     if video is not None:
         _say(f"wrote {video.path} ({video.frames} frames, {video.camera.width}x{video.camera.height} "
              f"at {video.camera.fps:g} fps)")
-    if args.html:
-        from ..reports.replay import write_html
+    if meshcat is not None:
         from ..reports.views import dress_run
 
-        write_html(meshcat, args.html, **dress_run(meshcat, out, np.asarray(demo.positions), pert))
+        dressed = dress_run(meshcat, out, np.asarray(demo.positions), pert)  # the caption has the outcome now
+    if args.html:
+        from ..reports.replay import write_html
+
+        write_html(meshcat, args.html, **dressed)
     if args.figures:
         for f in _figures(args.task, model, demo, demo, out, Path(args.figures), "this run"):
             _say(f"wrote {f}")
@@ -105,7 +104,25 @@ def simulate_command(args) -> int:
             print(f"  endpoint {1000 * out.reach.position_error:.1f} mm from grasp-ready, "
                   f"tool axis {out.reach.pointing_error_deg:.1f} deg from vertical")
         print(f"  simulated {out.sim_seconds:.1f} s in {out.wall_seconds:.1f} s")
+    if args.meshcat and sys.stdin.isatty():
+        input(f"the run stays on {meshcat.web_url()}; press Enter to exit ")
     return 0 if out.success else 1
+
+
+def _meshcat(args, demonstration, perturbation):
+    """The Meshcat of ``--meshcat`` (live: its address is printed, the caption and the demonstration's
+    path shown before the run) and/or ``--html`` (recorded); None without either."""
+    if not (args.meshcat or args.html):
+        return None
+    from ..reports.replay import new_meshcat
+
+    meshcat = new_meshcat()
+    if args.meshcat:
+        from ..reports.views import announce_run
+
+        _say(f"watch the run at {meshcat.web_url()}")
+        announce_run(meshcat, args.task, demonstration, perturbation)
+    return meshcat
 
 
 def _video_camera(args):
@@ -161,7 +178,7 @@ def demo_command(args) -> int:
     from ..demonstrations.io import save_demonstration
     from ..reports.replay import new_meshcat, write_diagram, write_html
     from ..reports.video import VideoWriter
-    from ..reports.views import draw_paths, dress_run
+    from ..reports.views import draw_paths, dress_run, show_caption
     from ..station.scenario import load_scenario
     from ..station.video_camera import VideoCamera
     from ..tasks.demonstrator import record, save_segments
@@ -176,9 +193,11 @@ def demo_command(args) -> int:
     _say(f"[1/5] recording a scripted {task} demonstration (seed {args.seed}) on the default scene ...")
     mc = new_meshcat()
     rec = record(task, scenario, args.seed, meshcat=mc, recording=True)
+    title = f"{task}: scripted demonstration (seed {args.seed})"
+    legend = draw_paths(mc, demonstration=np.asarray(rec.demo.positions))
+    show_caption(mc, title, paths=["demonstration"])
     files = [save_demonstration(rec.demo, out / "demonstration.csv"),
-             write_html(mc, out / "demonstration.html", title=f"{task}: scripted demonstration (seed {args.seed})",
-                        legend=draw_paths(mc, demonstration=np.asarray(rec.demo.positions)))]
+             write_html(mc, out / "demonstration.html", title=title, legend=legend)]
     save_segments(rec.segments, out / "demonstration.csv.segments.json")  # simulate --demo reads it
     files.append(out / "demonstration.csv.segments.json")
     _say(f"      {rec.demo.n_samples} samples over {rec.demo.duration:.1f} s")
@@ -248,6 +267,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--target-xy", type=floats(2), default=None, metavar="X,Y")
     s.add_argument("--start-offset", type=floats(3, 6), default=None, metavar="DX,DY,DZ[,DROLL,DPITCH,DYAW]")
     s.add_argument("--html", default=None, metavar="FILE", help="write a Meshcat replay")
+    s.add_argument("--meshcat", action="store_true",
+                   help="show the run live in Meshcat (its address is printed), captioned, with the paths")
     s.add_argument("--figures", default=None, metavar="DIR",
                    help="write the thesis's figures of this run (paths.png, monitor.png) into DIR")
     s.add_argument("--video", default=None, metavar="FILE.mp4|FILE.gif",

@@ -2,10 +2,12 @@
 
 * :func:`draw_paths` draws the demonstration's endpoint path next to the DMP's as thin tubes
   (``Meshcat.SetTriangleMesh``; WebGL draws ``SetLine`` one pixel wide whatever width is asked);
-* :func:`dress_html` adds to a ``Meshcat.StaticHtml()`` page a title box (task, perturbation,
-  outcome and the paths' legend) and a script that honours ``?t=SECONDS`` in the page's address:
-  the animation is paused at that time, so a link (or a headless browser's screenshot) can show
-  one moment of a run.
+* :func:`show_caption` puts the run's caption (task, perturbation, outcome, the paths' legend) in
+  the 3-D scene, as a picture on a quad that rides with the camera (Meshcat has no text object):
+  it is seen live and, being part of the scene tree, in the ``StaticHtml()`` replays;
+* :func:`dress_html` adds to a ``Meshcat.StaticHtml()`` page a title box (the same caption, as
+  searchable text) and a script that honours ``?t=SECONDS`` in the page's address: the animation
+  is paused at that time, so a link (or a headless browser's screenshot) can show one moment.
 
 The camera is framed by :func:`drake_dmp.station.camera.frame_station` when the station is built.
 """
@@ -13,6 +15,8 @@ The camera is framed by :func:`drake_dmp.station.camera.frame_station` when the 
 from __future__ import annotations
 
 import html
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
@@ -138,29 +142,33 @@ def describe_perturbation(perturbation) -> str:
     return f"perturbation {perturbation.set}: " + ("; ".join(parts) or "none")
 
 
-def run_caption(outcome, perturbation=None) -> tuple[str, list[str]]:
-    """``(title, lines)`` of a task run's replay: the task, the perturbation and the outcome."""
+def run_caption(outcome, perturbation=None, task: str | None = None) -> tuple[str, list[str]]:
+    """``(title, lines)`` of a task run, live and in its replay: the task, the perturbation and the
+    outcome (``outcome=None``: the run of ``task`` is still going)."""
+    lines = [] if perturbation is None else [describe_perturbation(perturbation)]
+    if outcome is None:
+        return task, lines + ["outcome: running ..."]
     verdict = "success" if outcome.success else f"FAILURE {outcome.reason}".rstrip()
     cubes = ", ".join(f"{c.name} {1000.0 * c.error_xy:.0f} mm" for c in outcome.cubes if c.error_xy is not None)
-    lines = [] if perturbation is None else [describe_perturbation(perturbation)]
     lines.append(f"outcome: {verdict}" + (f" (cube to target: {cubes})" if cubes else ""))
     return outcome.task, lines
 
 
 def dress_run(meshcat, outcome, demonstration=None, perturbation=None) -> dict:
-    """Draw a task run's paths in ``meshcat`` and return the keyword arguments of
-    :func:`drake_dmp.reports.replay.write_html` that caption it.
+    """Draw a task run's paths and its caption (:func:`run_caption`, :func:`show_caption`) in
+    ``meshcat`` (live, or recorded); return the keyword arguments of
+    :func:`drake_dmp.reports.replay.write_html` that put the same caption in the replay's title box.
 
     Parameters
     ----------
     meshcat : pydrake.geometry.Meshcat
-        The Meshcat that recorded the run.
+        The Meshcat that recorded (or shows) the run.
     outcome : Outcome
         What :func:`drake_dmp.tasks.execution.execute` returned (its log holds the executed path).
     demonstration : numpy.ndarray or None
         The demonstration's endpoint positions ``(T, 3)`` in the world frame.
     perturbation : Perturbation or None
-        The run's perturbation, named in the title box.
+        The run's perturbation, named in the caption.
 
     Returns
     -------
@@ -168,6 +176,108 @@ def dress_run(meshcat, outcome, demonstration=None, perturbation=None) -> dict:
         ``title``, ``lines`` and ``legend`` for ``write_html``.
     """
     executed = None if outcome.log is None else np.asarray(outcome.log.endpoint.positions)
-    legend = draw_paths(meshcat, demonstration=demonstration, dmp=executed)
+    paths = {"demonstration": demonstration, "dmp": executed}
+    legend = draw_paths(meshcat, **paths)
     title, lines = run_caption(outcome, perturbation)
+    show_caption(meshcat, title, lines, [name for name, p in paths.items() if p is not None])
     return {"title": title, "lines": lines, "legend": legend}
+
+
+def announce_run(meshcat, task: str, demonstration=None, perturbation=None) -> None:
+    """Before a live run of ``task``: its caption, the outcome still to come, and the demonstration's
+    path (:func:`dress_run` completes both when the run is over)."""
+    draw_paths(meshcat, demonstration=demonstration)
+    title, lines = run_caption(None, perturbation, task)
+    show_caption(meshcat, title, lines, ["demonstration"] if demonstration is not None else [])
+
+
+CAPTION = "/Cameras/default/rotated/<object>/drake_dmp_caption"  # a child of the camera: rides with it
+#: The caption quad in the camera's frame (three.js: x right, y up, looking along -z) [m]: close to
+#: the camera, so that nothing in the scene is in front of it, centred, its bottom edge just above
+#: the bottom of a 75-degree view (the floor in front of the table); a picture pixel is
+#: ``CAPTION_SCALE`` wide (the font about 15 screen pixels high in an 800-pixel view), the quad at
+#: most ``CAPTION_MAX_WIDTH`` (about half of a 1280 x 800 view).
+CAPTION_DEPTH = 0.3
+CAPTION_BOTTOM = -0.215
+CAPTION_SCALE = 3.9e-4
+CAPTION_MAX_WIDTH = 0.40
+CAPTION_FONT = 22  # px of the rendered picture
+CAPTION_PAD = 10  # px
+
+
+def caption_picture(title: str, lines=(), paths=()):
+    """The caption as a ``PIL.Image`` (RGBA): ``title`` in bold, the ``lines``, then a legend entry
+    (a bar in the path's colour, its name) for each of ``paths`` (keys of :data:`PATH_STYLE`)."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    font = ImageFont.load_default(size=CAPTION_FONT)
+    rows = [(str(title), None, 1)] + [(str(x), None, 0) for x in lines]
+    rows += [(PATH_STYLE[name][1], PATH_STYLE[name][0], 0) for name in paths]
+    bar = 2 * CAPTION_FONT
+    probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
+    widths = [probe.textlength(text, font=font) + (bar + CAPTION_PAD if rgba else 0) + 2 * bold
+              for text, rgba, bold in rows]
+    step = round(1.35 * CAPTION_FONT)
+    size = (round(max(widths)) + 2 * CAPTION_PAD, step * len(rows) + 2 * CAPTION_PAD)
+    picture = Image.new("RGBA", size, (250, 250, 250, 255))
+    draw = ImageDraw.Draw(picture)
+    for k, (text, rgba, bold) in enumerate(rows):
+        x, y = CAPTION_PAD, CAPTION_PAD + k * step
+        if rgba is not None:
+            colour = tuple(round(255 * c) for c in rgba[:3])
+            draw.rectangle((x, y + step // 2 - 3, x + bar, y + step // 2 + 3), fill=colour)
+            x += bar + CAPTION_PAD
+        draw.text((x, y), text, font=font, fill=(17, 17, 17, 255), stroke_width=bold, stroke_fill=(17, 17, 17, 255))
+    return picture
+
+
+def caption_size(picture) -> tuple[float, float]:
+    """Width and height [m] of the caption quad showing ``picture``."""
+    width = min(CAPTION_SCALE * picture.width, CAPTION_MAX_WIDTH)
+    return width, width * picture.height / picture.width
+
+
+def _quad_files(picture, folder: Path) -> Path:
+    """An OBJ quad of :func:`caption_size` in its x-y plane, textured with ``picture`` (PNG, MTL)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    picture.save(folder / "caption.png")
+    # emissive only (no diffuse, no specular): the picture's colours whatever the scene's lights
+    (folder / "caption.mtl").write_text("newmtl caption\nKa 0 0 0\nKd 0 0 0\nKs 0 0 0\nKe 1 1 1\nd 1\n"
+                                        "map_Kd caption.png\nmap_Ke caption.png\n")
+    w, h = (x / 2.0 for x in caption_size(picture))
+    (folder / "caption.obj").write_text(
+        "mtllib caption.mtl\nusemtl caption\n"
+        f"v {-w} {-h} 0\nv {w} {-h} 0\nv {w} {h} 0\nv {-w} {h} 0\n"
+        "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+        "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n")
+    return folder / "caption.obj"
+
+
+def show_caption(meshcat, title: str, lines=(), paths=(), folder=None):
+    """Show the caption of :func:`caption_picture` in ``meshcat``'s scene, at the bottom of the view.
+
+    Parameters
+    ----------
+    meshcat : pydrake.geometry.Meshcat
+        The live or recording Meshcat; a second call replaces the caption (e.g. with the outcome).
+    title, lines, paths
+        As for :func:`caption_picture`.
+    folder : path-like or None
+        Where to keep the quad's OBJ, MTL and PNG (default: a temporary folder, removed once
+        Meshcat has read them).
+
+    Returns
+    -------
+    PIL.Image.Image
+        The caption's picture.
+    """
+    from pydrake.geometry import Mesh
+    from pydrake.math import RigidTransform
+
+    picture = caption_picture(title, lines, paths)
+    with tempfile.TemporaryDirectory(prefix="drake_dmp_caption_") as tmp:
+        obj = _quad_files(picture, Path(tmp if folder is None else folder))
+        meshcat.SetObject(CAPTION, Mesh(str(obj)))  # Meshcat keeps the files' contents
+    meshcat.SetTransform(CAPTION, RigidTransform([0.0, CAPTION_BOTTOM + caption_size(picture)[1] / 2.0,
+                                                  -CAPTION_DEPTH]))
+    return picture

@@ -1,9 +1,11 @@
 """Replays in a real browser: headless Chromium opens an HTML replay offline and takes screenshots.
 
 The replay is a 1.5-s station run (the left hand moves over the table) with the task camera, the
-paths and a title.  Checked from the pictures: the table and the hand are drawn where the camera
-puts them (pixels there differ from a picture of the empty scene from the same camera), the scene
-fills a good part of the picture, and the pictures at two animation times (``?t=``) differ.
+paths, a title box and the caption in the scene.  Checked from the pictures: the table and the
+hand are drawn where the camera puts them (pixels there differ from a picture of the empty scene
+from the same camera), the scene fills a good part of the picture, the pictures at two animation
+times (``?t=``) differ, and the caption is drawn, light with dark text, where it rides with the
+camera: below the table, clear of the robot.
 
 Without Chromium the test skips saying so; under CI (``CI=true``) it fails instead.
 """
@@ -34,6 +36,7 @@ CHANGED = 0.06  # a pixel "differs" when a colour channel differs by more than t
 #: picture (with Meshcat's default camera: 4.8 %), the two times on about 9 %.
 MIN_SCENE_FRACTION = 0.2
 MIN_MOTION_FRACTION = 0.02
+CAPTION = ("browser test", ["perturbation: none", "outcome: the hand moved"], ["demonstration", "dmp"])
 
 
 def _chromium() -> str:
@@ -81,6 +84,7 @@ def shots(tmp_path_factory):
     meshcat.PublishRecording()
     line = X0.translation() + np.linspace(0.0, 1.0, 30)[:, None] * MOVE
     legend = views.draw_paths(meshcat, demonstration=line, dmp=line + [0.0, 0.0, 0.02])
+    views.show_caption(meshcat, *CAPTION)
     replay = write_html(meshcat, folder / "replay.html", title="browser test",
                         lines=["perturbation: none", "outcome: the hand moved"], legend=legend)
     empty = new_meshcat()
@@ -132,3 +136,27 @@ def test_without_chromium_it_skips_saying_why_but_fails_under_ci(monkeypatch):
     monkeypatch.delenv("CI")
     with pytest.raises(pytest.skip.Exception, match="no Chromium on PATH"):
         _chromium()
+
+
+def caption_box(width: int = WIDTH, height: int = HEIGHT, fov_deg: float = 75.0):
+    """The caption's pixel rectangle ``(col0, row0, col1, row1)`` from its place in the camera frame."""
+    w, h = views.caption_size(views.caption_picture(*CAPTION))
+    tan_v = np.tan(np.radians(fov_deg) / 2.0) * views.CAPTION_DEPTH
+    tan_h = tan_v * width / height
+    cols = [(1.0 + x / tan_h) * width / 2.0 for x in (-w / 2.0, w / 2.0)]
+    rows = [(1.0 - y / tan_v) * height / 2.0 for y in (views.CAPTION_BOTTOM + h, views.CAPTION_BOTTOM)]
+    return round(cols[0]), round(rows[0]), round(cols[1]), round(rows[1])
+
+
+def test_the_caption_is_drawn_readable_below_the_robot(shots):
+    pictures, (p_WC, p_WT), station, hand, _ = shots
+    c0, r0, c1, r1 = caption_box()
+    assert 0 <= c0 < c1 <= WIDTH and 0 <= r0 < r1 <= HEIGHT
+    inner = pictures["start"][r0 + 5:r1 - 5, c0 + 5:c1 - 5]
+    light, dark = inner.min(axis=-1) > 0.8, inner.max(axis=-1) < 0.35
+    assert light.mean() > 0.6, f"the caption's box is light on only {light.mean():.0%} of its place"
+    assert 0.01 < dark.mean() < 0.4, f"dark (text) pixels: {dark.mean():.1%} of the caption"
+    table = station.scenario.table
+    for point in ((*table.xy, table.height), hand, station.initial_endpoint_pose("right").translation()):
+        col, row = project([point], p_WC, p_WT, WIDTH, HEIGHT)[0]
+        assert not (c0 <= col <= c1 and r0 <= row <= r1), f"the caption covers {point}"

@@ -75,3 +75,27 @@ def test_a_run_is_captioned_with_its_task_perturbation_and_outcome():
     assert kw["lines"][1] == "outcome: FAILURE cube short of the target (cube to target: blue 12 mm)"
     assert len(kw["legend"]) == 2 and "demonstration" in kw["legend"][0] and "DMP" in kw["legend"][1]
     assert meshcat.HasPath(f"{views.PATHS}/demonstration") and meshcat.HasPath(f"{views.PATHS}/dmp")
+    assert meshcat.HasPath(views.CAPTION)  # the same caption in the scene
+
+
+def test_the_caption_picture_has_the_title_lines_and_legend_colours():
+    picture = np.asarray(views.caption_picture("reach", ["perturbation nominal: none", "outcome: running ..."],
+                                               ["demonstration", "dmp"]).convert("RGB"), dtype=float)
+    rows = 1 + 2 + 2
+    assert picture.shape[0] == rows * round(1.35 * views.CAPTION_FONT) + 2 * views.CAPTION_PAD
+    assert (picture.min(axis=-1) < 80).mean() > 0.02  # dark text on the light box
+    for name in ("demonstration", "dmp"):
+        rgb = 255 * np.asarray(views.PATH_STYLE[name][0][:3])
+        assert (np.abs(picture - rgb).max(axis=-1) < 2).sum() > 50, f"no legend bar of {name}"
+
+
+def test_the_caption_is_a_textured_quad_riding_with_the_camera(tmp_path):
+    from drake_dmp.reports.replay import new_meshcat
+
+    meshcat = new_meshcat()
+    picture = views.show_caption(meshcat, "push-one", ["outcome: success"], ["dmp"], folder=tmp_path)
+    assert meshcat.HasPath(views.CAPTION) and views.CAPTION.startswith("/Cameras/default/")
+    assert "map_Kd caption.png" in (tmp_path / "caption.mtl").read_text()
+    assert (tmp_path / "caption.obj").read_text().count("\nf ") == 2 and picture.size[0] > picture.size[1]
+    views.show_caption(meshcat, "push-one", ["outcome: FAILURE"])  # replaced, e.g. once the outcome is known
+    assert meshcat.HasPath(views.CAPTION) and len(meshcat.StaticHtml()) > 1e5
