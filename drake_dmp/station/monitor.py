@@ -41,7 +41,8 @@ from pydrake.multibody.inverse_kinematics import (
     DifferentialInverseKinematicsStatus,
     DoDifferentialInverseKinematics,
 )
-from pydrake.systems.framework import LeafSystem
+
+from ..systems.collectable import LeafSystem
 
 log = logging.getLogger(__name__)
 
