@@ -7,12 +7,16 @@ the obstacles, returning the acceleration ``c`` [m/s^2] that is *added* to ``dv/
 and the station's obstacle system call these same functions.
 
 * :func:`signed_distance_coupling`: any geometry, from signed distances and their gradients;
-* :func:`park_coupling`: dynamic potential field of point obstacles (Park et al. 2008);
-* :func:`steering_coupling`: steering angle, 3-D (Hoffmann et al. 2009);
-* :func:`volumetric_coupling`: superquadric isopotential, velocity-dependent (Ginesi et al. 2019).
+* :func:`park_coupling`: dynamic potential field of point obstacles (Park et al. 2008, "Movement
+  reproduction and obstacle avoidance with dynamic movement primitives and potential fields");
+* :func:`steering_coupling`: steering angle, 3-D (Hoffmann et al. 2009, "Biologically-inspired
+  dynamical systems for movement generation: automatic real-time goal adaptation and obstacle
+  avoidance");
+* :func:`volumetric_coupling`: superquadric isopotential, velocity-dependent (Ginesi et al. 2019,
+  "Dynamic Movement Primitives: Volumetric Obstacle Avoidance").
 
 Convergence to the goal is kept the way the papers keep it: every term vanishes at rest
-(``v = 0``), so the goal stays the only equilibrium once the forcing has decayed, and every
+(``v = 0``; the volumetric term's optional static part aside), so the goal stays the only equilibrium once the forcing has decayed, and every
 term is bounded (``max_acceleration``).  :func:`signed_distance_coupling` moreover never does
 positive work (``v . c <= 0``): the transformation system's energy
 ``alpha_y_dot alpha_y |g - y|^2 / (2 tau^2) + |v|^2 / 2`` cannot grow through it.
@@ -95,6 +99,13 @@ def _perpendicular(unit: np.ndarray) -> np.ndarray:
     axis[int(np.argmin(np.abs(unit)))] = 1.0
     out = np.cross(unit, axis)
     return out / np.linalg.norm(out)
+
+
+def _relative(position, velocity, centers):
+    """``(v, y - o_k (K, 3), |v|, |y - o_k| (K,))`` of a state and ``K`` point obstacles."""
+    v = np.asarray(velocity, dtype=float).reshape(3)
+    rel = np.asarray(position, dtype=float) - np.asarray(centers, dtype=float).reshape(-1, 3)
+    return v, rel, float(np.sqrt(v @ v)), np.sqrt((rel * rel).sum(axis=1))
 
 
 def _bounded(c: np.ndarray, max_acceleration: float) -> np.ndarray:
@@ -205,10 +216,8 @@ def steering_coupling(position, velocity, centers, *, gamma: float = 1000.0, bet
     ndarray, shape (3,)
         The acceleration [m/s^2] to add to ``dv/dt``.
     """
-    v = np.asarray(velocity, dtype=float).reshape(3)
-    to = np.asarray(centers, dtype=float).reshape(-1, 3) - np.asarray(position, dtype=float)
-    speed = float(np.sqrt(v @ v))
-    dist = np.sqrt(np.einsum("ij,ij->i", to, to))
+    v, rel, speed, dist = _relative(position, velocity, centers)
+    to = -rel
     keep = dist > 0.0
     if speed == 0.0 or not keep.any():
         return np.zeros(3)
@@ -258,10 +267,7 @@ def park_coupling(position, velocity, centers, radii=None, *, gain: float = 1.0,
     ndarray, shape (3,)
         The acceleration [m/s^2] to add to ``dv/dt``.
     """
-    v = np.asarray(velocity, dtype=float).reshape(3)
-    rel = np.asarray(position, dtype=float) - np.asarray(centers, dtype=float).reshape(-1, 3)
-    speed = float(np.sqrt(v @ v))
-    dist = np.sqrt(np.einsum("ij,ij->i", rel, rel))
+    v, rel, speed, dist = _relative(position, velocity, centers)
     if speed == 0.0 or not (dist > 0.0).any():
         return np.zeros(3)
     unit_v = v / speed
