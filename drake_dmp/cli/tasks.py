@@ -100,7 +100,7 @@ def simulate_command(args) -> int:
     else:
         print(f"{args.task}: {'success' if out.success else 'FAILURE'} {out.reason}".rstrip())
         for name, err in result["cube_errors"].items():
-            print(f"  {name}: {1000 * err:.1f} mm from the target centre")
+            print(f"  {name}: {1000 * err:.1f} mm from its slot in the target area")
         if out.reach is not None:
             print(f"  endpoint {1000 * out.reach.position_error:.1f} mm from grasp-ready, "
                   f"tool axis {out.reach.pointing_error_deg:.1f} deg from vertical")

@@ -23,6 +23,7 @@ from ..dmp.learn import fit
 from ..dmp.model import DmpModel
 from ..dmp.phase import tau_for
 from ..errors import ParameterError, UnreachableGoalError, field_error
+from ..station.ik import arm_ik_guesses
 from ..station.scenario import apply_overrides, placement_overrides, scenario_from_yaml
 from ..station.workspace import reach_margin
 from ..systems.builder import build_dmp_diagram
@@ -34,7 +35,7 @@ from .perturbations import Perturbation
 from .rig import TaskLog, build_rig
 from .scene import scene_geometry, task_scene
 from .sequence import plan_sequence
-from .specs import REGRESSION, Tool, spec, target_slots, task_cubes
+from .specs import REGRESSION, Tool, cube_slots, spec, task_cubes
 
 log = logging.getLogger(__name__)
 SETTLE = 1.5  # s simulated after the DMP's duration
@@ -73,12 +74,16 @@ class Outcome:
     warnings: list = field(default_factory=list)
 
     def as_json(self) -> dict:
-        """The outcome as JSON-ready values; a number that does not exist (no cube moved) is None."""
+        """The outcome as JSON-ready values; a number that does not exist (no cube moved) is None.
+
+        ``cube_errors`` are each cube's distance [m] from its own slot (``cube_slots``, world xy).
+        """
         errs = [c.error_xy for c in self.cubes]
         return {
             "success": bool(self.success), "task": self.task, "reason": self.reason,
             "feasible": bool(self.feasible),
             "cube_errors": {c.name: c.error_xy for c in self.cubes},
+            "cube_slots": {c.name: list(c.slot_xy) for c in self.cubes},
             "cube_error_max": max(errs) if errs else None,
             "cube_error_mean": float(np.mean(errs)) if errs else None,
             "cubes": [success.as_dict(c) for c in self.cubes],
@@ -193,6 +198,17 @@ def command_dmp(model, X0: RigidTransform, goal, R_goal, scenario, coupling: boo
                              time_step=dmp_step(model, scenario, dmp_time_step))
 
 
+def start_configuration(probe, start_offset) -> np.ndarray:
+    """The task arm's angles at the initial endpoint pose moved by ``start_offset`` (see :func:`offset_pose`).
+
+    The IK solution nearest the initial angles; when the local solve from them fails, the
+    station's further guesses (:func:`~drake_dmp.station.ik.arm_ik_guesses`) are tried.  Raises
+    :class:`UnreachableGoalError` when no configuration within the joint limits reaches the pose.
+    """
+    return probe.solve_ik(offset_pose(probe.endpoint_pose(), start_offset), probe.initial_arm(),
+                          guesses=arm_ik_guesses(probe.station, probe.side))
+
+
 @dataclass(frozen=True)
 class ExecutionOptions:
     """How :func:`execute` runs a task, beside the task, scene, model and perturbation.
@@ -257,7 +273,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     X0, q_start = probe.endpoint_pose(), None
     if any(pert.start_offset):
         try:
-            q_start = probe.solve_ik(offset_pose(X0, pert.start_offset), probe.initial_arm())
+            q_start = start_configuration(probe, pert.start_offset)
         except UnreachableGoalError as exc:
             return Outcome(task, False, f"infeasible start: {exc}", feasible=False)
         X0 = probe.endpoint_pose(q_start)
@@ -363,11 +379,10 @@ def judge(task: str, run: TaskLog, geometry, rig, side: str, goal_height: float,
                                     geometry, height=goal_height)
         ok, reason = reach.ok, "" if reach.ok else "endpoint not grasp-ready at the cube"
     else:
-        target = geometry.target
-        for k, _slot in zip(ks, target_slots(geometry, len(ks))):
+        for k, slot in cube_slots(task, geometry, ks).items():
             cube = run.cubes[names[k]]
             cubes.append(success.check_cube(names[k], cube.positions[-1], cube.orientations[-1],
-                                            geometry, target))
+                                            geometry, slot_xy=slot))
         ok = all(c.ok for c in cubes)
         reason = "" if ok else "cube not in the target area: " + ", ".join(c.name for c in cubes if not c.ok)
     if not limits.ok:
@@ -388,6 +403,8 @@ def run_case(case) -> dict:
                   coupling=case.coupling)
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)
+    row.pop("cube_slots", None)
+    row["cube_errors"] = json.dumps(row["cube_errors"]) if row["cube_errors"] else ""  # one CSV cell
     row["warnings"] = " | ".join(row["warnings"])  # one CSV cell
     if out.reach is not None:  # reach has no cube error; its numbers are the reach check's
         row["reach_position_error"] = out.reach.position_error

@@ -98,9 +98,10 @@ class Rig:
     def endpoint_pose(self, q_arm=None) -> RigidTransform:
         return self.station.initial_endpoint_pose(self.side, self.arm_q(q_arm))
 
-    def solve_ik(self, X_WE: RigidTransform, q_seed=None) -> np.ndarray:
-        """Arm angles placing the endpoint at ``X_WE`` (station IK, within joint limits)."""
-        return solve_arm_ik(self.station, self.side, X_WE, q_seed=self.arm_q(q_seed))
+    def solve_ik(self, X_WE: RigidTransform, q_seed=None, guesses=()) -> np.ndarray:
+        """Arm angles placing the endpoint at ``X_WE`` (station IK, within joint limits), nearest
+        ``q_seed``; ``guesses`` are further initial arm angles tried if the seed's solve fails."""
+        return solve_arm_ik(self.station, self.side, X_WE, q_seed=self.arm_q(q_seed), guesses=guesses)
 
     def run(self, duration: float, q_arm0=None, record=None) -> TaskLog:
         """Simulate ``duration`` seconds from the arm angles ``q_arm0`` (default: the scenario's).

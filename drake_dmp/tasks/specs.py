@@ -76,7 +76,7 @@ class Tool:
     floor_clearance: float = 0.007  # finger tips above the table while pushing
     open_width: float = 0.057
     closed_width: float = 0.0
-    preferred_yaw: float = 0.75 * np.pi  # heading of tool x at the start (right arm, neutral pose)
+    preferred_yaw: float = 0.75 * np.pi  # heading of tool x at the start (right arm, ready pose)
     shoulder_xy: tuple[float, float] = SHOULDER_XY["right"]  # the pushing arm's s1 axis
 
 
@@ -184,6 +184,19 @@ def target_slots(geometry: SceneGeometry, n: int) -> list[np.ndarray]:
     return [c + axis * s for s in np.linspace(-0.5 * span, 0.5 * span, n)]
 
 
+def cube_slots(name: str, geometry: SceneGeometry, cubes: list[int] | None = None) -> dict[int, np.ndarray]:
+    """The slot (target xy) of each cube task ``name`` moves, by cube index, in the order they are moved.
+
+    The ``k``-th of ``cubes`` (default :func:`task_cubes`: nearest to the target first) goes to
+    the ``k``-th of :func:`target_slots`; the demonstrator pushes it there and the judge measures
+    its error from there.  The reach task moves no cube: empty.
+    """
+    if name == "reach":
+        return {}
+    cubes = task_cubes(name, geometry) if cubes is None else list(cubes)
+    return dict(zip(cubes, target_slots(geometry, len(cubes))))
+
+
 def task_cubes(name: str, geometry: SceneGeometry) -> list[int]:
     """Indices of the cubes task ``name`` moves: the ones nearest to the target, nearest first."""
     s = spec(name)
@@ -205,13 +218,13 @@ def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool, cubes: list[i
     cubes = task_cubes(name, geometry) if cubes is None else list(cubes)
     if name == "reach":
         return reach_waypoints(geometry, tool, cubes[0])
-    slots = target_slots(geometry, len(cubes))
+    slots = cube_slots(name, geometry, cubes)
     if name in ("push-one", "push-two"):
         out: list[Waypoint] = []
-        for i, slot in zip(cubes, slots):
+        for i, slot in slots.items():
             out += push_waypoints(geometry, tool, i, slot, min_leg=min_leg)
         return out
-    return pick_place_waypoints(geometry, tool, cubes[0], slots[0])
+    return pick_place_waypoints(geometry, tool, cubes[0], slots[cubes[0]])
 
 
 def pick_place_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,

@@ -4,7 +4,8 @@ A task succeeds when every check below passes; each check returns its measured n
 a failure says *why* (a table row, a JSON field), not just "no".
 
 * cube in target: the centre **and** the whole footprint (the four bottom corners, projected on
-  the table) inside the target rectangle;
+  the table) inside the target rectangle; its error is measured from the cube's own slot in the
+  area (:func:`drake_dmp.tasks.specs.cube_slots`), the area's centre when none is given;
 * upright: the angle between the cube's z axis and the world's z axis below ``max_tilt_deg``
   (10 deg);
 * on the table: the centre at resting height (within ``z_tol``) and over the table top;
@@ -16,6 +17,7 @@ a failure says *why* (a table row, a JSON field), not just "no".
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -29,12 +31,14 @@ MAX_TILT_DEG = 10.0
 @dataclass(frozen=True)
 class CubeCheck:
     name: str
-    error_xy: float          # distance of the final centre to the target centre (m)
-    error: float             # 3-D distance of the final centre to the target centre on the table (m)
+    error_xy: float          # distance of the final centre to the cube's slot (m)
+    error: float             # 3-D distance of the final centre to the slot on the table (m)
     center_in: bool
     footprint_in: bool
     tilt_deg: float
     on_table: bool
+    slot_xy: tuple[float, float] = (math.nan, math.nan)  # where the cube should end (world xy, m)
+    center_error_xy: float = math.nan  # distance of the final centre to the target area's centre (m)
 
     @property
     def ok(self) -> bool:
@@ -42,11 +46,13 @@ class CubeCheck:
 
 
 def check_cube(name: str, p_WC, R_WC, geometry: SceneGeometry, target: Rect | None = None,
-               z_tol: float = 0.005) -> CubeCheck:
-    """Check one cube's final pose against the target area and the table."""
+               z_tol: float = 0.005, slot_xy=None) -> CubeCheck:
+    """Check one cube's final pose against the target area and the table; its error from ``slot_xy``
+    (default: the target area's centre)."""
     target = target or geometry.target
     p = np.asarray(p_WC, dtype=float)
-    goal = np.array([*target.center_xy, geometry.cube_center_z])
+    slot = np.asarray(target.center_xy if slot_xy is None else slot_xy, dtype=float)
+    goal = np.array([*slot, geometry.cube_center_z])
     tilt = tilt_deg(R_WC)
     # A tilted cube rests higher on an edge; "on the table" is judged for an upright cube only.
     on_table = bool(abs(p[2] - geometry.cube_center_z) <= z_tol and geometry.table.contains(p[:2]))
@@ -58,6 +64,8 @@ def check_cube(name: str, p_WC, R_WC, geometry: SceneGeometry, target: Rect | No
         footprint_in=bool(np.all(target.contains(footprint_xy(p, R_WC, geometry.cube_size)))),
         tilt_deg=tilt,
         on_table=on_table,
+        slot_xy=(float(slot[0]), float(slot[1])),
+        center_error_xy=float(np.linalg.norm(p[:2] - np.asarray(target.center_xy, dtype=float))),
     )
 
 

@@ -37,7 +37,9 @@ from .scene import scene_geometry, task_scene
 
 log = logging.getLogger(__name__)
 
-COLUMNS = ("task", "set", "seed", "success", "feasible", "reason", "cube_error_max", "cube_error_mean",
+#: ``cube_errors`` is a JSON object, each moved cube's distance [m] from its own slot;
+#: ``cube_error_max`` / ``cube_error_mean`` are over those distances.
+COLUMNS = ("task", "set", "seed", "success", "feasible", "reason", "cube_error_max", "cube_error_mean", "cube_errors",
            "reach_position_error", "reach_pointing_error_deg",
            "sim_seconds", "wall_seconds", "realtime_factor", "warnings", "error")
 #: Runs of a case whose worker process died, beyond the first, before it becomes an error row.

@@ -10,7 +10,7 @@ from drake_dmp.errors import ParameterError
 from drake_dmp.tasks import perturbations, success
 from drake_dmp.tasks.geometry import Rect, SceneGeometry
 from drake_dmp.tasks.operator import OperatorConfig, Waypoint, drive
-from drake_dmp.tasks.specs import Tool, task_waypoints, tool_down
+from drake_dmp.tasks.specs import Tool, cube_slots, target_slots, task_waypoints, tool_down
 
 GEOM = SceneGeometry(table_top_z=0.78, table=Rect((0.75, 0.0), (0.3, 0.6)), cube_size=(0.045, 0.028, 0.045),
                      cubes_xy=((0.65, 0.1), (0.65, -0.1)), target=Rect((0.8, -0.35), (0.075, 0.075)))
@@ -28,6 +28,25 @@ def test_cube_inside_target_iff_footprint_inside(dx, dy, yaw):
     assert c.footprint_in == bool(np.all(np.abs(corners - [0.8, -0.35]) <= 0.075))
     assert c.ok == c.footprint_in  # upright, resting: only the footprint decides
     assert c.error_xy == pytest.approx(np.hypot(dx, dy))
+
+
+def test_cube_error_is_measured_from_its_slot():
+    slot = (0.8, -0.38)
+    p = np.array([0.805, -0.38, GEOM.cube_center_z])
+    c = success.check_cube("c", p, np.eye(3), GEOM, slot_xy=slot)
+    assert c.error_xy == pytest.approx(0.005) and c.error == pytest.approx(0.005)
+    assert c.slot_xy == slot and c.center_error_xy == pytest.approx(np.hypot(0.005, 0.03))
+    assert success.check_cube("c", p, np.eye(3), GEOM).error_xy == pytest.approx(c.center_error_xy)
+
+
+def test_each_moved_cube_has_its_own_slot_in_the_order_pushed():
+    slots = cube_slots("push-two", GEOM)
+    assert list(slots) == [1, 0]  # blue (nearest the target) first
+    assert np.allclose(list(slots.values()), target_slots(GEOM, 2))
+    a, b = slots.values()
+    assert np.linalg.norm(a - b) > GEOM.cube_size[1]  # side by side, not on top of each other
+    assert np.allclose(cube_slots("push-one", GEOM)[1], GEOM.target.center_xy)
+    assert cube_slots("reach", GEOM) == {}
 
 
 def test_tilted_lifted_or_fallen_cube_fails():
