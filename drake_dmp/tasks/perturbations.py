@@ -14,8 +14,9 @@ seed gives the same case):
     about each Euler angle (thesis 3.2.3, last paragraph);
 ``start30``
     the same with up to 30 deg for the Euler components that barely change in the demonstration
-    (ibid.).  Some of these starts are outside the arm's reach (the neutral pose cannot tilt its
-    wrist 30 deg); execute reports them as infeasible, not as DMP failures.
+    (ibid.).  From the shipped scenes' ``ready`` pose every start of both sets is within reach
+    (``tests/tasks/test_start_poses.py``); a start no IK reaches (another scene's initial pose)
+    is reported by execute as infeasible, not as a DMP failure.
 ``placement``
     cubes and target where the demonstration never put them (beyond the thesis), executed by
     sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012) and roto-dilation

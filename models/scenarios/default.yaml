@@ -22,7 +22,7 @@ target_area:
   xy: [0.80, -0.35]
   size: [0.15, 0.15]
 baxter:
-  initial_pose: neutral
+  initial_pose: ready
   active_arms: [left, right]
 visualization:
   enable_meshcat_creation: false

@@ -15,5 +15,5 @@ target_area:
   xy: [0.62, -0.15]
   size: [0.15, 0.15]
 baxter:
-  initial_pose: neutral
+  initial_pose: ready
   active_arms: [left]

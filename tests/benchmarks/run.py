@@ -3,8 +3,8 @@
 Sections (``--only`` picks some; default all but ``soak``): ``translation`` and ``pose`` (ours vs
 pydmps and movement_primitives), ``scaling``, ``memory``, ``station`` (the contact options),
 ``tasks`` (real-time factor per task, and the plant-only limit), ``sweep`` (1 vs 2 workers),
-``profile``, ``lasa`` (the LASA handwriting set, extra ``[lasa]``) and ``soak`` (memory over many
-consecutive simulations).  Prints the tables and the speed and accuracy goals marked met / not
+``profile``, ``lasa`` (the LASA handwriting set, extra ``[lasa]``), ``starts`` (feasible fraction
+of the perturbed start poses) and ``soak`` (memory over many consecutive simulations).  Prints the tables and the speed and accuracy goals marked met / not
 met, and writes everything to ``--json FILE`` if asked.  See ``tests/benchmarks/README.md``.
 
 Exit code 0 when the run completed (goals not met are reported, not failures); 2 when a needed
@@ -29,7 +29,7 @@ try:  # the installed package if there is one, else the checkout this harness be
 except ImportError:
     sys.path.insert(1, str(HERE.parent.parent))
 
-SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile", "lasa", "soak")
+SECTIONS = ("translation", "pose", "scaling", "memory", "station", "tasks", "sweep", "profile", "lasa", "starts", "soak")
 DEFAULT_SECTIONS = SECTIONS[:-1]  # soak takes most of an hour: only with --only soak
 DURATIONS = (1.0, 10.0)
 log = logging.getLogger("drake_dmp.bench")
@@ -164,6 +164,10 @@ def main(argv: list[str] | None = None) -> int:
         import bench_lasa
 
         _run("lasa", bench_lasa.lasa, results)
+    if "starts" in sections:
+        import bench_starts
+
+        _run("starts", lambda: bench_starts.starts(samples=16 if args.quick else 64), results)
     if "soak" in sections:
         import bench_soak
 
@@ -216,7 +220,7 @@ def _print(results, rep):
         print(rep.scaling_table(results["scaling"]))
     if "memory" in results:
         print("\n" + rep.memory_line(results["memory"]))
-    for key in ("station_contact", "tasks", "sweep", "soak"):
+    for key in ("station_contact", "tasks", "sweep", "starts", "soak"):
         if key in results and results[key].get("table"):
             print(f"\n{results[key]['table']}")
     if "profile" in results:

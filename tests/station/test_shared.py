@@ -46,5 +46,5 @@ def test_logger_samples_poses_arm_angles_and_contacts():
     assert X.shape == (11, 4, 4)
     assert np.allclose(X[0], station.initial_endpoint_pose("left").GetAsMatrix4(), atol=1e-6)
     assert np.allclose(log.poses("red")[-1][:2, 3], s.cube("red").xy, atol=1e-4)
-    assert np.allclose(log.arm_q("left")[0], station.controller_baxter.pose("neutral", "left"))
+    assert np.allclose(log.arm_q("left")[0], station.controller_baxter.pose(s.baxter.initial_pose, "left"))
     assert {("cube_red", "world"), ("cube_blue", "world")} <= log.contacts     # cubes rest on the table

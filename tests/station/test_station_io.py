@@ -38,8 +38,10 @@ def test_measured_endpoint_matches_plant_kinematics():
         X_port = diagram.GetOutputPort(f"baxter.{side}.X_WE").Eval(context)
         X_plant = st.baxter.gripper_frame(side).CalcPoseInWorld(plant_context)
         assert np.allclose(X_port.GetAsMatrix4(), X_plant.GetAsMatrix4(), atol=1e-12)
-    # the neutral endpoint of the facts sheet (section 6.2), in world
-    assert np.allclose(st.initial_endpoint_pose("left").translation(), [0.64626, 0.84126, 0.99262], atol=1e-5)
+    # the default scene starts in the ready pose; in the neutral pose, the facts sheet's endpoint (section 6.2)
+    assert st.scenario.baxter.initial_pose == "ready"
+    _, neutral = build_station_with_handle(load_scenario("default", overrides="baxter: {initial_pose: neutral}"))
+    assert np.allclose(neutral.initial_endpoint_pose("left").translation(), [0.64626, 0.84126, 0.99262], atol=1e-5)
 
 
 def test_meshcat_replay_and_csv_logs(tmp_path):

@@ -1,0 +1,128 @@
+"""Section ``starts``: which perturbed starts of the ``start`` and ``start30`` sets can be executed.
+
+For each task on the default scene, the start-pose offsets of a grid over the sets' bounds (thesis
+3.2.3: +-50 % of the cube size on each axis, +-5 deg on each Euler angle, +-30 deg on the angles
+that barely change in the demonstration): the 64 corners of the box plus seeded uniform samples
+inside it.  Each offset is checked with the start-pose IK
+that ``execute`` uses (:func:`drake_dmp.tasks.execution.start_configuration`); the result is the
+feasible fraction per task and set.  No simulation: the Euler ranges that decide 5 or 30 deg are
+the scripted operator's commanded signal's (the recorded demonstration follows it within the
+tremor, well below the 15 deg threshold's margin).
+
+Run alone: ``python tests/benchmarks/bench_starts.py [--samples N] [--tasks ...]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import sys
+import time
+
+import numpy as np
+
+TASKS = ("reach", "push-one", "push-two", "pick-place")
+SETS = ("start", "start30")
+
+
+def bounds(task: str, set_name: str, scenario) -> np.ndarray:
+    """``(6,)`` half-widths of the set's start offsets (dx, dy, dz [m], droll, dpitch, dyaw [rad])."""
+    from drake_dmp.tasks.perturbations import BARELY_CHANGES_DEG
+    from drake_dmp.tasks.scene import scene_geometry, task_scene
+
+    scene = task_scene(task, scenario)
+    geometry = scene_geometry(scene)
+    euler = operator_euler_range_deg(task, scene)
+    wide = set_name == "start30"
+    limit = np.where(euler < BARELY_CHANGES_DEG, 30.0 if wide else 5.0, 5.0)
+    return np.concatenate([0.5 * np.asarray(geometry.cube_size), np.radians(limit)])
+
+
+def operator_euler_range_deg(task: str, scene) -> np.ndarray:
+    """(roll, pitch, yaw) range [deg] of the scripted operator's commanded orientation for ``task``."""
+    from drake_dmp.dmp.rotations import matrix_to_euler_zyx
+    from drake_dmp.tasks.demonstrator import task_arm, task_tool
+    from drake_dmp.tasks.operator import drive
+    from drake_dmp.tasks.rig import build_rig
+    from drake_dmp.tasks.scene import scene_geometry
+    from drake_dmp.tasks.specs import task_waypoints
+
+    probe = build_rig(scene, task_arm(scene))
+    X0 = probe.endpoint_pose()
+    waypoints = task_waypoints(task, scene_geometry(scene), task_tool(probe.side, X0))
+    signal = drive(X0.translation(), X0.rotation().matrix(), waypoints, seed=0)
+    euler = np.array([matrix_to_euler_zyx(R) for R in signal.R])
+    return np.degrees(np.ptp(np.unwrap(euler, axis=0), axis=0))[::-1]
+
+
+def offsets(half: np.ndarray, samples: int, seed: int = 0) -> np.ndarray:
+    """The 64 corners of the box ``[-half, half]`` and ``samples`` seeded uniform points inside it."""
+    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=6))) * half
+    rng = np.random.default_rng(seed)
+    return np.vstack([corners, rng.uniform(-1.0, 1.0, (samples, 6)) * half])
+
+
+def feasibility(task: str, set_name: str, scenario, samples: int = 64, seed: int = 0) -> dict:
+    """Feasible fraction of the grid's starts for ``task`` and ``set_name``, with the failing offsets."""
+    from drake_dmp.errors import UnreachableGoalError
+    from drake_dmp.tasks.demonstrator import task_arm
+    from drake_dmp.tasks.execution import start_configuration
+    from drake_dmp.tasks.rig import build_rig
+    from drake_dmp.tasks.scene import task_scene
+
+    scene = task_scene(task, scenario)
+    probe = build_rig(scene, task_arm(scene))
+    half = bounds(task, set_name, scenario)
+    grid = offsets(half, samples, seed)
+    ok = np.zeros(len(grid), dtype=bool)
+    t0 = time.perf_counter()
+    for i, off in enumerate(grid):
+        try:
+            start_configuration(probe, off)
+            ok[i] = True
+        except UnreachableGoalError:
+            pass
+    n_c = 64
+    return {"task": task, "set": set_name, "n": len(grid), "feasible": int(ok.sum()),
+            "fraction": float(ok.mean()), "corners_feasible": int(ok[:n_c].sum()), "corners": n_c,
+            "half_widths": [round(float(v), 4) for v in half],
+            "seconds_per_start": (time.perf_counter() - t0) / len(grid),
+            "failing": [[round(float(v), 4) for v in off] for off in grid[~ok]]}
+
+
+def starts(tasks=TASKS, sets=SETS, samples: int = 64, seed: int = 0) -> dict:
+    """The section's result: one row per task and set, and a Markdown table of them."""
+    from drake_dmp.station.scenario import load_scenario
+
+    scenario = load_scenario("default")
+    rows = [feasibility(t, s, scenario, samples, seed) for t in tasks for s in sets]
+    return {"rows": rows, "table": table(rows), "met": all(r["feasible"] == r["n"] for r in rows)}
+
+
+def table(rows) -> str:
+    head = ("| task | set | feasible | fraction | corners | ms / start |\n"
+            "|---|---|---|---|---|---|\n")
+    return head + "\n".join(
+        f"| {r['task']} | {r['set']} | {r['feasible']}/{r['n']} | {100 * r['fraction']:.0f} % "
+        f"| {r['corners_feasible']}/{r['corners']} | {1000 * r['seconds_per_start']:.0f} |" for r in rows) + "\n"
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--tasks", nargs="+", default=list(TASKS), choices=TASKS)
+    p.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
+    p.add_argument("--samples", type=int, default=64, help="random starts per task and set, beside the 64 corners")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", default=None, metavar="FILE")
+    args = p.parse_args(argv)
+    result = starts(args.tasks, args.sets, args.samples, args.seed)
+    print(result["table"])
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(result, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
