@@ -384,7 +384,7 @@ def judge(task: str, run: TaskLog, geometry, rig, side: str, goal_height: float,
             cubes.append(success.check_cube(names[k], cube.positions[-1], cube.orientations[-1],
                                             geometry, slot_xy=slot))
         ok = all(c.ok for c in cubes)
-        reason = "" if ok else "cube not in the target area: " + ", ".join(c.name for c in cubes if not c.ok)
+        reason = "" if ok else "cube not in the target area: " + ", ".join(f"{c.name} ({c.failure})" for c in cubes if not c.ok)
     if not limits.ok:
         ok, reason = False, f"joint limit: {limits.worst_joint} by {limits.worst_violation:.4f}"
     if bad:

@@ -44,6 +44,17 @@ class CubeCheck:
     def ok(self) -> bool:
         return self.center_in and self.footprint_in and self.tilt_deg < MAX_TILT_DEG and self.on_table
 
+    @property
+    def failure(self) -> str:
+        """Why the cube fails the check, in a few words ("" when it passes)."""
+        if self.tilt_deg >= MAX_TILT_DEG:
+            return f"tilted {self.tilt_deg:.0f} deg"
+        if not self.on_table:
+            return "not resting on the table"
+        if not self.center_in:
+            return f"centre outside, {1000 * self.error_xy:.0f} mm from its slot"
+        return "" if self.footprint_in else "footprint over the area's edge"
+
 
 def check_cube(name: str, p_WC, R_WC, geometry: SceneGeometry, target: Rect | None = None,
                z_tol: float = 0.005, slot_xy=None) -> CubeCheck:

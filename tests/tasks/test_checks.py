@@ -54,6 +54,8 @@ def test_tilted_lifted_or_fallen_cube_fails():
     tilted = Rotation.from_euler("ZYX", np.array([0.0, np.radians(12), 0.0])).as_matrix()
     assert success.check_cube("c", p, tilted, GEOM).tilt_deg == pytest.approx(12)
     assert not success.check_cube("c", p, tilted, GEOM).ok
+    assert success.check_cube("c", p, tilted, GEOM).failure == "tilted 12 deg"
+    assert success.check_cube("c", p, np.eye(3), GEOM).failure == ""
     assert not success.check_cube("c", p + [0, 0, 0.05], np.eye(3), GEOM).on_table
     off = np.array([0.8, -0.35, 0.02])  # on the floor below the target
     assert not success.check_cube("c", off, np.eye(3), GEOM).ok
