@@ -12,6 +12,10 @@ from drake_dmp.station.harness import StationHarness
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import station_experiments as checks
 
+#: The default scene started in the neutral pose (the shipped scenes start in ``ready``), for the
+#: tests written around the neutral pose's arm shape.
+NEUTRAL = "baxter: {initial_pose: neutral}"
+
 
 def test_diff_ik_tracks_a_moving_target_within_2_mm():
     r = checks.tracking("default", duration=4.0, settle=1.5)   # 5 cm circle at 7.9 cm/s
@@ -104,7 +108,7 @@ def test_gripper_squeeze_is_force_limited():
 def test_joint_centering_moves_the_elbow_in_the_null_space_only():
     from drake_dmp.station import load_scenario
 
-    s = load_scenario("default")
+    s = load_scenario("default", overrides=NEUTRAL)
     s.control.joint_centering_gain = 2.0
     s.control.left_posture = [0.0, -0.55, 0.4, 0.75, 0.0, 1.26, 0.0]   # neutral with e0 turned 0.4 rad
     run = StationHarness.make(s)
@@ -120,7 +124,9 @@ def test_stuck_creeping_command_is_flagged_within_half_a_second_of_stalling():
     """40 cm below neutral: the command creeps near the joint limits (Drake: "stuck" at ~1.04 s)."""
     from drake_dmp.station.monitor import IK_STATUS_FIELDS
 
-    run = StationHarness.make("default")
+    from drake_dmp.station import load_scenario
+
+    run = StationHarness.make(load_scenario("default", overrides=NEUTRAL))
     X0 = run.station.initial_endpoint_pose("left")
     run.fix("baxter.left.X_WE_desired", RigidTransform(X0.rotation(), X0.translation() + [0, 0, -0.40]))
     run.advance(1.0)
