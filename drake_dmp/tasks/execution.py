@@ -5,7 +5,10 @@ with ``dmp.pose`` into the arm's differential IK, simulated with contact; the st
 (possibly perturbed) initial endpoint pose, the goal the demonstrated one (moved with the cube for
 ``reach``).  With ``coupling`` the tracking error feeds ``dmp.coupling`` (phase stopping, Ijspeert
 et al. 2013).  A perturbed placement is one override of the scenario; the DMP runs in the thesis's
-discrete mode, two steps per diff-IK period, with only the task arm active.
+discrete mode, two steps per diff-IK period, with only the task arm active.  A perturbation's
+``move`` moves the cube (reach: the plant's cube is set elsewhere mid-run) or the target area
+(the sequenced segments) during the run, and the DMP's goal input follows it through the goal
+filter of :mod:`.moving`; the run is judged against the scene after the move.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from . import success
 from .control import PoseSource
 from .demonstrator import open_gripper, task_arm, task_tool
 from .geometry import SceneGeometry
+from .moving import BodyGoal, goal_filter, move_body
 from .perturbations import Perturbation
 from .rig import TaskLog, build_rig
 from .scene import scene_geometry, task_scene
@@ -185,12 +189,13 @@ def dmp_step(model, scenario, time_step=DMP_TIME_STEP) -> float | None:
 
 
 def command_dmp(model, X0: RigidTransform, goal, R_goal, scenario, coupling: bool = False,
-                dmp_time_step=DMP_TIME_STEP):
+                dmp_time_step=DMP_TIME_STEP, goal_port: bool = False):
     """The whole-demonstration DMP's Diagram as ``execute`` wires it: from the endpoint pose ``X0``
-    to ``(goal, R_goal)``, phase stopping with ``coupling``, time mode from :func:`dmp_step`."""
+    to ``(goal, R_goal)``, phase stopping with ``coupling``, time mode from :func:`dmp_step`,
+    the ``dmp.goal`` input exported with ``goal_port``."""
     return build_dmp_diagram(model, start=X0.translation(), goal=goal, start_orientation=X0.rotation().matrix(),
                              goal_orientation=R_goal, phase_stop_gain=PHASE_STOP_GAIN if coupling else 0.0,
-                             time_step=dmp_step(model, scenario, dmp_time_step))
+                             time_step=dmp_step(model, scenario, dmp_time_step), goal_port=goal_port)
 
 
 @dataclass(frozen=True)
@@ -201,7 +206,8 @@ class ExecutionOptions:
     ``html``: record the run for a replay; ``segments``: the demonstration's segments (for the
     sequenced execution); ``dmp_time_step``: see :func:`dmp_step`; ``video``: a frame sink
     (``camera`` and ``add(rgb)``, e.g. :class:`drake_dmp.reports.video.VideoWriter`) filmed by a
-    VTK camera during the run.
+    VTK camera during the run; ``follow_goal``: with a perturbation's ``move``, the DMP's goal
+    follows the moved cube or target (False keeps the goal of the start: the static baseline).
     """
 
     shove: tuple | None = None
@@ -211,6 +217,7 @@ class ExecutionOptions:
     segments: list | None = None
     dmp_time_step: object = DMP_TIME_STEP
     video: object = None
+    follow_goal: bool = True
 
 
 @dataclass
@@ -224,6 +231,8 @@ class _Setup:
     side: str
     goal: np.ndarray
     R_goal: np.ndarray
+    after: SceneGeometry | None = None  # the scene after the perturbation's move (judged)
+    t_move: float = np.inf              # when it moves [s]
 
 
 def execute(task: str, scenario, model, demo, perturbation: Perturbation | None = None,
@@ -261,18 +270,22 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         except UnreachableGoalError as exc:
             return Outcome(task, False, f"infeasible start: {exc}", feasible=False)
         X0 = probe.endpoint_pose(q_start)
-    sequenced = bool(opts.segments) and (pert.moves_scene or task == "pick-place")
+    sequenced = bool(opts.segments) and (pert.moves_scene or task == "pick-place"
+                                         or (pert.move is not None and task != "reach"))
     warnings = start_warnings(demo, probe.endpoint_pose(), side, setup.scenario)
     warnings += path_warnings(task, pert, opts.segments, sequenced, opts.coupling)
     for w in warnings:
         log.warning("%s: %s", task, w)
     command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
+    moves_cube = task == "reach" and setup.after is not None
+    follow = _goal_follower(command, setup, task) if moves_cube and opts.follow_goal else None
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
-                    coupling=opts.coupling, video=opts.video)
+                    coupling=opts.coupling, video=opts.video, goal=follow)
+    events = [(setup.t_move, _cube_mover(rig, setup, task))] if moves_cube else []
     run, wall = _simulate(rig, motion_time + SETTLE + (3.0 if opts.coupling else 0.0), q_start,
-                          opts.meshcat if opts.html is not None else None)
-    out = judge(task, run, setup.geometry, rig, side, goal_height=_grasp_height(demo, setup.geometry0, task),
-                cubes=task_cubes(task, setup.geometry0))
+                          opts.meshcat if opts.html is not None else None, events)
+    out = judge(task, run, setup.after or setup.geometry, rig, side,
+                goal_height=_grasp_height(demo, setup.geometry0, task), cubes=task_cubes(task, setup.geometry0))
     out.sim_seconds, out.wall_seconds, out.log, out.diagram = float(run.t[-1]), wall, run, rig.diagram
     out.warnings = warnings
     return out
@@ -287,14 +300,54 @@ def _setup(task: str, scenario, demo, pert: Perturbation) -> _Setup:
                                     target_xy=pert.target_xy) if pert.moves_scene else ""
     if TASK_ARM_ONLY:
         overrides += f"\nbaxter: {{active_arms: [{side}]}}\n"
+    if pert.move is not None and task != "reach":  # the target area is drawn where it ends up
+        overrides += "\n" + placement_overrides(scenario, target_xy=np.add(geometry0.target.center_xy, pert.move[1:]))
     run_scenario = apply_overrides(scenario, overrides, check_target=pert.target_xy is None)
     geometry = scene_geometry(run_scenario)
     goal = np.asarray(demo.positions[-1], dtype=float)
+    k = task_cubes(task, geometry0)[0]
     if task == "reach" and pert.cubes_xy:
-        k = task_cubes(task, geometry0)[0]
-        goal = goal + (geometry.cube_p(k) - geometry0.cube_p(k))
-    return _Setup(scenario, run_scenario, geometry0, geometry, side, goal,
-                  np.asarray(demo.orientations[-1], dtype=float))
+        goal = moved_goal(goal, geometry0.cube_p(k), geometry.cube_p(k))
+    setup = _Setup(scenario, run_scenario, geometry0, geometry, side, goal,
+                   np.asarray(demo.orientations[-1], dtype=float))
+    if pert.move is not None:
+        setup.t_move = float(pert.move[0]) * float(demo.duration)
+        if task == "reach":
+            xy = list(geometry.cubes_xy)
+            xy[k] = tuple(np.add(xy[k], pert.move[1:]))
+            setup.after = geometry.with_cubes(xy)
+        else:
+            setup.after, setup.geometry = geometry, geometry.with_target(geometry0.target.center_xy)
+    return setup
+
+
+def moved_goal(goal, p_WC0, p_WC) -> np.ndarray:
+    """The reach goal ``goal`` (demonstrated at the cube position ``p_WC0``) for the cube at ``p_WC``:
+    moved with the cube on the table (its height is the table's, whatever ``p_WC`` says)."""
+    d = np.asarray(p_WC, dtype=float) - np.asarray(p_WC0, dtype=float)
+    return np.asarray(goal, dtype=float) + np.array([d[0], d[1], 0.0])
+
+
+def _goal_follower(command, setup: _Setup, task: str):
+    """The rig's ``goal`` wiring for a reach whose cube moves: the cube's measured pose, the goal
+    at it (:func:`moved_goal`) and the goal filter (at the DMP's step) into ``dmp.goal``."""
+    k = task_cubes(task, setup.geometry0)[0]
+    name, p_WC0 = setup.geometry.cube_names[k], setup.geometry0.cube_p(k)
+
+    def wire(builder, station):
+        goal = builder.AddSystem(BodyGoal(lambda p_WC: moved_goal(setup.goal, p_WC0, p_WC)))
+        filt = builder.AddSystem(goal_filter(setup.goal, time_step=command.time_step))
+        builder.Connect(station.output_port(f"cube.{name}.X_WC"), goal.pose_port)
+        builder.Connect(goal.goal_port, filt.get_input_port())
+        return filt.get_output_port()
+
+    return wire
+
+
+def _cube_mover(rig, setup: _Setup, task: str):
+    """The event moving the reach cube to its place after the move."""
+    k = task_cubes(task, setup.geometry0)[0]
+    return move_body(rig.station.scene.cube_bodies[setup.geometry.cube_names[k]], setup.after.cubes_xy[k])
 
 
 def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, sequenced: bool):
@@ -303,21 +356,23 @@ def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOp
     gripper = open_gripper(probe, side) if task == "reach" else None
     if not sequenced:
         command = command_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, opts.coupling,
-                              opts.dmp_time_step)
+                              opts.dmp_time_step, goal_port=setup.after is not None and opts.follow_goal)
         return command, gripper, model.duration
     tool = task_tool(side, probe.endpoint_pose())
+    moved = (setup.t_move, setup.after) if setup.after is not None and opts.follow_goal else None
     t, p, R, (gt, gw) = plan_sequence(task, demo, opts.segments, setup.geometry, tool, X0,
-                                      cubes=task_cubes(task, setup.geometry0))
+                                      cubes=task_cubes(task, setup.geometry0), moved=moved)
     if len(gt):
         closed = probe.station.gripper_closed(side)
         gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
     return PoseSource(t, p, R), gripper, float(t[-1])
 
 
-def _simulate(rig, duration: float, q_start, meshcat):
-    """Run the rig for ``duration`` s (recording into ``meshcat`` if given); (log, wall seconds)."""
+def _simulate(rig, duration: float, q_start, meshcat, events=()):
+    """Run the rig for ``duration`` s (recording into ``meshcat`` if given, with the ``events`` of
+    :meth:`~.rig.Rig.run`); (log, wall seconds)."""
     wall = time.perf_counter()
-    run = rig.run(duration, q_arm0=q_start, record=meshcat)
+    run = rig.run(duration, q_arm0=q_start, record=meshcat, events=events)
     return run, time.perf_counter() - wall
 
 

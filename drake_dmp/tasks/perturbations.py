@@ -20,6 +20,11 @@ seed gives the same case):
     cubes and target where the demonstration never put them (beyond the thesis), executed by
     sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012) and roto-dilation
     scaling (Ginesi et al. 2019).
+``moving`` (reach, push-one, pick-place)
+    during the run, at a drawn fraction :data:`MOVE_WINDOW` of the motion, the cube (reach) or
+    the target area moves by :data:`MOVE_DISTANCE` in a random direction, staying on the
+    workspace, clear of the other cubes and (push-one) keeping the push plan's legs and their
+    directions; the DMP's goal input follows it (:mod:`.moving`).
 """
 
 from __future__ import annotations
@@ -30,20 +35,25 @@ import numpy as np
 
 from ..errors import ParameterError, field_error
 from .geometry import Rect, SceneGeometry
-from .specs import spec
+from .specs import PUSHER_HALF, SHOULDER_XY, Tool, spec, task_cubes, task_waypoints
 
-SETS = ("nominal", "corners", "start", "start30", "placement")
+SETS = ("nominal", "corners", "start", "start30", "placement", "moving")
 TASK_SETS = {
-    "reach": ("nominal", "corners", "start", "start30"),
-    "push-one": ("nominal", "start", "start30", "placement"),
+    "reach": ("nominal", "corners", "start", "start30", "moving"),
+    "push-one": ("nominal", "start", "start30", "placement", "moving"),
     "push-two": ("nominal", "start", "start30", "placement"),
-    "pick-place": ("nominal", "start", "start30", "placement"),
+    "pick-place": ("nominal", "start", "start30", "placement", "moving"),
 }
 #: Sets without randomness and their number of distinct cases (seeds ``0 .. n-1``).
 FIXED_CASES = {"corners": 4}
 #: An Euler component whose demonstrated range is below this "barely changes" (3.2.3): above the
 #: operator's tremor in roll and pitch (5-9 deg), below a push's turn in yaw (45-95 deg).
 BARELY_CHANGES_DEG = 15.0
+#: When the ``moving`` set moves the cube or target: a fraction of the motion's duration, after the
+#: start and before the last push leg or the carry has begun (later, following the goal cannot help).
+MOVE_WINDOW = (0.25, 0.4)
+#: How far [m] it moves: from where a static goal already fails (the target area is 12 cm wide) to 10 cm.
+MOVE_DISTANCE = (0.05, 0.10)
 
 
 @dataclass(frozen=True)
@@ -54,6 +64,9 @@ class Perturbation:
     cubes_xy: tuple[tuple[float, float], ...] = ()
     target_xy: tuple[float, float] | None = None
     notes: dict = field(default_factory=dict)
+    #: ``(fraction of the motion's duration, dx, dy)``: the cube (reach) or the target area moves
+    #: by ``(dx, dy)`` [m] at that time of the run (the ``moving`` set); None: nothing moves.
+    move: tuple[float, float, float] | None = None
 
     @property
     def moves_scene(self) -> bool:
@@ -118,17 +131,82 @@ def draw(set_name: str, task: str, seed: int, geometry: SceneGeometry,
     if set_name in ("start", "start30"):
         return Perturbation(set_name, seed,
                             start_offset=_start_offset(rng, geometry, euler_range_deg, set_name == "start30"))
+    if set_name == "moving":
+        return _moving(rng, task, seed, geometry, side)
     # placement: the target and the cubes somewhere new on the arm's half of the workspace
-    ws = workspace(geometry)
-    half = Rect((ws.center_xy[0], ws.center_xy[1] + side * 0.5 * ws.half_xy[1]),
-                (ws.half_xy[0], 0.5 * ws.half_xy[1]))
-    t_half = np.array(geometry.target.half_xy)
-    t_region = Rect(half.center_xy, tuple(np.maximum(np.array(half.half_xy) - t_half, 0.01)))
+    half = _arm_half(geometry, side)
+    t_region = _target_region(geometry, half)
     target = _free_spot(rng, t_region, [], 0.0)
     n = spec(task).n_cubes
     cubes: list[np.ndarray] = []
-    clearance = np.linalg.norm(t_half) + 0.06
+    clearance = _target_clearance(geometry)
     for _ in range(n):
-        cubes.append(_free_spot(rng, half, [target] + cubes, clearance if not cubes else 0.08))
+        cubes.append(_free_spot(rng, half, [target] + cubes, clearance if not cubes else CUBE_CLEARANCE))
     return Perturbation("placement", seed, cubes_xy=tuple((float(x), float(y)) for x, y in cubes),
                         target_xy=(float(target[0]), float(target[1])))
+
+
+def _arm_half(geometry: SceneGeometry, side: float) -> Rect:
+    """The half of the workspace on the active arm's side."""
+    ws = workspace(geometry)
+    return Rect((ws.center_xy[0], ws.center_xy[1] + side * 0.5 * ws.half_xy[1]),
+                (ws.half_xy[0], 0.5 * ws.half_xy[1]))
+
+
+def _target_region(geometry: SceneGeometry, region: Rect) -> Rect:
+    """Where the target area's centre may go for the whole area to lie in ``region``."""
+    t_half = np.array(geometry.target.half_xy)
+    return Rect(region.center_xy, tuple(np.maximum(np.array(region.half_xy) - t_half, 0.01)))
+
+
+def _target_clearance(geometry: SceneGeometry) -> float:
+    """Smallest distance [m] from the target area's centre to a cube that is not pushed into it."""
+    return float(np.linalg.norm(geometry.target.half_xy)) + 0.06
+
+
+def _spanning(region: Rect, xy) -> Rect:
+    """The smallest rectangle holding ``region`` and the point ``xy``."""
+    c, h = np.array(region.center_xy), np.array(region.half_xy)
+    lo, hi = np.minimum(c - h, xy), np.maximum(c + h, xy)
+    return Rect(tuple(0.5 * (lo + hi)), tuple(0.5 * (hi - lo)))
+
+
+#: Smallest distance [m] between two cube centres placed by a set.
+CUBE_CLEARANCE = 0.08
+
+
+def _moving(rng, task: str, seed: int, geometry: SceneGeometry, side: float) -> Perturbation:
+    """The ``moving`` case of ``task``: when and by how much the cube or the target area moves."""
+    fraction = float(rng.uniform(*MOVE_WINDOW))
+    moved = task_cubes(task, geometry)
+    others = [np.array(xy) for i, xy in enumerate(geometry.cubes_xy) if i not in moved]
+    half = _arm_half(geometry, side)
+    if task == "reach":
+        origin, region, clearance = np.array(geometry.cubes_xy[moved[0]]), half, CUBE_CLEARANCE
+    else:
+        origin, region = np.array(geometry.target.center_xy), _target_region(geometry, half)
+        clearance = _target_clearance(geometry)
+    region = _spanning(region, origin)  # the demonstrated placement may lie beyond the workspace
+    arm = "left" if side > 0 else "right"
+    tool = Tool(pusher_half=PUSHER_HALF[arm], shoulder_xy=SHOULDER_XY[arm])
+    for _ in range(200):
+        angle = rng.uniform(-np.pi, np.pi)
+        d = rng.uniform(*MOVE_DISTANCE) * np.array([np.cos(angle), np.sin(angle)])
+        xy = origin + d
+        if not region.contains(xy) or any(np.linalg.norm(xy - a) < clearance for a in others):
+            continue
+        if task != "reach" and not same_plan(task, geometry, geometry.with_target(xy), tool):
+            continue
+        return Perturbation("moving", seed, move=(fraction, float(d[0]), float(d[1])),
+                            notes={"moves": "cube" if task == "reach" else "target"})
+    raise field_error(ParameterError, "moving", seed, f"no move of the {task} scene keeps it feasible")
+
+
+def same_plan(task: str, before: SceneGeometry, after: SceneGeometry, tool: Tool) -> bool:
+    """Whether ``task``'s waypoints in scene ``after`` are those of ``before`` moved, not re-planned:
+    the same waypoints, and no step between two of them reversed (a push from the other side)."""
+    a, b = task_waypoints(task, before, tool), task_waypoints(task, after, tool)
+    if [w.label for w in a] != [w.label for w in b]:
+        return False
+    da, db = np.diff([w.p for w in a], axis=0), np.diff([w.p for w in b], axis=0)
+    return all(float(x @ y) > 0.0 for x, y in zip(da, db) if min(np.linalg.norm(x), np.linalg.norm(y)) > 1e-3)

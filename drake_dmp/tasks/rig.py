@@ -2,8 +2,8 @@
 
 :func:`build_rig` adds the station to a builder and wires a pose source (the operator's signal,
 a numpy rollout or a DMP Diagram's ``dmp.pose``) into ``baxter.<side>.X_WE_desired``, a gripper
-schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling and an
-external shove, and the station's logger (contacts every 5th sample).  :meth:`Rig.run`
+schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling, a moving
+goal into ``dmp.goal`` and an external shove, and the station's logger (contacts every 5th sample).  :meth:`Rig.run`
 simulates with the scenario's ``simulator`` config and returns a :class:`TaskLog`.
 
 Unless the scenario sets its own, the rig uses :data:`POSTURE` (elbow raised and out) as diff
@@ -102,11 +102,13 @@ class Rig:
         """Arm angles placing the endpoint at ``X_WE`` (station IK, within joint limits)."""
         return solve_arm_ik(self.station, self.side, X_WE, q_seed=self.arm_q(q_seed))
 
-    def run(self, duration: float, q_arm0=None, record=None) -> TaskLog:
+    def run(self, duration: float, q_arm0=None, record=None, events=()) -> TaskLog:
         """Simulate ``duration`` seconds from the arm angles ``q_arm0`` (default: the scenario's).
 
         The samples are the station logger's (the rig's ``rate_hz``, first at t = 0, last at
-        ``duration``); contacts are the pairs seen at every 5th sample.
+        ``duration``); contacts are the pairs seen at every 5th sample.  ``events`` are
+        ``(t, fn)`` pairs: the simulation pauses at ``t`` and ``fn(root_context)`` changes the
+        state (someone moves a cube).
         """
         sim = make_simulator(self.diagram, self.scenario)
         ctx = sim.get_mutable_context()
@@ -116,6 +118,10 @@ class Rig:
         wall = time.perf_counter()
         if record is not None:
             record.StartRecording()
+        for t, change in sorted(events, key=lambda e: e[0]):
+            if t < duration:
+                sim.AdvanceTo(t)
+                change(ctx)
         sim.AdvanceTo(duration)
         wall = time.perf_counter() - wall
         if record is not None:
@@ -126,7 +132,7 @@ class Rig:
 
 
 def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=None, meshcat=None,
-              coupling: bool = False, rate_hz: float | None = None, video=None) -> Rig:
+              coupling: bool = False, rate_hz: float | None = None, video=None, goal=None) -> Rig:
     """The station with arm ``side`` tracking ``command_system``'s pose output.
 
     ``gripper`` is ``(times, widths)`` or ``None`` (held closed, for pushing); ``shove`` is
@@ -134,7 +140,8 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
     Without a command system the arm holds its initial pose (for FK/IK queries).  The logger
     samples at ``rate_hz`` (default: the scenario's ``logging.rate_hz``).  ``video`` (e.g. a
     :class:`drake_dmp.reports.video.VideoWriter`: its ``camera`` and ``add(rgb)``) adds a camera
-    rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).
+    rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).  ``goal`` is
+    ``wire(builder, station) -> OutputPort``: the goal that feeds the command's ``dmp.goal``.
     """
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
@@ -148,6 +155,8 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
             builder.Connect(st.output_port(f"baxter.{side}.X_WE"), err.measured_port)
             builder.Connect(cmd.GetOutputPort("dmp.pose"), err.desired_port)
             builder.Connect(err.get_output_port(0), cmd.GetInputPort("dmp.coupling"))
+        if goal is not None:
+            builder.Connect(goal(builder, st), cmd.GetInputPort("dmp.goal"))
     grip = builder.AddSystem(GripperSchedule(*gripper) if gripper else GripperSchedule([0.0], [st.gripper_closed(side)]))
     builder.Connect(grip.get_output_port(0), st.input_port(f"baxter.{side}.gripper_width"))
     if shove is not None:
