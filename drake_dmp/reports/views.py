@@ -135,6 +135,10 @@ def describe_perturbation(perturbation) -> str:
         parts.append("cubes at " + ", ".join(f"({x:.2f}, {y:.2f})" for x, y in perturbation.cubes_xy))
     if perturbation.target_xy is not None:
         parts.append("target at ({:.2f}, {:.2f})".format(*perturbation.target_xy))
+    if perturbation.move is not None:
+        fraction, dx, dy = perturbation.move
+        what = perturbation.notes.get("moves", "scene")
+        parts.append(f"{what} moved by ({100 * dx:+.1f}, {100 * dy:+.1f}) cm at {100 * fraction:.0f} % of the motion")
     return f"perturbation {perturbation.set}: " + ("; ".join(parts) or "none")
 
 

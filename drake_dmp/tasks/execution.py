@@ -148,8 +148,10 @@ def start_warnings(demo, X0: RigidTransform, side: str, scenario) -> list[str]:
 def path_warnings(task: str, pert: Perturbation, segments, sequenced: bool, coupling: bool) -> list[str]:
     """What the chosen execution path cannot honour of the request."""
     out = []
-    if not segments and ((pert.moves_scene and task != "reach") or task == "pick-place"):
-        why = "a placement (--cube-xy/--target-xy)" if pert.moves_scene else "pick-place's gripper"
+    moves = pert.moves_scene or pert.move is not None
+    if not segments and ((moves and task != "reach") or task == "pick-place"):
+        why = ("a placement (--cube-xy/--target-xy)" if pert.moves_scene else
+               "a moving target" if pert.move is not None else "pick-place's gripper")
         out.append(f"{why} needs the demonstration's segments (its .segments.json sidecar; --model has none): "
                    "running the single whole-demonstration DMP with the demonstrated goal instead of the "
                    "sequenced segment DMPs")
@@ -278,7 +280,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         log.warning("%s: %s", task, w)
     command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
     moves_cube = task == "reach" and setup.after is not None
-    follow = _goal_follower(command, setup, task) if moves_cube and opts.follow_goal else None
+    follow = _goal_follower(command, setup, task) if _follows_cube(task, setup, opts) and not sequenced else None
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
                     coupling=opts.coupling, video=opts.video, goal=follow)
     events = [(setup.t_move, _cube_mover(rig, setup, task))] if moves_cube else []
@@ -301,7 +303,8 @@ def _setup(task: str, scenario, demo, pert: Perturbation) -> _Setup:
     if TASK_ARM_ONLY:
         overrides += f"\nbaxter: {{active_arms: [{side}]}}\n"
     if pert.move is not None and task != "reach":  # the target area is drawn where it ends up
-        overrides += "\n" + placement_overrides(scenario, target_xy=np.add(geometry0.target.center_xy, pert.move[1:]))
+        start_xy = geometry0.target.center_xy if pert.target_xy is None else pert.target_xy
+        overrides += "\n" + placement_overrides(scenario, target_xy=np.add(start_xy, pert.move[1:]))
     run_scenario = apply_overrides(scenario, overrides, check_target=pert.target_xy is None)
     geometry = scene_geometry(run_scenario)
     goal = np.asarray(demo.positions[-1], dtype=float)
@@ -317,7 +320,8 @@ def _setup(task: str, scenario, demo, pert: Perturbation) -> _Setup:
             xy[k] = tuple(np.add(xy[k], pert.move[1:]))
             setup.after = geometry.with_cubes(xy)
         else:
-            setup.after, setup.geometry = geometry, geometry.with_target(geometry0.target.center_xy)
+            setup.after = geometry
+            setup.geometry = geometry.with_target(np.subtract(geometry.target.center_xy, pert.move[1:]))
     return setup
 
 
@@ -328,11 +332,16 @@ def moved_goal(goal, p_WC0, p_WC) -> np.ndarray:
     return np.asarray(goal, dtype=float) + np.array([d[0], d[1], 0.0])
 
 
+def _follows_cube(task: str, setup: _Setup, opts: ExecutionOptions) -> bool:
+    """Whether the reach DMP's goal follows a cube that moves during the run."""
+    return task == "reach" and setup.after is not None and opts.follow_goal
+
+
 def _goal_follower(command, setup: _Setup, task: str):
     """The rig's ``goal`` wiring for a reach whose cube moves: the cube's measured pose, the goal
     at it (:func:`moved_goal`) and the goal filter (at the DMP's step) into ``dmp.goal``."""
     k = task_cubes(task, setup.geometry0)[0]
-    name, p_WC0 = setup.geometry.cube_names[k], setup.geometry0.cube_p(k)
+    name, p_WC0 = setup.geometry.cube_names[k], setup.geometry.cube_p(k)
 
     def wire(builder, station):
         goal = builder.AddSystem(BodyGoal(lambda p_WC: moved_goal(setup.goal, p_WC0, p_WC)))
@@ -356,7 +365,7 @@ def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOp
     gripper = open_gripper(probe, side) if task == "reach" else None
     if not sequenced:
         command = command_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, opts.coupling,
-                              opts.dmp_time_step, goal_port=setup.after is not None and opts.follow_goal)
+                              opts.dmp_time_step, goal_port=_follows_cube(task, setup, opts))
         return command, gripper, model.duration
     tool = task_tool(side, probe.endpoint_pose())
     moved = (setup.t_move, setup.after) if setup.after is not None and opts.follow_goal else None

@@ -21,8 +21,8 @@ seed gives the same case):
     sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012) and roto-dilation
     scaling (Ginesi et al. 2019).
 ``moving`` (reach, push-one, pick-place)
-    during the run, at a drawn fraction :data:`MOVE_WINDOW` of the motion, the cube (reach) or
-    the target area moves by :data:`MOVE_DISTANCE` in a random direction, staying on the
+    during the run, at a drawn fraction :data:`MOVE_WINDOW` of the motion (per task), the cube
+    (reach) or the target area moves by :data:`MOVE_DISTANCE` in a random direction, staying on the
     workspace, clear of the other cubes and (push-one) keeping the push plan's legs and their
     directions; the DMP's goal input follows it (:mod:`.moving`).
 """
@@ -49,9 +49,12 @@ FIXED_CASES = {"corners": 4}
 #: An Euler component whose demonstrated range is below this "barely changes" (3.2.3): above the
 #: operator's tremor in roll and pitch (5-9 deg), below a push's turn in yaw (45-95 deg).
 BARELY_CHANGES_DEG = 15.0
-#: When the ``moving`` set moves the cube or target: a fraction of the motion's duration, after the
-#: start and before the last push leg or the carry has begun (later, following the goal cannot help).
-MOVE_WINDOW = (0.25, 0.4)
+#: When the ``moving`` set moves the cube or target, per task: a fraction of the motion's duration
+#: while the part of the motion that depends on it is still ahead (reach: before the tool is above
+#: the cube; push-one: before the first push has passed a goal moved towards it; pick-place: up to
+#: the first half of the carry); later, following the goal cannot mend it (decisions: "When and
+#: how far the moving set moves things").
+MOVE_WINDOW = {"reach": (0.25, 0.5), "push-one": (0.2, 0.3), "pick-place": (0.3, 0.6)}
 #: How far [m] it moves: from where a static goal already fails (the target area is 12 cm wide) to 10 cm.
 MOVE_DISTANCE = (0.05, 0.10)
 
@@ -177,7 +180,7 @@ CUBE_CLEARANCE = 0.08
 
 def _moving(rng, task: str, seed: int, geometry: SceneGeometry, side: float) -> Perturbation:
     """The ``moving`` case of ``task``: when and by how much the cube or the target area moves."""
-    fraction = float(rng.uniform(*MOVE_WINDOW))
+    fraction = float(rng.uniform(*MOVE_WINDOW[task]))
     moved = task_cubes(task, geometry)
     others = [np.array(xy) for i, xy in enumerate(geometry.cubes_xy) if i not in moved]
     half = _arm_half(geometry, side)

@@ -3,8 +3,9 @@
 :func:`build_rig` adds the station to a builder and wires a pose source (the operator's signal,
 a numpy rollout or a DMP Diagram's ``dmp.pose``) into ``baxter.<side>.X_WE_desired``, a gripper
 schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling, a moving
-goal into ``dmp.goal`` and an external shove, and the station's logger (contacts every 5th sample).  :meth:`Rig.run`
-simulates with the scenario's ``simulator`` config and returns a :class:`TaskLog`.
+goal into ``dmp.goal`` and an external shove, and the station's logger (contacts every 5th
+sample).  :meth:`Rig.run` simulates with the scenario's ``simulator`` config and returns a
+:class:`TaskLog`.
 
 Unless the scenario sets its own, the rig uses :data:`POSTURE` (elbow raised and out) as diff
 IK's null-space posture with a joint-centering gain: with the initial angles as posture the right

@@ -28,7 +28,8 @@ def test_moving_draw_is_seeded_bounded_and_keeps_the_scene_feasible(task):
         a = perturbations.draw("moving", task, seed, GEOM)
         assert a == perturbations.draw("moving", task, seed, GEOM) and a.set == "moving"
         fraction, dx, dy = a.move
-        assert perturbations.MOVE_WINDOW[0] <= fraction <= perturbations.MOVE_WINDOW[1]
+        lo, hi = perturbations.MOVE_WINDOW[task]
+        assert lo <= fraction <= hi
         assert perturbations.MOVE_DISTANCE[0] - 1e-12 <= np.hypot(dx, dy) <= perturbations.MOVE_DISTANCE[1] + 1e-12
         assert not a.moves_scene and not any(a.start_offset)  # the scene starts as demonstrated
         others = [np.array(xy) for i, xy in enumerate(GEOM.cubes_xy) if i not in moved]
@@ -135,3 +136,10 @@ def test_reach_follows_a_cube_moved_during_the_run(reach_moving, follow):
         assert out.diagram.GetSubsystemByName("goal_filter").get_input_port().size() == 3
     else:
         assert out.reach.position_error == pytest.approx(np.hypot(*pert.move[1:]), abs=0.01)
+
+
+def test_a_moving_case_is_described_by_what_moves_when():
+    from drake_dmp.reports.views import describe_perturbation
+
+    pert = perturbations.Perturbation("moving", 0, move=(0.3, 0.05, -0.02), notes={"moves": "target"})
+    assert describe_perturbation(pert) == "perturbation moving: target moved by (+5.0, -2.0) cm at 30 % of the motion"
