@@ -20,12 +20,13 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from ..dmp.rollout import Movement
 from ..systems.builder import build_dmp_diagram
+from ..systems.collectable import LeafSystem
 from ..systems.simulate import ACCURACY
 
 #: ``1 / alpha_g`` of the goal filter [s]: a moved goal is 86 % there after 1 s, well inside the
