@@ -74,8 +74,11 @@ def test_recording_follows_the_sliders_and_is_a_demonstration(recorder, tmp_path
 
 
 def test_sliders_start_at_the_measured_endpoint_and_take_a_pose():
-    q = np.array([0.3, -0.3, 0.1, 1.0, 0.0, 0.9, 0.2])
-    rec = TeleopRecorder("one_cube", FAST, meshcat=StartMeshcat(), arm_q={"left": q})
+    from drake_dmp.station.scenario import load_scenario
+
+    q = np.array([0.3, -0.3, 0.1, 1.0, 0.0, 0.9, 0.2])  # within the sliders' range around neutral's endpoint
+    scenario = load_scenario("one_cube", overrides="baxter: {initial_pose: neutral}")
+    rec = TeleopRecorder(scenario, FAST, meshcat=StartMeshcat(), arm_q={"left": q})
     try:
         scenario_start = rec.station.initial_endpoint_pose("left").translation()
         assert np.linalg.norm(rec.endpoint().translation() - scenario_start) > 0.05  # arm_q is elsewhere
