@@ -122,9 +122,8 @@ def test_joint_centering_moves_the_elbow_in_the_null_space_only():
 
 def test_stuck_creeping_command_is_flagged_within_half_a_second_of_stalling():
     """40 cm below neutral: the command creeps near the joint limits (Drake: "stuck" at ~1.04 s)."""
-    from drake_dmp.station.monitor import IK_STATUS_FIELDS
-
     from drake_dmp.station import load_scenario
+    from drake_dmp.station.monitor import IK_STATUS_FIELDS
 
     run = StationHarness.make(load_scenario("default", overrides=NEUTRAL))
     X0 = run.station.initial_endpoint_pose("left")
