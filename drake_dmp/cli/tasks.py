@@ -57,7 +57,7 @@ def _source(args, scenario, task):
 
 
 def simulate_command(args) -> int:
-    from ..station.scenario import load_scenario
+    from ..station.scenario import apply_overrides, box_obstacles, load_scenario, obstacle_overrides
     from ..tasks.execution import check_cubes_xy, execute
     from ..tasks.perturbations import Perturbation
     from ..tasks.scene import scene_geometry, task_scene
@@ -65,11 +65,15 @@ def simulate_command(args) -> int:
     t0 = time.perf_counter()
     scenario = load_scenario(args.scenario)
     check_cubes_xy(args.task, scene_geometry(task_scene(args.task, scenario)), args.cube_xy or ())
+    boxes = tuple(tuple(b) for b in (args.obstacle or ()))
+    if boxes:  # a box off the table or on a cube is refused before any recording
+        apply_overrides(task_scene(args.task, scenario), obstacle_overrides(scenario, box_obstacles(boxes)),
+                        source="--obstacle")
     camera = _video_camera(args)
     model, demo, segments = _source(args, scenario, args.task)
     pert = Perturbation("cli", args.seed, start_offset=tuple(args.start_offset or (0.0,) * 6),
                         cubes_xy=tuple(tuple(c) for c in (args.cube_xy or ())),
-                        target_xy=tuple(args.target_xy) if args.target_xy else None)
+                        target_xy=tuple(args.target_xy) if args.target_xy else None, obstacles=boxes)
     meshcat = None
     if args.html:
         from ..reports.replay import new_meshcat
@@ -77,7 +81,7 @@ def simulate_command(args) -> int:
         meshcat = new_meshcat()
     with _video(args.video, camera) as video:
         out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
-                      coupling=args.phase_stop, video=video)
+                      coupling=args.phase_stop, video=video, avoid=not args.no_avoid)
     if video is not None:
         _say(f"wrote {video.path} ({video.frames} frames, {video.camera.width}x{video.camera.height} "
              f"at {video.camera.fps:g} fps)")
@@ -104,6 +108,8 @@ def simulate_command(args) -> int:
         if out.reach is not None:
             print(f"  endpoint {1000 * out.reach.position_error:.1f} mm from grasp-ready, "
                   f"tool axis {out.reach.pointing_error_deg:.1f} deg from vertical")
+        if out.min_clearance is not None:
+            print(f"  closest approach of the robot to an obstacle {1000 * out.min_clearance:.1f} mm")
         print(f"  simulated {out.sim_seconds:.1f} s in {out.wall_seconds:.1f} s")
     return 0 if out.success else 1
 
@@ -222,11 +228,11 @@ def validate_command(args) -> int:
             raise ParameterError(f"--out={args.out}: contradicts --resume={args.resume} (a resumed sweep "
                                  "writes into its own directory)")
         cases = reopen(out, {"tasks": args.tasks, "sets": args.sets, "seeds": args.seeds,
-                             "phase_stop": args.phase_stop or None})
+                             "phase_stop": args.phase_stop or None, "avoid": False if args.no_avoid else None})
     else:
         out = Path(args.out or "validation")
         params = SweepParams(tuple(args.tasks or TASKS), tuple(args.sets) if args.sets else None,
-                             3 if args.seeds is None else args.seeds, args.phase_stop)
+                             3 if args.seeds is None else args.seeds, args.phase_stop, avoid=not args.no_avoid)
         cases = prepare(out, params, say=_say)
     rows = run_pending(out, cases, workers=args.workers, scheduler=args.scheduler, say=_say)
     print(markdown(summarize(rows)))
@@ -247,6 +253,10 @@ def add_parsers(sub) -> None:
     s.add_argument("--cube-xy", type=floats(2), action="append", default=None, metavar="X,Y")
     s.add_argument("--target-xy", type=floats(2), default=None, metavar="X,Y")
     s.add_argument("--start-offset", type=floats(3, 6), default=None, metavar="DX,DY,DZ[,DROLL,DPITCH,DYAW]")
+    s.add_argument("--obstacle", type=floats(5), action="append", default=None, metavar="X,Y,SX,SY,SZ",
+                   help="a box standing on the table at X,Y with extents SX,SY,SZ [m] (repeatable)")
+    s.add_argument("--no-avoid", action="store_true",
+                   help="no obstacle coupling (the DMP ignores obstacles and the other cubes)")
     s.add_argument("--html", default=None, metavar="FILE", help="write a Meshcat replay")
     s.add_argument("--figures", default=None, metavar="DIR",
                    help="write the thesis's figures of this run (paths.png, monitor.png) into DIR")
@@ -276,4 +286,5 @@ def add_parsers(sub) -> None:
     v.add_argument("--resume", default=None, metavar="DIR",
                    help="continue the sweep in DIR: run only the cases not yet in DIR/results.csv")
     v.add_argument("--phase-stop", action="store_true", help="run every case with phase stopping (see simulate)")
+    v.add_argument("--no-avoid", action="store_true", help="run every case without obstacle coupling (see simulate)")
     v.set_defaults(handler=validate_command)

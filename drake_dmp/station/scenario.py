@@ -6,11 +6,12 @@ A :class:`Scenario` holds Drake's own configuration types (``MultibodyPlantConfi
 control, logging).  :func:`load_scenario` reads a file with ``yaml_load_typed``, then an override
 text on top of it (``defaults=``), and validates the result once
 (:func:`~drake_dmp.station.validation.validate_scenario`).  A task's perturbation is such an
-override (:func:`placement_overrides`, :func:`apply_overrides`).
+override (:func:`placement_overrides`, :func:`obstacle_overrides`, :func:`apply_overrides`).
 
 Frames: world W is the floor, x forward from Baxter's face, y to its left, z up; Baxter's ``base``
 is welded at (0, 0, ``baxter.base_height``).  Cubes are placed *on the table*: the centre xy and a
-yaw about z; the height follows from the table top.
+yaw about z; the height follows from the table top.  Obstacles (boxes, cylinders) stand on the
+table the same way, welded to the world.
 """
 
 import copy
@@ -74,6 +75,21 @@ class CubeConfig:
     xy: list[float] = dc.field(default_factory=lambda: [0.65, 0.0])
     yaw_deg: float = 0.0
     color: list[float] = dc.field(default_factory=lambda: [0.15, 0.35, 0.85, 1.0])
+
+
+@dc.dataclass
+class ObstacleConfig:
+    """A rigid obstacle standing on the table, fixed to the world (collision and visual geometry).
+
+    ``shape`` is ``box`` (``size`` = x, y, z extents) or ``cylinder`` (``size`` = radius, height);
+    its bottom rests on the table top at ``xy``, turned by ``yaw_deg`` about z.
+    """
+
+    name: str = "obstacle"
+    shape: str = "box"
+    size: list[float] = dc.field(default_factory=lambda: [0.06, 0.06, 0.15])
+    xy: list[float] = dc.field(default_factory=lambda: [0.65, 0.0])
+    yaw_deg: float = 0.0
 
 
 @dc.dataclass
@@ -157,6 +173,7 @@ class Scenario:
     table: TableConfig = dc.field(default_factory=TableConfig)
     cubes: list[CubeConfig] = dc.field(default_factory=list)
     target_area: TargetAreaConfig | None = dc.field(default_factory=TargetAreaConfig)
+    obstacles: list[ObstacleConfig] = dc.field(default_factory=list)
     baxter: BaxterConfig = dc.field(default_factory=BaxterConfig)
     control: ControlConfig = dc.field(default_factory=ControlConfig)
     simulator: SimulatorConfig = dc.field(default_factory=SimulatorConfig)
@@ -168,6 +185,10 @@ class Scenario:
             if c.name == name:
                 return c
         raise field_error(ScenarioError, "cubes[].name", name, f"no such cube; have {[c.name for c in self.cubes]}")
+
+    def obstacle_height(self, obstacle: ObstacleConfig) -> float:
+        """Height [m] of an obstacle (``size[2]`` of a box, ``size[1]`` of a cylinder)."""
+        return float(obstacle.size[2] if obstacle.shape == "box" else obstacle.size[1])
 
     def cube_center_z(self, cube: CubeConfig) -> float:
         """World z of a cube's centre when it rests on the table."""
@@ -241,6 +262,24 @@ def placement_overrides(scenario: Scenario, cubes_xy=None, target_xy=None) -> st
     if target_xy is not None:
         target = dc.replace(target or TargetAreaConfig(), xy=[float(target_xy[0]), float(target_xy[1])])
     return yaml_dump_typed(_Placement(cubes, target))
+
+
+def obstacle_overrides(scenario: Scenario, obstacles) -> str:
+    """The override text that adds ``obstacles`` (``ObstacleConfig`` values) to the scenario's own."""
+    return yaml_dump_typed(_Obstacles(list(scenario.obstacles) + [dc.replace(o) for o in obstacles]))
+
+
+def box_obstacles(boxes, prefix: str = "box") -> list[ObstacleConfig]:
+    """Boxes ``(x, y, sx, sy, sz)`` standing on the table, named ``<prefix>_0``, ``<prefix>_1`` ..."""
+    return [ObstacleConfig(name=f"{prefix}_{i}", shape="box", size=[float(v) for v in b[2:5]],
+                           xy=[float(b[0]), float(b[1])]) for i, b in enumerate(boxes)]
+
+
+@dc.dataclass
+class _Obstacles:
+    """The part of a scenario an obstacle override writes."""
+
+    obstacles: list[ObstacleConfig] = dc.field(default_factory=list)
 
 
 @dc.dataclass

@@ -1,4 +1,4 @@
-"""The scene around Baxter: a table, free cubes on it and a visual-only target area.
+"""The scene around Baxter: a table, free cubes and rigid obstacles on it, a visual-only target area.
 
 Contact follows ``plant.contact_model``: with ``hydroelastic_with_fallback`` cubes and finger pads
 are compliant hydroelastic, the table top rigid (``contact.rigid_table``) or compliant, and
@@ -21,6 +21,7 @@ from pydrake.geometry import (
     AddRigidHydroelasticProperties,
     Box,
     CollisionFilterDeclaration,
+    Cylinder,
     GeometrySet,
     ProximityProperties,
     RoleAssign,
@@ -32,11 +33,17 @@ from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import RigidBody, SpatialInertia
 
 from .facts import SIDES
-from .scenario import CubeConfig, Scenario
+from .scenario import CubeConfig, ObstacleConfig, Scenario
 
 #: Illustration colours (RGBA).
 WOOD = np.array([0.60, 0.42, 0.24, 1.0])
 TARGET_GREEN = np.array([0.20, 0.75, 0.25, 1.0])
+OBSTACLE_ORANGE = np.array([0.95, 0.50, 0.05, 1.0])
+#: Model instance of the obstacles; each is a body ``obstacle_<name>`` welded to the world, so
+#: contacts name it (world-fixed geometry would be labelled ``world``, like the table).
+OBSTACLES_INSTANCE = "obstacles"
+OBSTACLE_PREFIX = "obstacle_"
+OBSTACLE_FRICTION = 0.6
 
 #: Thickness of the target area's marking [m] and its lift above the table (avoids z-fighting).
 TARGET_THICKNESS = 0.001
@@ -73,6 +80,8 @@ class SceneHandles:
     cube_geometries: dict[str, list]
     #: The box geometry of each cube (touches fingers and other cubes).
     cube_boxes: dict[str, list]
+    #: The collision geometry of each obstacle, by obstacle name.
+    obstacle_geometries: dict[str, object] = dc.field(default_factory=dict)
 
 
 def table_top_pose(scenario: Scenario) -> RigidTransform:
@@ -135,14 +144,38 @@ def add_cube(plant: MultibodyPlant, scenario: Scenario, cube: CubeConfig) -> tup
     return body, spheres, [box_id]
 
 
+def obstacle_body_name(name: str) -> str:
+    """The plant body (and contact label) of the scenario obstacle ``name``."""
+    return OBSTACLE_PREFIX + name
+
+
+def add_obstacle(plant: MultibodyPlant, scenario: Scenario, obstacle: ObstacleConfig, instance):
+    """A rigid obstacle standing on the table: a body welded to the world; returns its collision id."""
+    height = scenario.obstacle_height(obstacle)
+    shape = Box(*obstacle.size) if obstacle.shape == "box" else Cylinder(obstacle.size[0], obstacle.size[1])
+    body = plant.AddRigidBody(obstacle_body_name(obstacle.name), instance,
+                              SpatialInertia.SolidBoxWithMass(1.0, 0.05, 0.05, 0.05))
+    X_WO = RigidTransform(RollPitchYaw(0, 0, math.radians(obstacle.yaw_deg)),
+                          [obstacle.xy[0], obstacle.xy[1], scenario.table.height + 0.5 * height])
+    plant.WeldFrames(plant.world_frame(), body.body_frame(), X_WO)
+    gid = plant.RegisterCollisionGeometry(body, RigidTransform(), shape, "obstacle",
+                                          proximity(scenario, OBSTACLE_FRICTION, True, min(obstacle.size), rigid=True))
+    plant.RegisterVisualGeometry(body, RigidTransform(), shape, "obstacle_visual", OBSTACLE_ORANGE)
+    return gid
+
+
 def add_scene(plant: MultibodyPlant, scenario: Scenario) -> SceneHandles:
-    """Add table, target area and cubes to an unfinalized plant."""
+    """Add table, target area, cubes and obstacles to an unfinalized plant."""
     table_id = add_table(plant, scenario)
     add_target_area(plant, scenario)
     bodies, touching, boxes = {}, {}, {}
     for cube in scenario.cubes:
         bodies[cube.name], touching[cube.name], boxes[cube.name] = add_cube(plant, scenario, cube)
-    return SceneHandles(bodies, table_id, touching, boxes)
+    obstacles = {}
+    if scenario.obstacles:
+        instance = plant.AddModelInstance(OBSTACLES_INSTANCE)
+        obstacles = {o.name: add_obstacle(plant, scenario, o, instance) for o in scenario.obstacles}
+    return SceneHandles(bodies, table_id, touching, boxes, obstacles)
 
 
 def filter_scene_collisions(scene_graph, handles: SceneHandles, contact_model: str) -> None:

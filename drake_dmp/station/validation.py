@@ -3,7 +3,8 @@
 :func:`check_keys` runs on the raw YAML before the typed load (unknown and renamed keys, wrongly
 typed numbers, with their full path); :func:`validate_scenario` on the loaded dataclass: signs and
 bounds, arm angles inside the model's joint limits, the jaw range, cubes and target area on the
-table, cubes not overlapping, and each within the measured gripper-down reach
+table, cubes not overlapping, obstacles on the table clear of the cubes and the target area, and
+each cube within the measured gripper-down reach
 (:mod:`~drake_dmp.station.workspace`) of an active arm.  It reads the scenario by its fields only,
 so it needs none of the scenario module's classes.
 """
@@ -28,6 +29,10 @@ MAX_CUBE_MASS = 2.2
 MAX_FRICTION = 2.0
 #: Largest cube side [m] (the station is about table-top objects).
 MAX_CUBE_SIZE = 0.3
+#: Obstacle shapes and the number of their ``size`` values.
+OBSTACLE_SIZES = {"box": 3, "cylinder": 2}
+#: Largest obstacle extent [m] (table-top clutter).
+MAX_OBSTACLE_SIZE = 0.5
 #: Largest plant step [s]: diff IK, the PD actuators and SAP contact are tuned for 5-10 ms.
 MAX_TIME_STEP = 0.02
 #: Drake's contact models the scene supports (Baxter's links have no hydroelastic properties).
@@ -162,6 +167,8 @@ def validate_scenario(s, *, check_target: bool = True):
         _check_cube(s, i, cube)
     if s.target_area is not None and check_target:
         _check_target(s)
+    for i, obstacle in enumerate(s.obstacles):
+        _check_obstacle(s, i, obstacle)
     _check_control(s.control, s.plant.time_step)
     _finite("simulator.target_realtime_rate", s.simulator.target_realtime_rate)
     if s.simulator.target_realtime_rate < 0:
@@ -258,6 +265,43 @@ def _check_cube(s, i: int, c) -> None:
         if not polygons_separated(cube_footprint(c), cube_footprint(other)):
             raise field_error(ScenarioError, f"{where}.xy", c.xy, f"overlaps cubes[{j}] ({other.name!r})")
     _check_reach(f"{where}.xy", c.xy, s.table.height + 0.5 * c.size[2], s.baxter)
+
+
+def _check_obstacle(s, i: int, o) -> None:
+    where = f"obstacles[{i}]"
+    if not isinstance(o.name, str) or not o.name or not o.name.replace("_", "").isalnum():
+        raise field_error(ScenarioError, f"{where}.name", o.name, "must be a non-empty identifier")
+    if o.name in {other.name for other in s.obstacles[:i]}:
+        raise field_error(ScenarioError, f"{where}.name", o.name, "duplicate obstacle name")
+    if o.shape not in OBSTACLE_SIZES:
+        raise field_error(ScenarioError, f"{where}.shape", o.shape, f"must be one of {tuple(OBSTACLE_SIZES)}")
+    what = "(sx, sy, sz)" if o.shape == "box" else "(radius, height)"
+    if not isinstance(o.size, (list, tuple)) or len(o.size) != OBSTACLE_SIZES[o.shape]:
+        raise field_error(ScenarioError, f"{where}.size", o.size, f"a {o.shape} takes {what}")
+    _vector(f"{where}.size", o.size, OBSTACLE_SIZES[o.shape], positive=True)
+    if max(o.size) > MAX_OBSTACLE_SIZE:
+        raise field_error(ScenarioError, f"{where}.size", o.size, f"extents must be <= {MAX_OBSTACLE_SIZE} m")
+    _vector(f"{where}.xy", o.xy, 2)
+    _in_range(f"{where}.yaw_deg", o.yaw_deg, -360.0, 360.0, " deg")
+    foot = obstacle_footprint(o)
+    if not _on_table(foot, s.table):
+        raise field_error(ScenarioError, f"{where}.xy", o.xy, "the obstacle's footprint is not on the table")
+    for j, cube in enumerate(s.cubes):
+        if not polygons_separated(foot, cube_footprint(cube)):
+            raise field_error(ScenarioError, f"{where}.xy", o.xy, f"overlaps cubes[{j}] ({cube.name!r})")
+    a = s.target_area
+    if a is not None and not polygons_separated(foot, footprint_xy(a.xy, yaw_rotation(0.0), [*a.size, 0.0])):
+        raise field_error(ScenarioError, f"{where}.xy", o.xy, "overlaps the target area")
+
+
+def obstacle_footprint(obstacle, sides: int = 16) -> np.ndarray:
+    """Corners of a scenario obstacle's footprint on the table in world xy: (4, 2) for a box, a
+    circumscribed ``sides``-gon for a cylinder."""
+    if obstacle.shape == "box":
+        return footprint_xy(obstacle.xy, yaw_rotation(obstacle.yaw_deg), obstacle.size)
+    r = obstacle.size[0] / math.cos(math.pi / sides)
+    a = np.linspace(0.0, 2 * math.pi, sides, endpoint=False)
+    return np.asarray(obstacle.xy, dtype=float) + r * np.column_stack([np.cos(a), np.sin(a)])
 
 
 def _check_target(s) -> None:

@@ -23,7 +23,8 @@ from ..dmp.learn import fit
 from ..dmp.model import DmpModel
 from ..dmp.phase import tau_for
 from ..errors import ParameterError, UnreachableGoalError, field_error
-from ..station.scenario import apply_overrides, placement_overrides, scenario_from_yaml
+from ..station.scene import OBSTACLE_PREFIX
+from ..station.scenario import apply_overrides, box_obstacles, obstacle_overrides, placement_overrides, scenario_from_yaml
 from ..station.workspace import reach_margin
 from ..systems.builder import build_dmp_diagram
 from . import success
@@ -34,7 +35,7 @@ from .perturbations import Perturbation
 from .rig import TaskLog, build_rig
 from .scene import scene_geometry, task_scene
 from .sequence import plan_sequence
-from .specs import REGRESSION, Tool, spec, target_slots, task_cubes
+from .specs import REGRESSION, Tool, push_waypoints, spec, target_slots, task_cubes
 
 log = logging.getLogger(__name__)
 SETTLE = 1.5  # s simulated after the DMP's duration
@@ -71,6 +72,8 @@ class Outcome:
     diagram: object = None
     feasible: bool = True
     warnings: list = field(default_factory=list)
+    obstacle_contacts: list = field(default_factory=list)
+    min_clearance: float | None = None
 
     def as_json(self) -> dict:
         """The outcome as JSON-ready values; a number that does not exist (no cube moved) is None."""
@@ -85,6 +88,8 @@ class Outcome:
             "reach": success.as_dict(self.reach) if self.reach else None,
             "joint_limits": success.as_dict(self.limits) if self.limits else None,
             "bad_contacts": [list(p) for p in self.bad_contacts],
+            "obstacle_contacts": [list(p) for p in self.obstacle_contacts],
+            "min_clearance": self.min_clearance,
             "sim_seconds": self.sim_seconds, "wall_seconds": self.wall_seconds,
             "realtime_factor": self.sim_seconds / self.wall_seconds if self.wall_seconds else None,
             "warnings": list(self.warnings),
@@ -201,7 +206,9 @@ class ExecutionOptions:
     ``html``: record the run for a replay; ``segments``: the demonstration's segments (for the
     sequenced execution); ``dmp_time_step``: see :func:`dmp_step`; ``video``: a frame sink
     (``camera`` and ``add(rgb)``, e.g. :class:`drake_dmp.reports.video.VideoWriter`) filmed by a
-    VTK camera during the run.
+    VTK camera during the run; ``avoid``: keep the tool clear of the scene's obstacles and of the
+    cubes a segment does not move through the DMP's ``dmp.coupling_acceleration``
+    (:func:`avoidance_schedule`), with ``avoid_gains``.
     """
 
     shove: tuple | None = None
@@ -211,6 +218,8 @@ class ExecutionOptions:
     segments: list | None = None
     dmp_time_step: object = DMP_TIME_STEP
     video: object = None
+    avoid: bool = True
+    avoid_gains: dict | None = None
 
 
 @dataclass
@@ -261,14 +270,19 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         except UnreachableGoalError as exc:
             return Outcome(task, False, f"infeasible start: {exc}", feasible=False)
         X0 = probe.endpoint_pose(q_start)
-    sequenced = bool(opts.segments) and (pert.moves_scene or task == "pick-place")
+    avoiding = opts.avoid and (bool(setup.run_scenario.obstacles) or spec(task).n_cubes > 1)
+    # with obstacles pick-place runs the whole-demonstration DMP (it takes the coupling), its
+    # gripper acting at the demonstrated segment ends
+    sequenced = bool(opts.segments) and (pert.moves_scene or (task == "pick-place" and not avoiding))
     warnings = start_warnings(demo, probe.endpoint_pose(), side, setup.scenario)
     warnings += path_warnings(task, pert, opts.segments, sequenced, opts.coupling)
     for w in warnings:
         log.warning("%s: %s", task, w)
     command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
+    avoid = (avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose()))
+             if avoiding and not sequenced else None)
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
-                    coupling=opts.coupling, video=opts.video)
+                    coupling=opts.coupling, video=opts.video, avoid=avoid, avoid_gains=opts.avoid_gains)
     run, wall = _simulate(rig, motion_time + SETTLE + (3.0 if opts.coupling else 0.0), q_start,
                           opts.meshcat if opts.html is not None else None)
     out = judge(task, run, setup.geometry, rig, side, goal_height=_grasp_height(demo, setup.geometry0, task),
@@ -285,6 +299,8 @@ def _setup(task: str, scenario, demo, pert: Perturbation) -> _Setup:
     side = task_arm(scenario)
     overrides = placement_overrides(scenario, cubes_xy=_full_cubes(geometry0, task, pert.cubes_xy),
                                     target_xy=pert.target_xy) if pert.moves_scene else ""
+    if pert.obstacles:
+        overrides += "\n" + obstacle_overrides(scenario, box_obstacles(pert.obstacles))
     if TASK_ARM_ONLY:
         overrides += f"\nbaxter: {{active_arms: [{side}]}}\n"
     run_scenario = apply_overrides(scenario, overrides, check_target=pert.target_xy is None)
@@ -304,6 +320,8 @@ def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOp
     if not sequenced:
         command = command_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, opts.coupling,
                               opts.dmp_time_step)
+        if spec(task).uses_gripper and opts.segments:
+            gripper = segment_gripper(opts.segments, probe.station.gripper_closed(side))
         return command, gripper, model.duration
     tool = task_tool(side, probe.endpoint_pose())
     t, p, R, (gt, gw) = plan_sequence(task, demo, opts.segments, setup.geometry, tool, X0,
@@ -312,6 +330,31 @@ def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOp
         closed = probe.station.gripper_closed(side)
         gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
     return PoseSource(t, p, R), gripper, float(t[-1])
+
+
+def segment_gripper(segments, closed: float):
+    """The demonstration's gripper schedule ``(times, widths)``: closed at 0, each segment's command at its end."""
+    ends = [(s.t_end, s.gripper) for s in segments if s.gripper is not None]
+    return (np.array([0.0] + [t for t, _ in ends]), np.array([closed] + [w for _, w in ends]))
+
+
+def avoidance_schedule(task: str, geometry, segments, tool) -> list[tuple[float, tuple[str, ...]]]:
+    """``[(t_end, names of the cubes moved until t_end)]`` of the whole-demonstration DMP: the
+    task's cubes throughout, or for a task moving several, each cube during its own push
+    segments (by the operator's script on the demonstrated scene), the others being obstacles."""
+    cubes = task_cubes(task, geometry)
+    names = geometry.cube_names
+    everything = [(np.inf, tuple(names[k] for k in cubes))]
+    if len(cubes) == 1 or not segments:
+        return everything
+    counts = [len(push_waypoints(geometry, tool, k, slot)) for k, slot in zip(cubes, target_slots(geometry, len(cubes)))]
+    if sum(counts) != len(segments):
+        log.warning("%s: %d segments for %d scripted waypoints: every task cube is free of coupling",
+                    task, len(segments), sum(counts))
+        return everything
+    ends = np.cumsum(counts) - 1
+    return [(float(segments[j].t_end) if i < len(cubes) - 1 else np.inf, (names[k],))
+            for i, (j, k) in enumerate(zip(ends, cubes))]
 
 
 def _simulate(rig, duration: float, q_start, meshcat):
@@ -374,7 +417,19 @@ def judge(task: str, run: TaskLog, geometry, rig, side: str, goal_height: float,
         ok, reason = False, f"joint limit: {limits.worst_joint} by {limits.worst_violation:.4f}"
     if bad:
         ok, reason = False, f"arm-table contact: {bad}"
-    return Outcome(task, bool(ok), reason, cubes, reach, limits, bad)
+    touched = obstacle_contacts(run)
+    if touched:
+        ok, reason = False, f"obstacle contact: {touched}"
+    clearance = None if run.clearance is None or not len(run.clearance) else float(run.clearance[:, 1].min())
+    return Outcome(task, bool(ok), reason, cubes, reach, limits, bad, obstacle_contacts=touched,
+                   min_clearance=clearance)
+
+
+def obstacle_contacts(run: TaskLog) -> list[tuple[str, str]]:
+    """The logged pairs touching an obstacle: contacts with an ``obstacle_<name>`` body (the robot or
+    a cube), and the robot bodies the clearance monitor saw at distance <= 0."""
+    pairs = {p for p in run.contacts if any(label.startswith(OBSTACLE_PREFIX) for label in p)}
+    return sorted(pairs | set(run.obstacle_touching))
 
 
 def run_case(case) -> dict:
@@ -385,10 +440,11 @@ def run_case(case) -> dict:
     model = DmpModel.from_dict(json.loads(inputs.model_json))
     segments = list(inputs.segments) if inputs.segments is not None else None
     out = execute(case.task, scenario, model, inputs.demo, case.perturbation, segments=segments,
-                  coupling=case.coupling)
+                  coupling=case.coupling, avoid=case.avoid)
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)
     row["warnings"] = " | ".join(row["warnings"])  # one CSV cell
+    row["obstacle_contacts"] = " | ".join("-".join(p) for p in row["obstacle_contacts"])
     if out.reach is not None:  # reach has no cube error; its numbers are the reach check's
         row["reach_position_error"] = out.reach.position_error
         row["reach_pointing_error_deg"] = out.reach.pointing_error_deg

@@ -20,6 +20,10 @@ seed gives the same case):
     cubes and target where the demonstration never put them (beyond the thesis), executed by
     sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012) and roto-dilation
     scaling (Ginesi et al. 2019).
+``obstacle`` (reach, push-one, pick-place)
+    a box 5-8 cm wide and 10-20 cm tall standing on the table where the demonstrated path passes
+    through it (a point of the path's free travel, lower than the box), clear of the cubes, the
+    cubes' way to the target and the target area; the demonstration never saw it.
 """
 
 from __future__ import annotations
@@ -30,14 +34,14 @@ import numpy as np
 
 from ..errors import ParameterError, field_error
 from .geometry import Rect, SceneGeometry
-from .specs import spec
+from .specs import spec, task_cubes
 
-SETS = ("nominal", "corners", "start", "start30", "placement")
+SETS = ("nominal", "corners", "start", "start30", "placement", "obstacle")
 TASK_SETS = {
-    "reach": ("nominal", "corners", "start", "start30"),
-    "push-one": ("nominal", "start", "start30", "placement"),
+    "reach": ("nominal", "corners", "start", "start30", "obstacle"),
+    "push-one": ("nominal", "start", "start30", "placement", "obstacle"),
     "push-two": ("nominal", "start", "start30", "placement"),
-    "pick-place": ("nominal", "start", "start30", "placement"),
+    "pick-place": ("nominal", "start", "start30", "placement", "obstacle"),
 }
 #: Sets without randomness and their number of distinct cases (seeds ``0 .. n-1``).
 FIXED_CASES = {"corners": 4}
@@ -54,6 +58,8 @@ class Perturbation:
     cubes_xy: tuple[tuple[float, float], ...] = ()
     target_xy: tuple[float, float] | None = None
     notes: dict = field(default_factory=dict)
+    #: Boxes ``(x, y, sx, sy, sz)`` [m] standing on the table (added to the scenario's obstacles).
+    obstacles: tuple[tuple[float, ...], ...] = ()
 
     @property
     def moves_scene(self) -> bool:
@@ -98,12 +104,77 @@ def _free_spot(rng, region: Rect, avoid: list[np.ndarray], clearance: float, tri
     raise field_error(ParameterError, "placement", region, "no free spot found")
 
 
+#: The ``obstacle`` set's box: width range and height range [m].
+OBSTACLE_WIDTH = (0.05, 0.08)
+OBSTACLE_HEIGHT = (0.10, 0.20)
+#: The box's footprint stays this far from the cubes' [m] (room for the open gripper beside a cube) ...
+OBSTACLE_MARGIN = 0.05
+#: ... and this far from the cubes' ways to the target and from the target area [m].
+WAY_MARGIN = 0.02
+#: The path passes at least this far below the box's top [m] (the finger tips reach 3.5 mm below it).
+OBSTACLE_DEPTH = 0.01
+#: Segment labels of a demonstration's free travel (no cube in the hand or at the fingers).
+TRAVEL_LABELS = ("above", "carry")
+
+
+def travel_path(demo, segments=None) -> np.ndarray:
+    """``(n, 3)`` positions of the demonstration's free travel: its segments labelled
+    :data:`TRAVEL_LABELS` (``above``, ``above 0`` ..., ``carry``), or all of it without segments."""
+    p = np.asarray(demo.positions, dtype=float)
+    if not segments:
+        return p
+    t, t0, keep = np.asarray(demo.t, dtype=float), float(demo.t[0]), np.zeros(len(p), dtype=bool)
+    for seg in segments:
+        if seg.label.split()[0] in TRAVEL_LABELS:
+            keep |= (t >= t0) & (t <= seg.t_end)
+        t0 = seg.t_end
+    return p[keep]
+
+
+def _segment_distance(points, a, b) -> np.ndarray:
+    """Distances of ``points`` (n, 2) to the segment ``a``-``b``."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    ab = b - a
+    s = np.clip((points - a) @ ab / max(float(ab @ ab), 1e-12), 0.0, 1.0)
+    return np.linalg.norm(points - (a + s[:, None] * ab), axis=1)
+
+
+def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...]:
+    """A box ``(x, y, sx, sy, sz)`` centred under a point of ``path`` lower than its top, clear of
+    the cubes and, for the tasks that move cubes, of their straight-leg ways to the target and of
+    the target area; its height is drawn above the chosen point's."""
+    sx, sy = rng.uniform(*OBSTACLE_WIDTH, 2)
+    p = np.asarray(path, dtype=float).reshape(-1, 3)
+    xy, height = p[:, :2], p[:, 2] - geometry.table_top_z
+    ok = height < OBSTACLE_HEIGHT[1] - OBSTACLE_DEPTH
+    ok &= workspace(geometry, margin=0.5 * max(sx, sy)).contains(xy)
+    half = 0.5 * np.hypot(sx, sy) + 0.5 * np.hypot(*geometry.cube_size[:2])
+    for k in range(len(geometry.cubes_xy)):
+        ok &= np.linalg.norm(xy - geometry.cube_p(k)[:2], axis=1) >= half + OBSTACLE_MARGIN
+    reach = half + WAY_MARGIN
+    if task != "reach":
+        goal = np.asarray(geometry.target.center_xy)
+        for k in task_cubes(task, geometry):
+            c = geometry.cube_p(k)[:2]
+            for corner in ((goal[0], c[1]), (c[0], goal[1])):  # the two straight-leg ways
+                ok &= np.minimum(_segment_distance(xy, c, corner), _segment_distance(xy, corner, goal)) >= reach
+        outside = np.maximum(np.abs(xy - goal) - np.asarray(geometry.target.half_xy), 0.0)
+        ok &= np.linalg.norm(outside, axis=1) >= 0.5 * np.hypot(sx, sy) + WAY_MARGIN
+    if not ok.any():
+        raise field_error(ParameterError, "obstacle", task,
+                          "the demonstrated path passes nowhere low enough and clear of cubes and target")
+    i = rng.choice(np.flatnonzero(ok))
+    h = rng.uniform(max(OBSTACLE_HEIGHT[0], height[i] + OBSTACLE_DEPTH), OBSTACLE_HEIGHT[1])
+    return (float(xy[i, 0]), float(xy[i, 1]), float(sx), float(sy), float(h))
+
+
 def draw(set_name: str, task: str, seed: int, geometry: SceneGeometry,
-         euler_range_deg=(0.0, 0.0, 0.0), side: float = -1.0) -> Perturbation:
+         euler_range_deg=(0.0, 0.0, 0.0), side: float = -1.0, path=None) -> Perturbation:
     """The perturbation of ``set_name`` for ``task`` and ``seed``.
 
     ``euler_range_deg`` is the demonstration's range of (roll, pitch, yaw) in degrees (decides the
-    5 or 30 deg bound of the ``start`` set); ``side`` is the active arm's side (+1 left, -1 right).
+    5 or 30 deg bound of the ``start`` set); ``side`` is the active arm's side (+1 left, -1 right);
+    ``path`` the demonstration's free travel (:func:`travel_path`, for the ``obstacle`` set).
     """
     if set_name not in SETS:
         raise field_error(ParameterError, "set", set_name, f"must be one of {SETS}")
@@ -115,6 +186,10 @@ def draw(set_name: str, task: str, seed: int, geometry: SceneGeometry,
     if set_name == "corners":
         k = seed % 4
         return Perturbation("corners", seed, cubes_xy=(corners(geometry, side)[k],), notes={"corner": k + 1})
+    if set_name == "obstacle":
+        if path is None:
+            raise field_error(ParameterError, "path", None, "the obstacle set needs the demonstrated path")
+        return Perturbation("obstacle", seed, obstacles=(_obstacle(rng, task, geometry, path),))
     if set_name in ("start", "start30"):
         return Perturbation(set_name, seed,
                             start_offset=_start_offset(rng, geometry, euler_range_deg, set_name == "start30"))

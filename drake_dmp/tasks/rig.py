@@ -2,8 +2,9 @@
 
 :func:`build_rig` adds the station to a builder and wires a pose source (the operator's signal,
 a numpy rollout or a DMP Diagram's ``dmp.pose``) into ``baxter.<side>.X_WE_desired``, a gripper
-schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling and an
-external shove, and the station's logger (contacts every 5th sample).  :meth:`Rig.run`
+schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling, the
+obstacle coupling and an external shove, the station's logger (contacts every 5th sample) and,
+with obstacles in the scene, a clearance monitor.  :meth:`Rig.run`
 simulates with the scenario's ``simulator`` config and returns a :class:`TaskLog`.
 
 Unless the scenario sets its own, the rig uses :data:`POSTURE` (elbow raised and out) as diff
@@ -27,6 +28,7 @@ from ..station.builder import add_station, make_simulator
 from ..station.camera import frame_station
 from ..station.ik import solve_arm_ik
 from ..station.logs import add_station_logger
+from ..station.obstacles import ObstacleCoupling, add_clearance_monitor, body_geometries, tool_bodies
 from ..station.video_camera import add_video_camera
 from .control import GripperSchedule, Shove, TrackingError
 
@@ -48,6 +50,10 @@ class TaskLog:
     cubes: dict[str, PoseTrajectory]
     contacts: set = field(default_factory=set)
     wall_seconds: float = 0.0
+    #: ``(T, 2)`` rows ``(t, smallest signed distance robot - obstacles)`` [s, m]; None without obstacles.
+    clearance: np.ndarray | None = None
+    #: Label pairs (robot body, obstacle) seen at distance <= 0 by the clearance monitor.
+    obstacle_touching: set = field(default_factory=set)
 
     @property
     def t(self) -> np.ndarray:
@@ -76,6 +82,8 @@ class Rig:
     scenario: object
     meshcat: object = None
     logger: object = None
+    clearance: object = None
+    coupling: object = None
 
     @property
     def plant(self):
@@ -112,6 +120,8 @@ class Rig:
         ctx = sim.get_mutable_context()
         self.station.set_initial_conditions(ctx, arm_q=None if q_arm0 is None else {self.side: q_arm0})
         self.logger.clear()
+        if self.clearance is not None:
+            self.clearance.clear()
         sim.Initialize()
         wall = time.perf_counter()
         if record is not None:
@@ -122,11 +132,16 @@ class Rig:
             record.StopRecording()
             record.PublishRecording()
         slog = self.logger.log()
-        return TaskLog(slog.endpoints[self.side], slog.arm_q(self.side), slog.cubes, slog.contacts, wall)
+        out = TaskLog(slog.endpoints[self.side], slog.arm_q(self.side), slog.cubes, slog.contacts, wall)
+        if self.clearance is not None:
+            out.clearance = np.array(self.clearance.samples, dtype=float).reshape(-1, 2)
+            out.obstacle_touching = set(self.clearance.touching)
+        return out
 
 
 def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=None, meshcat=None,
-              coupling: bool = False, rate_hz: float | None = None, video=None) -> Rig:
+              coupling: bool = False, rate_hz: float | None = None, video=None, avoid=None,
+              avoid_gains: dict | None = None) -> Rig:
     """The station with arm ``side`` tracking ``command_system``'s pose output.
 
     ``gripper`` is ``(times, widths)`` or ``None`` (held closed, for pushing); ``shove`` is
@@ -134,12 +149,17 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
     Without a command system the arm holds its initial pose (for FK/IK queries).  The logger
     samples at ``rate_hz`` (default: the scenario's ``logging.rate_hz``).  ``video`` (e.g. a
     :class:`drake_dmp.reports.video.VideoWriter`: its ``camera`` and ``add(rgb)``) adds a camera
-    rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).
+    rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).  ``avoid`` is a
+    schedule ``[(t_end, names of the cubes moved until t_end), ...]``: an
+    :class:`~drake_dmp.station.obstacles.ObstacleCoupling` keeps the tool clear of the scenario's
+    obstacles and the other cubes through the command's ``dmp.coupling_acceleration`` input (with
+    ``avoid_gains``); a scene with obstacles always gets a clearance monitor.
     """
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
     st = add_station(builder, scenario, meshcat)
     frame_station(meshcat, st, side)
+    coupler = None
     if command_system is not None:
         cmd = builder.AddSystem(command_system)
         builder.Connect(cmd.GetOutputPort(_pose_port_name(cmd)), st.input_port(f"baxter.{side}.X_WE_desired"))
@@ -148,6 +168,7 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
             builder.Connect(st.output_port(f"baxter.{side}.X_WE"), err.measured_port)
             builder.Connect(cmd.GetOutputPort("dmp.pose"), err.desired_port)
             builder.Connect(err.get_output_port(0), cmd.GetInputPort("dmp.coupling"))
+        coupler = _add_obstacle_coupling(builder, st, side, cmd, avoid, avoid_gains) if avoid else None
     grip = builder.AddSystem(GripperSchedule(*gripper) if gripper else GripperSchedule([0.0], [st.gripper_closed(side)]))
     builder.Connect(grip.get_output_port(0), st.input_port(f"baxter.{side}.gripper_width"))
     if shove is not None:
@@ -155,9 +176,27 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
         s = builder.AddSystem(Shove(st.plant.GetBodyByName(body, st.baxter.model_instance), f, t0, t1))
         builder.Connect(s.get_output_port(0), st.plant.get_applied_spatial_force_input_port())
     logger = add_station_logger(builder, st, rate_hz=rate_hz, contacts_every=5)
+    clearance = add_clearance_monitor(builder, st, None if rate_hz is None else 1.0 / rate_hz)
     if video is not None:
         add_video_camera(builder, st, video.camera, video.add, side)
-    return Rig(builder.Build(), st, side, scenario, meshcat, logger)
+    return Rig(builder.Build(), st, side, scenario, meshcat, logger, clearance, coupler)
+
+
+def _add_obstacle_coupling(builder, st, side: str, cmd, schedule, gains):
+    """The obstacle coupling of arm ``side``'s tool into ``cmd`` (None if ``cmd`` takes none)."""
+    if not (cmd.HasInputPort("dmp.coupling_acceleration") and cmd.HasOutputPort("dmp.velocity")):
+        log.warning("%s has no dmp.coupling_acceleration input: running without obstacle coupling", cmd.get_name())
+        return None
+    scene = st.scene
+    fixed = list(scene.obstacle_geometries.values())
+    ids = [(t_end, fixed + [g for name, boxes in scene.cube_boxes.items() if name not in moved for g in boxes])
+           for t_end, moved in schedule]
+    tools = body_geometries(st.plant, tool_bodies(side), st.baxter.model_instance)
+    coupler = builder.AddSystem(ObstacleCoupling(tools, ids, st.scenario.control.diff_ik_period, gains))
+    builder.Connect(st.output_port("query_object"), coupler.GetInputPort("query_object"))
+    builder.Connect(cmd.GetOutputPort("dmp.velocity"), coupler.GetInputPort("dmp.velocity"))
+    builder.Connect(coupler.get_output_port(), cmd.GetInputPort("dmp.coupling_acceleration"))
+    return coupler
 
 
 def _pose_port_name(system) -> str:

@@ -31,13 +31,13 @@ log = logging.getLogger(__name__)
 PARAMS, RESULTS, SUMMARY, SCENARIO = "sweep.json", "results.csv", "summary.md", "scenario.yaml"
 _BOOLS = ("success", "feasible")
 _NUMBERS = ("cube_error_max", "cube_error_mean", "reach_position_error", "reach_pointing_error_deg",
-            "sim_seconds", "wall_seconds", "realtime_factor")
+            "sim_seconds", "wall_seconds", "realtime_factor", "min_clearance")
 
 
 @dc.dataclass(frozen=True)
 class SweepParams:
     """What fixes a sweep's cases: its tasks, sets (None: all), seeds, phase stopping, the seed of
-    the recorded demonstrations and the scenario they were recorded in."""
+    the recorded demonstrations, the scenario they were recorded in and the obstacle coupling."""
 
     tasks: tuple
     sets: tuple | None = None
@@ -45,6 +45,7 @@ class SweepParams:
     phase_stop: bool = False
     demo_seed: int = 0
     scenario: str = "default"
+    avoid: bool = True
 
     def plan(self) -> list[tuple[str, str, int]]:
         return plan(self.tasks, self.sets, self.seeds)
@@ -109,7 +110,7 @@ def _cases(out: Path, params: SweepParams, triples) -> list[Case]:
         segments = load_segments(f"{demo_path}.segments.json")
         inputs[task] = TaskInputs(task, (out / "models" / f"{task}.json").read_text(),
                                   load_demonstration(demo_path), tuple(segments) if segments else None, text)
-    return make_cases(triples, inputs, scenario, coupling=params.phase_stop)
+    return make_cases(triples, inputs, scenario, coupling=params.phase_stop, avoid=params.avoid)
 
 
 def run_pending(out, cases: list[Case], workers: int | None = None, scheduler: str | None = None,

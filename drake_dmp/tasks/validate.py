@@ -32,14 +32,15 @@ from pydrake.common.yaml import yaml_dump_typed
 from ..errors import ParameterError, field_error
 from .demonstrator import task_arm
 from .execution import run_case
-from .perturbations import FIXED_CASES, SETS, TASK_SETS, Perturbation, draw
+from .perturbations import FIXED_CASES, SETS, TASK_SETS, Perturbation, draw, travel_path
 from .scene import scene_geometry, task_scene
 
 log = logging.getLogger(__name__)
 
 COLUMNS = ("task", "set", "seed", "success", "feasible", "reason", "cube_error_max", "cube_error_mean",
            "reach_position_error", "reach_pointing_error_deg",
-           "sim_seconds", "wall_seconds", "realtime_factor", "warnings", "error")
+           "sim_seconds", "wall_seconds", "realtime_factor", "warnings", "error", "min_clearance",
+           "obstacle_contacts")
 #: Runs of a case whose worker process died, beyond the first, before it becomes an error row.
 RETRIES = 2
 
@@ -76,6 +77,7 @@ class Case:
     inputs: TaskInputs
     perturbation: Perturbation
     coupling: bool = False  # phase stopping (Ijspeert et al. 2013), ``--phase-stop``
+    avoid: bool = True      # obstacle coupling; ``--no-avoid`` turns it off
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -113,11 +115,12 @@ def plan(tasks: Iterable[str], sets: Iterable[str] | None, seeds: int) -> list[t
 
 
 def make_cases(triples: Iterable[tuple[str, str, int]], inputs: dict[str, TaskInputs], scenario,
-               coupling: bool = False) -> list[Case]:
+               coupling: bool = False, avoid: bool = True) -> list[Case]:
     """The cases of ``triples``, each drawing its perturbation on the task's scene of ``scenario``.
 
     ``inputs`` maps each task to its :class:`TaskInputs`; the start perturbation's Euler ranges
-    are the demonstration's (thesis 3.2.3), its sign the task arm's side.
+    are the demonstration's (thesis 3.2.3), its sign the task arm's side; the obstacle set's box
+    is placed on the demonstration's free travel (:func:`~.perturbations.travel_path`).
     """
     cases, drawn = [], {}
     for task, s, seed in triples:
@@ -125,10 +128,11 @@ def make_cases(triples: Iterable[tuple[str, str, int]], inputs: dict[str, TaskIn
             scene = task_scene(task, scenario)
             demo = inputs[task].demo
             euler = np.degrees(np.ptp(np.unwrap(demo.euler_zyx, axis=0), axis=0))[::-1]  # roll, pitch, yaw
-            drawn[task] = (scene_geometry(scene), euler, 1.0 if task_arm(scene) == "left" else -1.0)
-        geometry, euler, side = drawn[task]
-        pert = draw(s, task, seed, geometry, euler_range_deg=euler, side=side)
-        cases.append(Case(task, s, seed, inputs[task], pert, coupling))
+            drawn[task] = (scene_geometry(scene), euler, 1.0 if task_arm(scene) == "left" else -1.0,
+                           travel_path(demo, inputs[task].segments))
+        geometry, euler, side, path = drawn[task]
+        pert = draw(s, task, seed, geometry, euler_range_deg=euler, side=side, path=path)
+        cases.append(Case(task, s, seed, inputs[task], pert, coupling, avoid))
     return cases
 
 
