@@ -181,6 +181,7 @@ NUMERIC = [  # (argv before the option, option, number of values)
     (["simulate", "reach"], "--target-xy", 2),
     (["simulate", "reach"], "--start-offset", 3),
     (["simulate", "reach"], "--start-offset", 6),
+    (["simulate", "reach"], "--obstacle", 5),
     (["teleop", "--out", "rec.csv"], "--duration", 1),
 ]
 
@@ -242,6 +243,8 @@ NEGATIVE = [
     (["simulate", "reach", "--target-xy", "-0.1,-0.2"], "target_xy", (-0.1, -0.2)),
     (["simulate", "reach", "--cube-xy", "-0.1,0.2", "--cube-xy", "-1e-2,0"], "cube_xy",
      [(-0.1, 0.2), (-0.01, 0.0)]),
+    (["simulate", "reach", "--obstacle", "0.6,-0.3,0.06,0.06,0.15", "--obstacle", "-0.6,0.3,6e-2,0.06,0.1"],
+     "obstacle", [(0.6, -0.3, 0.06, 0.06, 0.15), (-0.6, 0.3, 0.06, 0.06, 0.1)]),
     (["rollout", "m.json", "-o", "o.csv", "--goal", "-1e-3,0,0"], "goal", (-0.001, 0.0, 0.0)),
     (["rollout", "m.json", "-o", "o.csv", "--start", "-1"], "start", (-1.0,)),
     (["rollout", "m.json", "-o", "o.csv", "--start-quat", "-1,0,0,0"], "start_quat", (-1.0, 0.0, 0.0, 0.0)),

@@ -135,6 +135,8 @@ def describe_perturbation(perturbation) -> str:
         parts.append("cubes at " + ", ".join(f"({x:.2f}, {y:.2f})" for x, y in perturbation.cubes_xy))
     if perturbation.target_xy is not None:
         parts.append("target at ({:.2f}, {:.2f})".format(*perturbation.target_xy))
+    for box in getattr(perturbation, "obstacles", ()):
+        parts.append("box {2:.0f} x {3:.0f} x {4:.0f} cm at ({0:.2f}, {1:.2f})".format(box[0], box[1], *(100.0 * np.asarray(box[2:]))))
     return f"perturbation {perturbation.set}: " + ("; ".join(parts) or "none")
 
 

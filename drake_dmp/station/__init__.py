@@ -1,4 +1,4 @@
-"""The Baxter station: scenario files, scene (table, cubes, target area), controllers, builder.
+"""The Baxter station: scenario files, scene (table, cubes, target area, obstacles), controllers, builder.
 
     from drake_dmp.station import add_station, build_station, load_scenario
     station = add_station(builder, load_scenario("default"))      # into your DiagramBuilder
@@ -19,7 +19,8 @@ _EXPORTS = {
     "Station": "builder", "add_station": "builder", "build_station": "builder",
     "build_station_with_handle": "builder",
     "StationHarness": "harness", "R_WE_DOWN": "harness", "apply_overrides": "scenario",
-    "placement_overrides": "scenario",
+    "placement_overrides": "scenario", "obstacle_overrides": "scenario", "ObstacleConfig": "scenario",
+    "ObstacleCoupling": "obstacles", "ClearanceMonitor": "obstacles",
     "solve_arm_ik": "ik",
     "add_station_logger": "logs", "StationLog": "logs",
     "geometry": None, "contacts": None, "reach": None, "workspace": None, "monitor": None,
@@ -30,7 +31,8 @@ _EXPORTS = {
 __all__ = [  # noqa: RUF022 - grouped by module
     "Scenario", "load_scenario", "as_scenario", "scenario_from_yaml", "validate_scenario",
     "Station", "add_station", "build_station", "build_station_with_handle",
-    "apply_overrides", "placement_overrides",
+    "apply_overrides", "placement_overrides", "obstacle_overrides", "ObstacleConfig",
+    "ObstacleCoupling", "ClearanceMonitor",
     "StationHarness", "R_WE_DOWN", "solve_arm_ik", "add_station_logger", "StationLog",
     "geometry", "contacts", "reach", "workspace", "monitor", "IK_STATUS_FIELDS", "footprint_xy", "tilt_deg",
     "contact_forces", "contact_pairs",

@@ -73,20 +73,19 @@ class ObstacleCoupling(LeafSystem):
     tools
         GeometryIds of the tool (A side of each pair).
     schedule
-        ``[(t_end, obstacle GeometryIds), ...]`` in time order: the obstacles up to ``t_end``; the
-        last entry holds after its end.
+        ``[(t_end, groups), ...]`` in time order, ``groups`` a list of ``(obstacle GeometryIds,
+        gains)``: up to ``t_end`` the output is the sum over the groups of
+        :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` with that group's keyword
+        ``gains``; the last entry holds after its end.
     period
         The update period [s].
-    gains
-        Keyword gains of :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` (its defaults if empty).
     """
 
-    def __init__(self, tools, schedule, period: float, gains: dict | None = None):
+    def __init__(self, tools, schedule, period: float):
         super().__init__()
         self._tools = list(tools)
         self._ends = np.array([float(t) for t, _ in schedule])
-        self._sets = [list(ids) for _, ids in schedule]
-        self._gains = dict(gains or {})
+        self._groups = [[(list(ids), dict(gains)) for ids, gains in groups if len(ids)] for _, groups in schedule]
         self._query = self.DeclareAbstractInputPort("query_object", AbstractValue.Make(QueryObject()))
         self._velocity = self.DeclareVectorInputPort("dmp.velocity", 3)
         state = self.DeclareDiscreteState(3)
@@ -94,19 +93,21 @@ class ObstacleCoupling(LeafSystem):
         self.DeclareStateOutputPort("coupling_acceleration", state)
         self.set_name("obstacle_coupling")
 
-    def obstacles_at(self, t: float) -> list:
-        """The obstacle geometries in force at time ``t``."""
-        k = min(int(np.searchsorted(self._ends, t, side="left")), len(self._sets) - 1)
-        return self._sets[k] if self._sets else []
+    def groups_at(self, t: float) -> list:
+        """The ``(obstacle GeometryIds, gains)`` groups in force at time ``t``."""
+        k = min(int(np.searchsorted(self._ends, t, side="left")), len(self._groups) - 1)
+        return self._groups[k] if self._groups else []
 
     def _update(self, context, state):
-        obstacles = self.obstacles_at(context.get_time())
-        if not obstacles:
-            state.get_mutable_vector().SetZero()
-            return
-        d, n = closest(self._query.Eval(context), self._tools, obstacles)
-        v = np.asarray(self._velocity.Eval(context), dtype=float)
-        state.get_mutable_vector().SetFromVector(signed_distance_coupling(d, n, v, **self._gains))
+        acc = np.zeros(3)
+        groups = self.groups_at(context.get_time())
+        if groups:
+            query = self._query.Eval(context)
+            v = np.asarray(self._velocity.Eval(context), dtype=float)
+            for ids, gains in groups:
+                d, n = closest(query, self._tools, ids)
+                acc += signed_distance_coupling(d, n, v, **gains)
+        state.get_mutable_vector().SetFromVector(acc)
 
 
 class ClearanceMonitor(LeafSystem):

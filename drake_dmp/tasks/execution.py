@@ -23,8 +23,14 @@ from ..dmp.learn import fit
 from ..dmp.model import DmpModel
 from ..dmp.phase import tau_for
 from ..errors import ParameterError, UnreachableGoalError, field_error
+from ..station.scenario import (
+    apply_overrides,
+    box_obstacles,
+    obstacle_overrides,
+    placement_overrides,
+    scenario_from_yaml,
+)
 from ..station.scene import OBSTACLE_PREFIX
-from ..station.scenario import apply_overrides, box_obstacles, obstacle_overrides, placement_overrides, scenario_from_yaml
 from ..station.workspace import reach_margin
 from ..systems.builder import build_dmp_diagram
 from . import success
@@ -52,6 +58,11 @@ CONTROL_SUBSTEPS = 2
 #: for the default gains, but its first-order lag grows with it); beyond it ``execute`` falls back
 #: to continuous state.
 MAX_STEP_RATIO = 0.2
+#: Gains of :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` for the tool against the
+#: scene's obstacles and against the cubes not being moved (a shorter reach: the tool works
+#: between them) (decisions: "Obstacle coupling gains").
+AVOID_GAINS = {"obstacles": {"braking": 30.0, "steering": 30.0, "influence": 0.08},
+               "cubes": {"braking": 10.0, "steering": 20.0, "influence": 0.02}}
 #: Run the task with only the task arm active; the idle arm is held by its joint PD
 #: (decisions: "Only the task arm is active").
 TASK_ARM_ONLY = True
@@ -208,7 +219,7 @@ class ExecutionOptions:
     (``camera`` and ``add(rgb)``, e.g. :class:`drake_dmp.reports.video.VideoWriter`) filmed by a
     VTK camera during the run; ``avoid``: keep the tool clear of the scene's obstacles and of the
     cubes a segment does not move through the DMP's ``dmp.coupling_acceleration``
-    (:func:`avoidance_schedule`), with ``avoid_gains``.
+    (:func:`avoidance_schedule`), with ``avoid_gains`` (default :data:`AVOID_GAINS`).
     """
 
     shove: tuple | None = None
@@ -276,13 +287,16 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     sequenced = bool(opts.segments) and (pert.moves_scene or (task == "pick-place" and not avoiding))
     warnings = start_warnings(demo, probe.endpoint_pose(), side, setup.scenario)
     warnings += path_warnings(task, pert, opts.segments, sequenced, opts.coupling)
+    if avoiding and sequenced and setup.run_scenario.obstacles:
+        warnings.append("the sequenced segment DMPs (a placement) are played open loop, without obstacle coupling")
     for w in warnings:
         log.warning("%s: %s", task, w)
     command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
     avoid = (avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose()))
              if avoiding and not sequenced else None)
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
-                    coupling=opts.coupling, video=opts.video, avoid=avoid, avoid_gains=opts.avoid_gains)
+                    coupling=opts.coupling, video=opts.video, avoid=avoid,
+                    avoid_gains=AVOID_GAINS if opts.avoid_gains is None else opts.avoid_gains)
     run, wall = _simulate(rig, motion_time + SETTLE + (3.0 if opts.coupling else 0.0), q_start,
                           opts.meshcat if opts.html is not None else None)
     out = judge(task, run, setup.geometry, rig, side, goal_height=_grasp_height(demo, setup.geometry0, task),

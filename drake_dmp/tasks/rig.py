@@ -152,8 +152,10 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
     rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).  ``avoid`` is a
     schedule ``[(t_end, names of the cubes moved until t_end), ...]``: an
     :class:`~drake_dmp.station.obstacles.ObstacleCoupling` keeps the tool clear of the scenario's
-    obstacles and the other cubes through the command's ``dmp.coupling_acceleration`` input (with
-    ``avoid_gains``); a scene with obstacles always gets a clearance monitor.
+    obstacles and the other cubes through the command's ``dmp.coupling_acceleration`` input, with
+    ``avoid_gains["obstacles"]`` and ``avoid_gains["cubes"]`` (keyword gains of
+    :func:`~drake_dmp.dmp.coupling.signed_distance_coupling`); a scene with obstacles always gets a
+    clearance monitor.
     """
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
@@ -168,7 +170,7 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
             builder.Connect(st.output_port(f"baxter.{side}.X_WE"), err.measured_port)
             builder.Connect(cmd.GetOutputPort("dmp.pose"), err.desired_port)
             builder.Connect(err.get_output_port(0), cmd.GetInputPort("dmp.coupling"))
-        coupler = _add_obstacle_coupling(builder, st, side, cmd, avoid, avoid_gains) if avoid else None
+        coupler = _add_obstacle_coupling(builder, st, side, cmd, avoid, avoid_gains or {}) if avoid else None
     grip = builder.AddSystem(GripperSchedule(*gripper) if gripper else GripperSchedule([0.0], [st.gripper_closed(side)]))
     builder.Connect(grip.get_output_port(0), st.input_port(f"baxter.{side}.gripper_width"))
     if shove is not None:
@@ -188,11 +190,12 @@ def _add_obstacle_coupling(builder, st, side: str, cmd, schedule, gains):
         log.warning("%s has no dmp.coupling_acceleration input: running without obstacle coupling", cmd.get_name())
         return None
     scene = st.scene
-    fixed = list(scene.obstacle_geometries.values())
-    ids = [(t_end, fixed + [g for name, boxes in scene.cube_boxes.items() if name not in moved for g in boxes])
-           for t_end, moved in schedule]
+    fixed = (list(scene.obstacle_geometries.values()), gains.get("obstacles", {}))
+    groups = [(t_end, [fixed, ([g for name, boxes in scene.cube_boxes.items() if name not in moved for g in boxes],
+                               gains.get("cubes", {}))])
+              for t_end, moved in schedule]
     tools = body_geometries(st.plant, tool_bodies(side), st.baxter.model_instance)
-    coupler = builder.AddSystem(ObstacleCoupling(tools, ids, st.scenario.control.diff_ik_period, gains))
+    coupler = builder.AddSystem(ObstacleCoupling(tools, groups, st.scenario.control.diff_ik_period))
     builder.Connect(st.output_port("query_object"), coupler.GetInputPort("query_object"))
     builder.Connect(cmd.GetOutputPort("dmp.velocity"), coupler.GetInputPort("dmp.velocity"))
     builder.Connect(coupler.get_output_port(), cmd.GetInputPort("dmp.coupling_acceleration"))

@@ -1,0 +1,110 @@
+"""The ``obstacle`` perturbation set: where its box stands, and a reach around it end to end.
+
+Budget: one reach demonstration and three 11.75 s contact simulations (about a minute on 2 cores).
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from drake_dmp.cli import main
+from drake_dmp.errors import ParameterError
+from drake_dmp.station.scenario import apply_overrides, box_obstacles, load_scenario, obstacle_overrides
+from drake_dmp.tasks import perturbations
+from drake_dmp.tasks.demonstrator import record
+from drake_dmp.tasks.execution import Outcome, avoidance_schedule, execute, learn
+from drake_dmp.tasks.scene import scene_geometry, task_scene
+from drake_dmp.tasks.specs import Tool
+from drake_dmp.tasks.validate import plan
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return load_scenario("default")
+
+
+@pytest.fixture(scope="module")
+def reach(scenario):
+    rec = record("reach", scenario, seed=0)
+    return rec, learn(rec.demo, "reach")
+
+
+def _path(rec):
+    return perturbations.travel_path(rec.demo, rec.segments)
+
+
+def test_the_box_stands_on_the_demonstrated_path(reach, scenario):
+    rec, _ = reach
+    geometry = scene_geometry(scenario)
+    path = _path(rec)
+    for seed in range(6):
+        pert = perturbations.draw("obstacle", "reach", seed, geometry, path=path)
+        assert pert == perturbations.draw("obstacle", "reach", seed, geometry, path=path)  # seeded
+        ((x, y, sx, sy, sz),) = pert.obstacles
+        assert 0.05 <= sx <= 0.08 and 0.05 <= sy <= 0.08 and 0.10 <= sz <= 0.20
+        inside = (np.abs(path[:, 0] - x) <= sx / 2) & (np.abs(path[:, 1] - y) <= sy / 2)
+        assert np.any(inside & (path[:, 2] < geometry.table_top_z + sz))  # the path passes through it
+        for k in range(len(geometry.cubes_xy)):
+            assert np.linalg.norm(np.array([x, y]) - geometry.cube_p(k)[:2]) > 0.08
+        # and the scenario flow accepts it (on the table, clear of cubes and target)
+        apply_overrides(scenario, obstacle_overrides(scenario, box_obstacles(pert.obstacles)))
+
+
+def test_the_set_applies_to_reach_push_one_pick_place(reach, scenario):
+    triples = plan(["reach", "push-one", "push-two", "pick-place"], ["obstacle"], 2)
+    assert {t for t, _, _ in triples} == {"reach", "push-one", "pick-place"}
+    with pytest.raises(ParameterError, match="path"):
+        perturbations.draw("obstacle", "reach", 0, scene_geometry(scenario))
+
+
+def test_push_two_keeps_the_other_cube_as_an_obstacle_per_segment(scenario):
+    geometry = scene_geometry(task_scene("push-two", scenario))
+    segments = [type("S", (), {"t_end": float(t)})() for t in range(1, 21)]
+    schedule = avoidance_schedule("push-two", geometry, segments, Tool())
+    assert [moved for _, moved in schedule] == [("blue",), ("red",)]
+    assert schedule[0][0] == 10.0 and schedule[1][0] == np.inf
+    assert avoidance_schedule("reach", geometry, segments, Tool()) == [(np.inf, ("blue",))]
+
+
+def test_reach_around_the_box_with_coupling_and_into_it_without(reach, scenario):
+    rec, model = reach
+    pert = perturbations.draw("obstacle", "reach", 0, scene_geometry(scenario), path=_path(rec))
+    plain = execute("reach", scenario, model, rec.demo, pert, avoid=False)
+    assert not plain.success and plain.reason.startswith("obstacle contact")
+    assert any("obstacle_box_0" in pair for pair in plain.obstacle_contacts)
+    assert plain.min_clearance <= 0.0
+    avoided = execute("reach", scenario, model, rec.demo, pert)
+    assert avoided.success, avoided.reason
+    assert avoided.obstacle_contacts == [] and avoided.min_clearance > 0.002
+    row = avoided.as_json()
+    assert row["obstacle_contacts"] == [] and row["min_clearance"] == avoided.min_clearance
+
+
+def test_without_obstacles_min_clearance_is_null():
+    row = Outcome("reach", True, "").as_json()
+    assert row["min_clearance"] is None and row["obstacle_contacts"] == []
+
+
+def test_simulate_obstacle_json(reach, scenario, capsys):
+    rec, _ = reach
+    pert = perturbations.draw("obstacle", "reach", 0, scene_geometry(scenario), path=_path(rec))
+    box = ",".join(f"{v:.4f}" for v in pert.obstacles[0])
+    code = main(["simulate", "reach", "--obstacle", box, "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["success"] is True, out["reason"]
+    assert out["obstacle_contacts"] == [] and out["min_clearance"] > 0.0
+
+
+@pytest.mark.parametrize("box, field", [
+    ("0.2,0.0,0.06,0.06,0.15", "obstacles[0].xy"),       # off the table
+    ("0.65,-0.1,0.06,0.06,0.15", "obstacles[0].xy"),     # on the blue cube
+    ("0.5,-0.3,0.06,-0.06,0.15", "obstacles[0].size"),   # negative size
+])
+def test_simulate_refuses_a_bad_box_before_recording(box, field, capsys, monkeypatch):
+    from drake_dmp.tasks import demonstrator
+
+    monkeypatch.setattr(demonstrator, "record", lambda *a, **k: pytest.fail("recorded before checking --obstacle"))
+    assert main(["simulate", "reach", "--obstacle", box]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and field in err[0], err
