@@ -241,12 +241,17 @@ def _check_table_and_baxter(t, b) -> None:
                   " m (the jaw range of both hands; per-hand widths: Station.set_initial_conditions)")
 
 
+def _check_name(where: str, name, earlier, what: str) -> None:
+    """``name`` is an identifier not among the ``earlier`` items' names."""
+    if not isinstance(name, str) or not name or not name.replace("_", "").isalnum():
+        raise field_error(ScenarioError, f"{where}.name", name, "must be a non-empty identifier")
+    if name in {other.name for other in earlier}:
+        raise field_error(ScenarioError, f"{where}.name", name, f"duplicate {what} name")
+
+
 def _check_cube(s, i: int, c) -> None:
     where = f"cubes[{i}]"
-    if not isinstance(c.name, str) or not c.name or not c.name.replace("_", "").isalnum():
-        raise field_error(ScenarioError, f"{where}.name", c.name, "must be a non-empty identifier")
-    if c.name in {other.name for other in s.cubes[:i]}:
-        raise field_error(ScenarioError, f"{where}.name", c.name, "duplicate cube name")
+    _check_name(where, c.name, s.cubes[:i], "cube")
     _vector(f"{where}.size", c.size, 3, positive=True)
     if max(c.size) > MAX_CUBE_SIZE:
         raise field_error(ScenarioError, f"{where}.size", c.size, f"sides must be <= {MAX_CUBE_SIZE} m")
@@ -269,10 +274,7 @@ def _check_cube(s, i: int, c) -> None:
 
 def _check_obstacle(s, i: int, o) -> None:
     where = f"obstacles[{i}]"
-    if not isinstance(o.name, str) or not o.name or not o.name.replace("_", "").isalnum():
-        raise field_error(ScenarioError, f"{where}.name", o.name, "must be a non-empty identifier")
-    if o.name in {other.name for other in s.obstacles[:i]}:
-        raise field_error(ScenarioError, f"{where}.name", o.name, "duplicate obstacle name")
+    _check_name(where, o.name, s.obstacles[:i], "obstacle")
     if o.shape not in OBSTACLE_SIZES:
         raise field_error(ScenarioError, f"{where}.shape", o.shape, f"must be one of {tuple(OBSTACLE_SIZES)}")
     what = "(sx, sy, sz)" if o.shape == "box" else "(radius, height)"

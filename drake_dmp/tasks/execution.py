@@ -38,7 +38,7 @@ from .control import PoseSource
 from .demonstrator import open_gripper, task_arm, task_tool
 from .geometry import SceneGeometry
 from .perturbations import Perturbation
-from .rig import TaskLog, build_rig
+from .rig import Avoidance, TaskLog, build_rig
 from .scene import scene_geometry, task_scene
 from .sequence import plan_sequence
 from .specs import REGRESSION, Tool, push_waypoints, spec, target_slots, task_cubes
@@ -62,7 +62,7 @@ MAX_STEP_RATIO = 0.2
 #: scene's obstacles and against the cubes not being moved (a shorter reach: the tool works
 #: between them) (decisions: "Obstacle coupling gains").
 AVOID_GAINS = {"obstacles": {"braking": 30.0, "steering": 30.0, "influence": 0.08},
-               "cubes": {"braking": 10.0, "steering": 20.0, "influence": 0.02}}
+               "cubes": {"braking": 5.0, "steering": 5.0, "influence": 0.01}}
 #: Run the task with only the task arm active; the idle arm is held by its joint PD
 #: (decisions: "Only the task arm is active").
 TASK_ARM_ONLY = True
@@ -292,11 +292,11 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     for w in warnings:
         log.warning("%s: %s", task, w)
     command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
-    avoid = (avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose()))
+    avoid = (Avoidance(avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose())),
+                       AVOID_GAINS if opts.avoid_gains is None else opts.avoid_gains)
              if avoiding and not sequenced else None)
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
-                    coupling=opts.coupling, video=opts.video, avoid=avoid,
-                    avoid_gains=AVOID_GAINS if opts.avoid_gains is None else opts.avoid_gains)
+                    coupling=opts.coupling, video=opts.video, avoid=avoid)
     run, wall = _simulate(rig, motion_time + SETTLE + (3.0 if opts.coupling else 0.0), q_start,
                           opts.meshcat if opts.html is not None else None)
     out = judge(task, run, setup.geometry, rig, side, goal_height=_grasp_height(demo, setup.geometry0, task),

@@ -139,9 +139,21 @@ class Rig:
         return out
 
 
+@dataclass(frozen=True)
+class Avoidance:
+    """What the obstacle coupling avoids: ``schedule`` ``[(t_end, names of the cubes moved until
+    t_end), ...]`` (the other cubes and the scenario's obstacles are avoided) and ``gains``
+    ``{"obstacles": {...}, "cubes": {...}}``, keyword gains of
+    :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` per kind of geometry (``"cubes"``
+    missing or None: the cubes are not avoided)."""
+
+    schedule: list
+    gains: dict = field(default_factory=dict)
+
+
 def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=None, meshcat=None,
-              coupling: bool = False, rate_hz: float | None = None, video=None, avoid=None,
-              avoid_gains: dict | None = None) -> Rig:
+              coupling: bool = False, rate_hz: float | None = None, video=None,
+              avoid: Avoidance | None = None) -> Rig:
     """The station with arm ``side`` tracking ``command_system``'s pose output.
 
     ``gripper`` is ``(times, widths)`` or ``None`` (held closed, for pushing); ``shove`` is
@@ -149,13 +161,10 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
     Without a command system the arm holds its initial pose (for FK/IK queries).  The logger
     samples at ``rate_hz`` (default: the scenario's ``logging.rate_hz``).  ``video`` (e.g. a
     :class:`drake_dmp.reports.video.VideoWriter`: its ``camera`` and ``add(rgb)``) adds a camera
-    rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).  ``avoid`` is a
-    schedule ``[(t_end, names of the cubes moved until t_end), ...]``: an
-    :class:`~drake_dmp.station.obstacles.ObstacleCoupling` keeps the tool clear of the scenario's
-    obstacles and the other cubes through the command's ``dmp.coupling_acceleration`` input, with
-    ``avoid_gains["obstacles"]`` and ``avoid_gains["cubes"]`` (keyword gains of
-    :func:`~drake_dmp.dmp.coupling.signed_distance_coupling`); a scene with obstacles always gets a
-    clearance monitor.
+    rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).  With ``avoid``
+    (an :class:`Avoidance`) an :class:`~drake_dmp.station.obstacles.ObstacleCoupling` keeps the
+    tool clear of the scenario's obstacles and the other cubes through the command's
+    ``dmp.coupling_acceleration`` input; a scene with obstacles always gets a clearance monitor.
     """
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
@@ -170,7 +179,7 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
             builder.Connect(st.output_port(f"baxter.{side}.X_WE"), err.measured_port)
             builder.Connect(cmd.GetOutputPort("dmp.pose"), err.desired_port)
             builder.Connect(err.get_output_port(0), cmd.GetInputPort("dmp.coupling"))
-        coupler = _add_obstacle_coupling(builder, st, side, cmd, avoid, avoid_gains or {}) if avoid else None
+        coupler = _add_obstacle_coupling(builder, st, side, cmd, avoid) if avoid else None
     grip = builder.AddSystem(GripperSchedule(*gripper) if gripper else GripperSchedule([0.0], [st.gripper_closed(side)]))
     builder.Connect(grip.get_output_port(0), st.input_port(f"baxter.{side}.gripper_width"))
     if shove is not None:
@@ -184,16 +193,17 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
     return Rig(builder.Build(), st, side, scenario, meshcat, logger, clearance, coupler)
 
 
-def _add_obstacle_coupling(builder, st, side: str, cmd, schedule, gains):
+def _add_obstacle_coupling(builder, st, side: str, cmd, avoid: Avoidance):
     """The obstacle coupling of arm ``side``'s tool into ``cmd`` (None if ``cmd`` takes none)."""
     if not (cmd.HasInputPort("dmp.coupling_acceleration") and cmd.HasOutputPort("dmp.velocity")):
         log.warning("%s has no dmp.coupling_acceleration input: running without obstacle coupling", cmd.get_name())
         return None
     scene = st.scene
+    gains = avoid.gains
     fixed = (list(scene.obstacle_geometries.values()), gains.get("obstacles", {}))
-    groups = [(t_end, [fixed, ([g for name, boxes in scene.cube_boxes.items() if name not in moved for g in boxes],
-                               gains.get("cubes", {}))])
-              for t_end, moved in schedule]
+    groups = [(t_end, [fixed] + ([] if gains.get("cubes") is None else [
+        ([g for name, boxes in scene.cube_boxes.items() if name not in moved for g in boxes], gains["cubes"])]))
+        for t_end, moved in avoid.schedule]
     tools = body_geometries(st.plant, tool_bodies(side), st.baxter.model_instance)
     coupler = builder.AddSystem(ObstacleCoupling(tools, groups, st.scenario.control.diff_ik_period))
     builder.Connect(st.output_port("query_object"), coupler.GetInputPort("query_object"))

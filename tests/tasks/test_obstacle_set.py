@@ -89,7 +89,7 @@ def test_without_obstacles_min_clearance_is_null():
 def test_simulate_obstacle_json(reach, scenario, capsys):
     rec, _ = reach
     pert = perturbations.draw("obstacle", "reach", 0, scene_geometry(scenario), path=_path(rec))
-    box = ",".join(f"{v:.4f}" for v in pert.obstacles[0])
+    box = ",".join(repr(v) for v in pert.obstacles[0])  # the very box of the in-process run
     code = main(["simulate", "reach", "--obstacle", box, "--json"])
     out = json.loads(capsys.readouterr().out)
     assert code == 0 and out["success"] is True, out["reason"]
