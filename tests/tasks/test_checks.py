@@ -15,6 +15,9 @@ from drake_dmp.tasks.specs import Tool, task_waypoints, tool_down
 GEOM = SceneGeometry(table_top_z=0.78, table=Rect((0.75, 0.0), (0.3, 0.6)), cube_size=(0.045, 0.028, 0.045),
                      cubes_xy=((0.65, 0.1), (0.65, -0.1)), target=Rect((0.8, -0.35), (0.075, 0.075)))
 
+#: A free travel over GEOM's table for the obstacle set (a demonstration's, in the sweeps).
+PATH = np.linspace([0.47, -0.45, 0.90], [0.65, -0.10, 0.90], 50)
+
 
 def _rz(yaw):
     return Rotation.from_euler("ZYX", np.array([yaw, 0.0, 0.0])).as_matrix()
@@ -88,8 +91,8 @@ def test_operator_times_out_with_typed_error():
 def test_perturbation_sets_are_seeded_and_bounded(task):
     for name in perturbations.TASK_SETS[task]:
         for seed in range(4):
-            a = perturbations.draw(name, task, seed, GEOM, euler_range_deg=(0.5, 0.5, 40))
-            assert a == perturbations.draw(name, task, seed, GEOM, euler_range_deg=(0.5, 0.5, 40))
+            a = perturbations.draw(name, task, seed, GEOM, euler_range_deg=(0.5, 0.5, 40), path=PATH)
+            assert a == perturbations.draw(name, task, seed, GEOM, euler_range_deg=(0.5, 0.5, 40), path=PATH)
             off = np.array(a.start_offset)
             assert np.all(np.abs(off[:3]) <= 0.5 * np.array(GEOM.cube_size) + 1e-12)
             assert np.all(np.abs(np.degrees(off[3:])) <= [30, 30, 5])
