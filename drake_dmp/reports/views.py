@@ -143,6 +143,8 @@ def describe_perturbation(perturbation) -> str:
         fraction, dx, dy = perturbation.move
         what = perturbation.notes.get("moves", "scene")
         parts.append(f"{what} moved by ({100 * dx:+.1f}, {100 * dy:+.1f}) cm at {100 * fraction:.0f} % of the motion")
+    for box in getattr(perturbation, "obstacles", ()):
+        parts.append("box {2:.0f} x {3:.0f} x {4:.0f} cm at ({0:.2f}, {1:.2f})".format(box[0], box[1], *(100.0 * np.asarray(box[2:]))))
     return f"perturbation {perturbation.set}: " + ("; ".join(parts) or "none")
 
 

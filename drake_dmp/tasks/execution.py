@@ -28,7 +28,14 @@ from ..dmp.model import DmpModel
 from ..dmp.phase import tau_for
 from ..errors import ParameterError, UnreachableGoalError, field_error
 from ..station.ik import arm_ik_guesses
-from ..station.scenario import apply_overrides, placement_overrides, scenario_from_yaml
+from ..station.scenario import (
+    apply_overrides,
+    box_obstacles,
+    obstacle_overrides,
+    placement_overrides,
+    scenario_from_yaml,
+)
+from ..station.scene import OBSTACLE_PREFIX
 from ..station.workspace import reach_margin
 from ..systems.builder import build_dmp_diagram
 from . import success
@@ -37,10 +44,10 @@ from .demonstrator import open_gripper, task_arm, task_tool
 from .geometry import SceneGeometry
 from .moving import BodyGoal, goal_filter, move_body
 from .perturbations import Perturbation
-from .rig import TaskLog, build_rig
+from .rig import Avoidance, TaskLog, build_rig
 from .scene import scene_geometry, task_scene
 from .sequence import plan_sequence
-from .specs import REGRESSION, Tool, cube_slots, spec, task_cubes
+from .specs import REGRESSION, Tool, cube_slots, push_waypoints, spec, task_cubes
 
 log = logging.getLogger(__name__)
 SETTLE = 1.5  # s simulated after the DMP's duration
@@ -57,6 +64,11 @@ CONTROL_SUBSTEPS = 2
 #: for the default gains, but its first-order lag grows with it); beyond it ``execute`` falls back
 #: to continuous state.
 MAX_STEP_RATIO = 0.2
+#: Gains of :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` for the tool against the
+#: scene's obstacles and against the cubes not being moved (a shorter reach: the tool works
+#: between them) (decisions: "Obstacle coupling gains").
+AVOID_GAINS = {"obstacles": {"braking": 30.0, "steering": 30.0, "influence": 0.08},
+               "cubes": {"braking": 5.0, "steering": 5.0, "influence": 0.01}}
 #: Run the task with only the task arm active; the idle arm is held by its joint PD
 #: (decisions: "Only the task arm is active").
 TASK_ARM_ONLY = True
@@ -77,6 +89,8 @@ class Outcome:
     diagram: object = None
     feasible: bool = True
     warnings: list = field(default_factory=list)
+    obstacle_contacts: list = field(default_factory=list)
+    min_clearance: float | None = None
 
     def as_json(self) -> dict:
         """The outcome as JSON-ready values; a number that does not exist (no cube moved) is None.
@@ -95,6 +109,8 @@ class Outcome:
             "reach": success.as_dict(self.reach) if self.reach else None,
             "joint_limits": success.as_dict(self.limits) if self.limits else None,
             "bad_contacts": [list(p) for p in self.bad_contacts],
+            "obstacle_contacts": [list(p) for p in self.obstacle_contacts],
+            "min_clearance": self.min_clearance,
             "sim_seconds": self.sim_seconds, "wall_seconds": self.wall_seconds,
             "realtime_factor": self.sim_seconds / self.wall_seconds if self.wall_seconds else None,
             "warnings": list(self.warnings),
@@ -226,7 +242,10 @@ class ExecutionOptions:
     sequenced execution); ``dmp_time_step``: see :func:`dmp_step`; ``video``: a frame sink
     (``camera`` and ``add(rgb)``, e.g. :class:`drake_dmp.reports.video.VideoWriter`) filmed by a
     VTK camera during the run; ``follow_goal``: with a perturbation's ``move``, the DMP's goal
-    follows the moved cube or target (False keeps the goal of the start: the static baseline).
+    follows the moved cube or target (False keeps the goal of the start: the static baseline);
+    ``avoid``: keep the tool clear of the scene's obstacles and of the cubes a segment does not
+    move through the DMP's ``dmp.coupling_acceleration`` (:func:`avoidance_schedule`), with
+    ``avoid_gains`` (default :data:`AVOID_GAINS`).
     """
 
     shove: tuple | None = None
@@ -237,6 +256,8 @@ class ExecutionOptions:
     dmp_time_step: object = DMP_TIME_STEP
     video: object = None
     follow_goal: bool = True
+    avoid: bool = True
+    avoid_gains: dict | None = None
 
 
 @dataclass
@@ -290,17 +311,25 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         except UnreachableGoalError as exc:
             return Outcome(task, False, f"infeasible start: {exc}", feasible=False)
         X0 = probe.endpoint_pose(q_start)
-    sequenced = bool(opts.segments) and (pert.moves_scene or task == "pick-place"
-                                         or (pert.move is not None and task != "reach"))
+    avoiding = opts.avoid and (bool(setup.run_scenario.obstacles) or spec(task).n_cubes > 1)
+    # a moved target re-plans the segments; with obstacles pick-place runs the whole-demonstration
+    # DMP (it takes the coupling), its gripper acting at the demonstrated segment ends
+    sequenced = bool(opts.segments) and (pert.moves_scene or (pert.move is not None and task != "reach")
+                                         or (task == "pick-place" and not avoiding))
     warnings = start_warnings(demo, probe.endpoint_pose(), side, setup.scenario)
     warnings += path_warnings(task, pert, opts.segments, sequenced, opts.coupling)
+    if avoiding and sequenced and setup.run_scenario.obstacles:
+        warnings.append("the sequenced segment DMPs (a placement) are played open loop, without obstacle coupling")
     for w in warnings:
         log.warning("%s: %s", task, w)
     command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
     moves_cube = task == "reach" and setup.after is not None
     follow = _goal_follower(command, setup, task) if _follows_cube(task, setup, opts) and not sequenced else None
+    avoid = (Avoidance(avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose())),
+                       AVOID_GAINS if opts.avoid_gains is None else opts.avoid_gains)
+             if avoiding and not sequenced else None)
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
-                    coupling=opts.coupling, video=opts.video, goal=follow)
+                    coupling=opts.coupling, video=opts.video, goal=follow, avoid=avoid)
     events = [(setup.t_move, _cube_mover(rig, setup, task))] if moves_cube else []
     run, wall = _simulate(rig, motion_time + SETTLE + (3.0 if opts.coupling else 0.0), q_start,
                           opts.meshcat if opts.html is not None else None, events)
@@ -318,6 +347,8 @@ def _setup(task: str, scenario, demo, pert: Perturbation) -> _Setup:
     side = task_arm(scenario)
     overrides = placement_overrides(scenario, cubes_xy=_full_cubes(geometry0, task, pert.cubes_xy),
                                     target_xy=pert.target_xy) if pert.moves_scene else ""
+    if pert.obstacles:
+        overrides += "\n" + obstacle_overrides(scenario, box_obstacles(pert.obstacles))
     if TASK_ARM_ONLY:
         overrides += f"\nbaxter: {{active_arms: [{side}]}}\n"
     if pert.move is not None and task != "reach":  # the target area is drawn where it ends up
@@ -384,6 +415,8 @@ def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOp
     if not sequenced:
         command = command_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, opts.coupling,
                               opts.dmp_time_step, goal_port=_follows_cube(task, setup, opts))
+        if spec(task).uses_gripper and opts.segments:
+            gripper = segment_gripper(opts.segments, probe.station.gripper_closed(side))
         return command, gripper, model.duration
     tool = task_tool(side, probe.endpoint_pose())
     moved = (setup.t_move, setup.after) if setup.after is not None and opts.follow_goal else None
@@ -393,6 +426,31 @@ def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOp
         closed = probe.station.gripper_closed(side)
         gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
     return PoseSource(t, p, R), gripper, float(t[-1])
+
+
+def segment_gripper(segments, closed: float):
+    """The demonstration's gripper schedule ``(times, widths)``: closed at 0, each segment's command at its end."""
+    ends = [(s.t_end, s.gripper) for s in segments if s.gripper is not None]
+    return (np.array([0.0] + [t for t, _ in ends]), np.array([closed] + [w for _, w in ends]))
+
+
+def avoidance_schedule(task: str, geometry, segments, tool) -> list[tuple[float, tuple[str, ...]]]:
+    """``[(t_end, names of the cubes moved until t_end)]`` of the whole-demonstration DMP: the
+    task's cubes throughout, or for a task moving several, each cube during its own push
+    segments (by the operator's script on the demonstrated scene), the others being obstacles."""
+    cubes = task_cubes(task, geometry)
+    names = geometry.cube_names
+    everything = [(np.inf, tuple(names[k] for k in cubes))]
+    if len(cubes) == 1 or not segments:
+        return everything
+    counts = [len(push_waypoints(geometry, tool, k, slot)) for k, slot in cube_slots(task, geometry, cubes).items()]
+    if sum(counts) != len(segments):
+        log.warning("%s: %d segments for %d scripted waypoints: every task cube is free of coupling",
+                    task, len(segments), sum(counts))
+        return everything
+    ends = np.cumsum(counts) - 1
+    return [(float(segments[j].t_end) if i < len(cubes) - 1 else np.inf, (names[k],))
+            for i, (j, k) in enumerate(zip(ends, cubes))]
 
 
 def _simulate(rig, duration: float, q_start, meshcat, events=()):
@@ -455,7 +513,19 @@ def judge(task: str, run: TaskLog, geometry, rig, side: str, goal_height: float,
         ok, reason = False, f"joint limit: {limits.worst_joint} by {limits.worst_violation:.4f}"
     if bad:
         ok, reason = False, f"arm-table contact: {bad}"
-    return Outcome(task, bool(ok), reason, cubes, reach, limits, bad)
+    touched = obstacle_contacts(run)
+    if touched:
+        ok, reason = False, f"obstacle contact: {touched}"
+    clearance = None if run.clearance is None or not len(run.clearance) else float(run.clearance[:, 1].min())
+    return Outcome(task, bool(ok), reason, cubes, reach, limits, bad, obstacle_contacts=touched,
+                   min_clearance=clearance)
+
+
+def obstacle_contacts(run: TaskLog) -> list[tuple[str, str]]:
+    """The logged pairs touching an obstacle: contacts with an ``obstacle_<name>`` body (the robot or
+    a cube), and the robot bodies the clearance monitor saw at distance <= 0."""
+    pairs = {p for p in run.contacts if any(label.startswith(OBSTACLE_PREFIX) for label in p)}
+    return sorted(pairs | set(run.obstacle_touching))
 
 
 def run_case(case) -> dict:
@@ -466,12 +536,13 @@ def run_case(case) -> dict:
     model = DmpModel.from_dict(json.loads(inputs.model_json))
     segments = list(inputs.segments) if inputs.segments is not None else None
     out = execute(case.task, scenario, model, inputs.demo, case.perturbation, segments=segments,
-                  coupling=case.coupling)
+                  coupling=case.coupling, avoid=case.avoid)
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)
     row.pop("cube_slots", None)
     row["cube_errors"] = json.dumps(row["cube_errors"]) if row["cube_errors"] else ""  # one CSV cell
     row["warnings"] = " | ".join(row["warnings"])  # one CSV cell
+    row["obstacle_contacts"] = " | ".join("-".join(p) for p in row["obstacle_contacts"])
     if out.reach is not None:  # reach has no cube error; its numbers are the reach check's
         row["reach_position_error"] = out.reach.position_error
         row["reach_pointing_error_deg"] = out.reach.pointing_error_deg

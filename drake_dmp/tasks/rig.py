@@ -2,10 +2,10 @@
 
 :func:`build_rig` adds the station to a builder and wires a pose source (the operator's signal,
 a numpy rollout or a DMP Diagram's ``dmp.pose``) into ``baxter.<side>.X_WE_desired``, a gripper
-schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling, a moving
-goal into ``dmp.goal`` and an external shove, and the station's logger (contacts every 5th
-sample).  :meth:`Rig.run` simulates with the scenario's ``simulator`` config and returns a
-:class:`TaskLog`.
+schedule into ``baxter.<side>.gripper_width``, optionally the phase-stopping coupling, the
+obstacle coupling, a moving goal into ``dmp.goal`` and an external shove, the station's logger
+(contacts every 5th sample) and, with obstacles in the scene, a clearance monitor.
+:meth:`Rig.run` simulates with the scenario's ``simulator`` config and returns a :class:`TaskLog`.
 
 Unless the scenario sets its own, the rig uses :data:`POSTURE` (elbow raised and out) as diff
 IK's null-space posture with a joint-centering gain: with the initial angles as posture the right
@@ -28,6 +28,7 @@ from ..station.builder import add_station, make_simulator
 from ..station.camera import frame_station
 from ..station.ik import solve_arm_ik
 from ..station.logs import add_station_logger
+from ..station.obstacles import ObstacleCoupling, add_clearance_monitor, body_geometries, tool_bodies
 from ..station.video_camera import add_video_camera
 from .control import GripperSchedule, Shove, TrackingError
 
@@ -49,6 +50,10 @@ class TaskLog:
     cubes: dict[str, PoseTrajectory]
     contacts: set = field(default_factory=set)
     wall_seconds: float = 0.0
+    #: ``(T, 2)`` rows ``(t, smallest signed distance robot - obstacles)`` [s, m]; None without obstacles.
+    clearance: np.ndarray | None = None
+    #: Label pairs (robot body, obstacle) seen at distance <= 0 by the clearance monitor.
+    obstacle_touching: set = field(default_factory=set)
 
     @property
     def t(self) -> np.ndarray:
@@ -77,6 +82,8 @@ class Rig:
     scenario: object
     meshcat: object = None
     logger: object = None
+    clearance: object = None
+    coupling: object = None
 
     @property
     def plant(self):
@@ -116,6 +123,8 @@ class Rig:
         ctx = sim.get_mutable_context()
         self.station.set_initial_conditions(ctx, arm_q=None if q_arm0 is None else {self.side: q_arm0})
         self.logger.clear()
+        if self.clearance is not None:
+            self.clearance.clear()
         sim.Initialize()
         wall = time.perf_counter()
         if record is not None:
@@ -130,11 +139,28 @@ class Rig:
             record.StopRecording()
             record.PublishRecording()
         slog = self.logger.log()
-        return TaskLog(slog.endpoints[self.side], slog.arm_q(self.side), slog.cubes, slog.contacts, wall)
+        out = TaskLog(slog.endpoints[self.side], slog.arm_q(self.side), slog.cubes, slog.contacts, wall)
+        if self.clearance is not None:
+            out.clearance = np.array(self.clearance.samples, dtype=float).reshape(-1, 2)
+            out.obstacle_touching = set(self.clearance.touching)
+        return out
+
+
+@dataclass(frozen=True)
+class Avoidance:
+    """What the obstacle coupling avoids: ``schedule`` ``[(t_end, names of the cubes moved until
+    t_end), ...]`` (the other cubes and the scenario's obstacles are avoided) and ``gains``
+    ``{"obstacles": {...}, "cubes": {...}}``, keyword gains of
+    :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` per kind of geometry (``"cubes"``
+    missing or None: the cubes are not avoided)."""
+
+    schedule: list
+    gains: dict = field(default_factory=dict)
 
 
 def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=None, meshcat=None,
-              coupling: bool = False, rate_hz: float | None = None, video=None, goal=None) -> Rig:
+              coupling: bool = False, rate_hz: float | None = None, video=None, goal=None,
+              avoid: Avoidance | None = None) -> Rig:
     """The station with arm ``side`` tracking ``command_system``'s pose output.
 
     ``gripper`` is ``(times, widths)`` or ``None`` (held closed, for pushing); ``shove`` is
@@ -144,11 +170,15 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
     :class:`drake_dmp.reports.video.VideoWriter`: its ``camera`` and ``add(rgb)``) adds a camera
     rendering the run (:func:`drake_dmp.station.video_camera.add_video_camera`).  ``goal`` is
     ``wire(builder, station) -> OutputPort``: the goal that feeds the command's ``dmp.goal``.
+    With ``avoid`` (an :class:`Avoidance`) an :class:`~drake_dmp.station.obstacles.ObstacleCoupling`
+    keeps the tool clear of the scenario's obstacles and the other cubes through the command's
+    ``dmp.coupling_acceleration`` input; a scene with obstacles always gets a clearance monitor.
     """
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
     st = add_station(builder, scenario, meshcat)
     frame_station(meshcat, st, side)
+    coupler = None
     if command_system is not None:
         cmd = builder.AddSystem(command_system)
         builder.Connect(cmd.GetOutputPort(_pose_port_name(cmd)), st.input_port(f"baxter.{side}.X_WE_desired"))
@@ -159,6 +189,7 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
             builder.Connect(err.get_output_port(0), cmd.GetInputPort("dmp.coupling"))
         if goal is not None:
             builder.Connect(goal(builder, st), cmd.GetInputPort("dmp.goal"))
+        coupler = _add_obstacle_coupling(builder, st, side, cmd, avoid) if avoid else None
     grip = builder.AddSystem(GripperSchedule(*gripper) if gripper else GripperSchedule([0.0], [st.gripper_closed(side)]))
     builder.Connect(grip.get_output_port(0), st.input_port(f"baxter.{side}.gripper_width"))
     if shove is not None:
@@ -166,9 +197,29 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
         s = builder.AddSystem(Shove(st.plant.GetBodyByName(body, st.baxter.model_instance), f, t0, t1))
         builder.Connect(s.get_output_port(0), st.plant.get_applied_spatial_force_input_port())
     logger = add_station_logger(builder, st, rate_hz=rate_hz, contacts_every=5)
+    clearance = add_clearance_monitor(builder, st, None if rate_hz is None else 1.0 / rate_hz)
     if video is not None:
         add_video_camera(builder, st, video.camera, video.add, side)
-    return Rig(builder.Build(), st, side, scenario, meshcat, logger)
+    return Rig(builder.Build(), st, side, scenario, meshcat, logger, clearance, coupler)
+
+
+def _add_obstacle_coupling(builder, st, side: str, cmd, avoid: Avoidance):
+    """The obstacle coupling of arm ``side``'s tool into ``cmd`` (None if ``cmd`` takes none)."""
+    if not (cmd.HasInputPort("dmp.coupling_acceleration") and cmd.HasOutputPort("dmp.velocity")):
+        log.warning("%s has no dmp.coupling_acceleration input: running without obstacle coupling", cmd.get_name())
+        return None
+    scene = st.scene
+    gains = avoid.gains
+    fixed = (list(scene.obstacle_geometries.values()), gains.get("obstacles", {}))
+    groups = [(t_end, [fixed] + ([] if gains.get("cubes") is None else [
+        ([g for name, boxes in scene.cube_boxes.items() if name not in moved for g in boxes], gains["cubes"])]))
+        for t_end, moved in avoid.schedule]
+    tools = body_geometries(st.plant, tool_bodies(side), st.baxter.model_instance)
+    coupler = builder.AddSystem(ObstacleCoupling(tools, groups, st.scenario.control.diff_ik_period))
+    builder.Connect(st.output_port("query_object"), coupler.GetInputPort("query_object"))
+    builder.Connect(cmd.GetOutputPort("dmp.velocity"), coupler.GetInputPort("dmp.velocity"))
+    builder.Connect(coupler.get_output_port(), cmd.GetInputPort("dmp.coupling_acceleration"))
+    return coupler
 
 
 def _pose_port_name(system) -> str:
