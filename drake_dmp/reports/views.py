@@ -227,7 +227,7 @@ def caption_picture(title: str, lines=(), paths=()):
             colour = tuple(round(255 * c) for c in rgba[:3])
             draw.rectangle((x, y + step // 2 - 3, x + bar, y + step // 2 + 3), fill=colour)
             x += bar + CAPTION_PAD
-        draw.text((x, y), text, font=font, fill=(17, 17, 17, 255), stroke_width=bold, stroke_fill=(17, 17, 17, 255))
+        draw.text((x, y), text, font=font, fill=(0, 0, 0, 255), stroke_width=bold, stroke_fill=(0, 0, 0, 255))
     return picture
 
 
