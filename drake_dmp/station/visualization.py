@@ -27,11 +27,19 @@ def start_meshcat():
     return meshcat
 
 
+#: Every Meshcat a station was visualized in, kept for the life of the process: a Meshcat must be
+#: destroyed on the thread that made it, and the garbage collector frees a Diagram (and with it
+#: the visualizer's Meshcat) on whichever thread it runs (decisions: "Long runs").
+_MESHCATS = []
+
+
 def add_meshcat(builder, station, meshcat):
     """The scenario's ``visualization`` (Drake's ``VisualizationConfig``) of the station in ``meshcat``.
 
     Only Meshcat: the LCM messages go to a null bus.  Returns the illustration visualizer.
     """
+    if not any(m is meshcat for m in _MESHCATS):
+        _MESHCATS.append(meshcat)
     ApplyVisualizationConfig(station.scenario.visualization, builder, plant=station.plant,
                              scene_graph=station.scene_graph, meshcat=meshcat, lcm=DrakeLcm("memq://null"))
     visualizer = builder.GetSubsystemByName("meshcat_visualizer(illustration)")
