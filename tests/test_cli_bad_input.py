@@ -5,7 +5,6 @@ option, counts too large for memory, finite data whose DMP or rollout would not 
 parser messages of several lines.  Negative values of comma-separated options are parsed.
 """
 
-import hashlib
 import os
 import shutil
 
@@ -40,40 +39,6 @@ def work(sources, tmp_path, monkeypatch):
         shutil.copy(f, tmp_path / f.name)
     monkeypatch.chdir(tmp_path)
     return tmp_path
-
-
-def _snapshot(folder):
-    state = {}
-    for root, dirs, files in os.walk(folder):
-        for name in dirs + files:
-            path = os.path.join(root, name)
-            rel = os.path.relpath(path, folder)
-            if os.path.islink(path):
-                state[rel] = "-> " + os.readlink(path)
-            elif os.path.isdir(path):
-                state[rel] = "dir"
-            else:
-                with open(path, "rb") as f:
-                    state[rel] = hashlib.sha256(f.read()).hexdigest()
-    return state
-
-
-def _refused(argv, fragments, folder, capsys):
-    """Run ``argv``: exit 2, exactly one stderr line holding every fragment, nothing changed in ``folder``."""
-    before = _snapshot(folder)
-    capsys.readouterr()
-    try:
-        code = main(argv)
-    except SystemExit as exc:  # argument-parser errors
-        code = exc.code
-    err = capsys.readouterr().err
-    assert code == 2, err
-    assert len(err.splitlines()) == 1 and err.endswith("\n"), err
-    assert "Traceback" not in err
-    for fragment in fragments:
-        assert fragment in err, err
-    assert _snapshot(folder) == before
-    return err
 
 
 # --- unreadable files, for every reader ------------------------------------------------------
@@ -111,7 +76,7 @@ ROS2_METADATA = """rosbag2_bagfile_information:
 
 @pytest.mark.parametrize("kind", list(KINDS))
 @pytest.mark.parametrize("reader", list(READERS))
-def test_unreadable_file_for_every_reader(work, capsys, reader, kind):
+def test_unreadable_file_for_every_reader(work, refused, reader, kind):
     name, argv = READERS[reader]
     if reader == "scenario" and kind == "empty":
         pytest.skip("an empty scenario file is the default scenario")
@@ -128,7 +93,7 @@ def test_unreadable_file_for_every_reader(work, capsys, reader, kind):
     path.write_bytes(content)
     # a CSV cut inside its data (and nothing appended) is text: the message names the line and column
     named = "line " if reader == "truncated csv" and kind == "empty" else name.split("/")[0]
-    _refused(argv, [named], work, capsys)
+    refused(argv, [named], work)
 
 
 # --- an output that is an input --------------------------------------------------------------
@@ -153,13 +118,13 @@ SAME = {  # case -> (argv, the output option named in the message)
 
 
 @pytest.mark.parametrize("case", list(SAME))
-def test_output_equal_to_an_input(work, capsys, case):
+def test_output_equal_to_an_input(work, refused, case):
     argv, option = SAME[case]
     (work / "sub").mkdir()
     os.symlink("demo.csv", work / "link.csv")
     os.symlink("model.json", work / "model_link.json")
     os.link(work / "demo.csv", work / "hard.csv")
-    _refused(argv, [option, "nothing written"], work, capsys)
+    refused(argv, [option, "nothing written"], work)
 
 
 def test_file_options_name_real_options():
@@ -188,9 +153,9 @@ NUMERIC = [  # (argv before the option, option, number of values)
 
 @pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
 @pytest.mark.parametrize("prefix, option, n", NUMERIC, ids=[f"{a[0]} {o} x{n}" for a, o, n in NUMERIC])
-def test_non_finite_numeric_option(work, capsys, prefix, option, n, value):
+def test_non_finite_numeric_option(work, refused, prefix, option, n, value):
     text = ",".join([value] + ["0"] * (n - 1))
-    _refused([*prefix, option, text], [f"argument {option}:", "finite"], work, capsys)
+    refused([*prefix, option, text], [f"argument {option}:", "finite"], work)
 
 
 # --- counts too large for memory -------------------------------------------------------------
@@ -206,27 +171,25 @@ HUGE = [
 
 
 @pytest.mark.parametrize("argv, option, estimate", HUGE, ids=[h[1] + " " + h[0][0] for h in HUGE])
-def test_count_too_large_for_memory(work, capsys, argv, option, estimate):
-    _refused(argv, [option, estimate], work, capsys)
+def test_count_too_large_for_memory(work, refused, argv, option, estimate):
+    refused(argv, [option, estimate], work)
 
 
 # --- finite data, non-finite result ----------------------------------------------------------
 @pytest.mark.filterwarnings("error")  # no numpy warnings either
-def test_values_that_overflow_the_fit(work, capsys):
-    _refused(["fit", "huge.csv", "-o", "out.json"], ["demos[0].positions", "not finite"], work, capsys)
+def test_values_that_overflow_the_fit(work, refused):
+    refused(["fit", "huge.csv", "-o", "out.json"], ["demos[0].positions", "not finite"], work)
 
 
 @pytest.mark.filterwarnings("error")
-def test_goal_that_overflows_the_rollout(work, capsys):
-    _refused(["rollout", "model.json", "-o", "out.csv", "--goal", "1e308,0,0"], ["--goal", "not finite"],
-             work, capsys)
+def test_goal_that_overflows_the_rollout(work, refused):
+    refused(["rollout", "model.json", "-o", "out.csv", "--goal", "1e308,0,0"], ["--goal", "not finite"], work)
 
 
 # --- messages of several lines ---------------------------------------------------------------
-def test_yaml_syntax_error_is_one_line(work, capsys):
+def test_yaml_syntax_error_is_one_line(work, refused):
     (work / "bad.yaml").write_text("scene: [1, 2\ntable: {\n")
-    _refused(["simulate", "reach", "--model", "model.json", "--scenario", "bad.yaml"], ["bad.yaml", "YAML"],
-             work, capsys)
+    refused(["simulate", "reach", "--model", "model.json", "--scenario", "bad.yaml"], ["bad.yaml", "YAML"], work)
 
 
 def test_parser_folds_messages(capsys):
@@ -257,12 +220,11 @@ def test_negative_values_parse(argv, dest, value):
     assert getattr(build_parser().parse_args(argv), dest) == value
 
 
-def test_negative_start_offset_reaches_the_handler(work, capsys):
+def test_negative_start_offset_reaches_the_handler(work, refused):
     """Parsed, then refused for its model's columns (positions x only here), not by argparse."""
     demo = thesis_demo("nonlinear")
     save_demonstration(Demonstration(demo.t, demo.positions[:, :1], position_columns=("x",)), work / "x.csv")
     assert main(["fit", "x.csv", "-o", "x.json"]) == 0
     assert main(["rollout", "x.json", "-o", "x_out.csv", "--start", "-0.5", "--goal", "-1.5"]) == 0
-    _refused(["rollout", "x.json", "-o", "o.csv", "--start", "-0.02,0.01,0"], ["--start='-0.02,0.01,0.0'"],
-             work, capsys)
+    refused(["rollout", "x.json", "-o", "o.csv", "--start", "-0.02,0.01,0"], ["--start='-0.02,0.01,0.0'"], work)
     assert np.isfinite(np.loadtxt(work / "x_out.csv", delimiter=",", skiprows=1)).all()

@@ -19,19 +19,6 @@ def models(tmp_path_factory):
     return folder
 
 
-def _refused(argv, fragments, capsys):
-    capsys.readouterr()
-    try:
-        code = main(argv)
-    except SystemExit as exc:  # argument-parser errors
-        code = exc.code
-    err = capsys.readouterr().err
-    assert code == 2, err
-    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
-    for fragment in fragments:
-        assert fragment in err, err
-
-
 def test_obstacles_are_avoided_and_negative_coordinates_parse(models, tmp_path):
     """Two spheres on the demonstrated line (the second at negative coordinates of a shifted
     start): the written path stays outside both."""
@@ -51,17 +38,17 @@ def test_obstacles_are_avoided_and_negative_coordinates_parse(models, tmp_path):
     ("0,0,0", "expected 4"), ("0,0,0,0.1,2", "expected 4"), ("0,0,nan,0.1", "finite"), ("0,0,0,inf", "finite"),
     ("a,b,c,d", "comma-separated"), ("0,0,0,0", "radius R must be positive"), ("-1,0,0,-0.1", "radius R must be positive"),
 ])
-def test_bad_obstacle_values_are_refused(models, tmp_path, capsys, value, fragment):
-    _refused(["rollout", str(models / "line.json"), "-o", str(tmp_path / "o.csv"), "--obstacle", value],
-             ["--obstacle", fragment], capsys)
+def test_bad_obstacle_values_are_refused(models, tmp_path, refused, value, fragment):
+    refused(["rollout", str(models / "line.json"), "-o", str(tmp_path / "o.csv"), "--obstacle", value],
+             ["--obstacle", fragment])
     assert not (tmp_path / "o.csv").exists()
 
 
-def test_obstacles_need_a_3d_translation(models, tmp_path, capsys):
-    _refused(["rollout", str(models / "flat.json"), "-o", str(tmp_path / "o.csv"), "--obstacle", "0,0,0,0.1"],
-             ["--obstacle", "3 position columns"], capsys)
+def test_obstacles_need_a_3d_translation(models, tmp_path, refused):
+    refused(["rollout", str(models / "flat.json"), "-o", str(tmp_path / "o.csv"), "--obstacle", "0,0,0,0.1"],
+             ["--obstacle", "3 position columns"])
 
 
-def test_a_coupling_without_obstacles_is_refused(models, tmp_path, capsys):
-    _refused(["rollout", str(models / "line.json"), "-o", str(tmp_path / "o.csv"), "--coupling", "park"],
-             ["coupling", "needs obstacles"], capsys)
+def test_a_coupling_without_obstacles_is_refused(models, tmp_path, refused):
+    refused(["rollout", str(models / "line.json"), "-o", str(tmp_path / "o.csv"), "--coupling", "park"],
+             ["coupling", "needs obstacles"])
