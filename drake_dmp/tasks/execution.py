@@ -65,10 +65,11 @@ CONTROL_SUBSTEPS = 2
 #: to continuous state.
 MAX_STEP_RATIO = 0.2
 #: Gains of :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` for the tool against the
-#: scene's obstacles and against the cubes not being moved (a shorter reach: the tool works
-#: between them) (decisions: "Obstacle coupling gains").
-AVOID_GAINS = {"obstacles": {"braking": 30.0, "steering": 30.0, "influence": 0.08},
-               "cubes": {"braking": 5.0, "steering": 5.0, "influence": 0.01}}
+#: scene's obstacles; the cubes not being moved are not avoided by default (decisions:
+#: "Obstacle coupling gains"): pass ``avoid_gains={**AVOID_GAINS, "cubes": CUBE_GAINS}``.
+AVOID_GAINS = {"obstacles": {"braking": 30.0, "steering": 30.0, "influence": 0.08}, "cubes": None}
+#: A shorter reach for the cubes: the tool works between them.
+CUBE_GAINS = {"braking": 5.0, "steering": 5.0, "influence": 0.01}
 #: Run the task with only the task arm active; the idle arm is held by its joint PD
 #: (decisions: "Only the task arm is active").
 TASK_ARM_ONLY = True
@@ -311,7 +312,9 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         except UnreachableGoalError as exc:
             return Outcome(task, False, f"infeasible start: {exc}", feasible=False)
         X0 = probe.endpoint_pose(q_start)
-    avoiding = opts.avoid and (bool(setup.run_scenario.obstacles) or spec(task).n_cubes > 1)
+    gains = AVOID_GAINS if opts.avoid_gains is None else opts.avoid_gains
+    avoiding = opts.avoid and (bool(setup.run_scenario.obstacles)
+                               or (spec(task).n_cubes > 1 and gains.get("cubes") is not None))
     # a moved target re-plans the segments; with obstacles pick-place runs the whole-demonstration
     # DMP (it takes the coupling), its gripper acting at the demonstrated segment ends
     sequenced = bool(opts.segments) and (pert.moves_scene or (pert.move is not None and task != "reach")
@@ -326,8 +329,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     moves_cube = task == "reach" and setup.after is not None
     follow = _goal_follower(command, setup, task) if _follows_cube(task, setup, opts) and not sequenced else None
     avoid = (Avoidance(avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose())),
-                       AVOID_GAINS if opts.avoid_gains is None else opts.avoid_gains)
-             if avoiding and not sequenced else None)
+                       gains) if avoiding and not sequenced else None)
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
                     coupling=opts.coupling, video=opts.video, goal=follow, avoid=avoid)
     events = [(setup.t_move, _cube_mover(rig, setup, task))] if moves_cube else []
