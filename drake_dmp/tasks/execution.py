@@ -301,6 +301,8 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     """
     opts = dc.replace(options or ExecutionOptions(), **option_fields)
     pert = perturbation or Perturbation()
+    if "infeasible" in pert.notes:  # a perturbation the scene does not allow (validate.make_cases)
+        return Outcome(task, False, f"infeasible perturbation: {pert.notes['infeasible']}", feasible=False)
     gc.collect()  # frees earlier runs' diagrams (reference cycles; decisions: "Long runs")
     setup = _setup(task, scenario, demo, pert)
     side = setup.side

@@ -158,8 +158,9 @@ def _segment_distance(points, a, b) -> np.ndarray:
 
 def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...]:
     """A box ``(x, y, sx, sy, sz)`` centred under a point of ``path`` lower than its top, clear of
-    the cubes and, for the tasks that move cubes, of their straight-leg ways to the target and of
-    the target area; its height is drawn above the chosen point's."""
+    the cubes, of the target area and, for the tasks that push cubes, of the cubes' straight-leg
+    ways to the target (a carried cube passes over the box: that is the test); its height is
+    drawn above the chosen point's."""
     sx, sy = rng.uniform(*OBSTACLE_WIDTH, 2)
     p = np.asarray(path, dtype=float).reshape(-1, 3)
     xy, height = p[:, :2], p[:, 2] - geometry.table_top_z
@@ -171,7 +172,7 @@ def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...
     reach = half + WAY_MARGIN
     if task != "reach":
         goal = np.asarray(geometry.target.center_xy)
-        for k in task_cubes(task, geometry):
+        for k in task_cubes(task, geometry) if not spec(task).uses_gripper else ():
             c = geometry.cube_p(k)[:2]
             for corner in ((goal[0], c[1]), (c[0], goal[1])):  # the two straight-leg ways
                 ok &= np.minimum(_segment_distance(xy, c, corner), _segment_distance(xy, corner, goal)) >= reach

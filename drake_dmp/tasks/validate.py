@@ -133,7 +133,10 @@ def make_cases(triples: Iterable[tuple[str, str, int]], inputs: dict[str, TaskIn
             drawn[task] = (scene_geometry(scene), euler, 1.0 if task_arm(scene) == "left" else -1.0,
                            travel_path(demo, inputs[task].segments))
         geometry, euler, side, path = drawn[task]
-        pert = draw(s, task, seed, geometry, euler_range_deg=euler, side=side, path=path)
+        try:
+            pert = draw(s, task, seed, geometry, euler_range_deg=euler, side=side, path=path)
+        except ParameterError as exc:  # this scene has no such perturbation: an infeasible case
+            pert = Perturbation(s, seed, notes={"infeasible": str(exc)})
         cases.append(Case(task, s, seed, inputs[task], pert, coupling, avoid))
     return cases
 

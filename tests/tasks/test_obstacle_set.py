@@ -108,3 +108,10 @@ def test_simulate_refuses_a_bad_box_before_recording(box, field, capsys, monkeyp
     assert main(["simulate", "reach", "--obstacle", box]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and field in err[0], err
+
+
+def test_a_perturbation_the_scene_cannot_draw_is_an_infeasible_case(scenario):
+    """No box fits the path: the case is an infeasible row, not an aborted sweep."""
+    pert = perturbations.Perturbation("obstacle", 0, notes={"infeasible": "obstacle='push-one': no room"})
+    out = execute("push-one", scenario, None, None, pert)
+    assert out.feasible is False and not out.success and "no room" in out.reason
