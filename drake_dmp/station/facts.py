@@ -19,18 +19,18 @@ SIDES = ("left", "right")
 ARM_JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 
 #: Named joint configurations, order s0 s1 e0 e1 w0 w1 w2 (sheet §5: SDK move_to_neutral,
-#: tuck_arms.py; ``ready`` is ours, the shipped scenarios' start: the gripper pointing down 17 cm
-#: above the table, 32 cm in from the table's side edge, every joint at least 29 % of its range
-#: from its limits, so that the thesis's start perturbations stay within reach; decisions:
-#: "A ready pose inside the workspace").  The head pan is 0 in all of them.
+#: tuck_arms.py; ``ready`` is ours, the shipped scenarios' start: the gripper pointing down 22 cm
+#: above the table's near corner on the arm's side (0.47, -0.47), outside the cubes' and target's
+#: area so that the path to them has free travel, with the start perturbations within reach; decisions:
+#: "A ready pose at the table's near corner").  The head pan is 0 in all of them.
 NAMED_POSES: dict[str, dict[str, tuple[float, ...]]] = {
     "zero": {"left": (0.0,) * 7, "right": (0.0,) * 7},
     "neutral": {"left": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0),
                 "right": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0)},
     "untucked": {"left": (-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50),
                  "right": (0.08, -1.0, 1.19, 1.94, -0.67, 1.03, 0.50)},
-    "ready": {"left": (-0.099, -0.846, -0.860, 1.828, 0.687, 0.916, -1.278),
-              "right": (0.099, -0.846, 0.860, 1.828, -0.687, 0.916, 1.278)},
+    "ready": {"left": (0.514, -1.088, -1.075, 2.117, 0.570, 0.867, -0.901),
+              "right": (-0.514, -1.088, 1.075, 2.117, -0.570, 0.867, 0.901)},
     "tucked": {"left": (-1.0, -2.07, 3.0, 2.55, 0.0, 0.01, 0.0),
                "right": (1.0, -2.07, -3.0, 2.55, -0.0, 0.01, 0.0)},
 }

@@ -158,9 +158,9 @@ def _segment_distance(points, a, b) -> np.ndarray:
 
 def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...]:
     """A box ``(x, y, sx, sy, sz)`` centred under a point of ``path`` lower than its top, clear of
-    the cubes, of the target area and, for the tasks that push cubes, of the cubes' straight-leg
-    ways to the target (a carried cube passes over the box: that is the test); its height is
-    drawn above the chosen point's."""
+    the cubes, of the path's start, of the target area and, for the tasks that push cubes, of the
+    cubes' straight-leg ways to the target (a carried cube passes over the box: that is the test);
+    its height is drawn above the chosen point's."""
     sx, sy = rng.uniform(*OBSTACLE_WIDTH, 2)
     p = np.asarray(path, dtype=float).reshape(-1, 3)
     xy, height = p[:, :2], p[:, 2] - geometry.table_top_z
@@ -169,6 +169,8 @@ def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...
     half = 0.5 * np.hypot(sx, sy) + 0.5 * np.hypot(*geometry.cube_size[:2])
     for k in range(len(geometry.cubes_xy)):
         ok &= np.linalg.norm(xy - geometry.cube_p(k)[:2], axis=1) >= half + OBSTACLE_MARGIN
+    # nor under the start (the path's first point): the tool would begin inside or on the box
+    ok &= np.linalg.norm(xy - xy[0], axis=1) >= 0.5 * np.hypot(sx, sy) + OBSTACLE_MARGIN
     reach = half + WAY_MARGIN
     if task != "reach":
         goal = np.asarray(geometry.target.center_xy)
