@@ -19,7 +19,7 @@ from ..errors import UnreachableGoalError, field_error
 from . import facts
 
 #: Random arm configurations (within the joint limits, a fixed seed) in :func:`arm_ik_guesses`.
-RANDOM_GUESSES = 12
+RANDOM_GUESSES = 64
 
 
 def solve_arm_ik(station, side: str, X_WE: RigidTransform, position_tol: float = 1e-4,

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.math import RigidTransform
 
+from drake_dmp.station import load_scenario
 from drake_dmp.station.harness import StationHarness
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -18,7 +19,7 @@ NEUTRAL = "baxter: {initial_pose: neutral}"
 
 
 def test_diff_ik_tracks_a_moving_target_within_2_mm():
-    r = checks.tracking("default", duration=4.0, settle=1.5)   # 5 cm circle at 7.9 cm/s
+    r = checks.tracking(load_scenario("default", overrides=NEUTRAL), duration=4.0, settle=1.5)   # 5 cm circle at 7.9 cm/s
     assert r.max_error_mm < 2.0
     assert not r.flagged and not r.blocked
     assert r.right_arm_drift_mm < 1.0   # the other arm was held still
@@ -26,7 +27,7 @@ def test_diff_ik_tracks_a_moving_target_within_2_mm():
 
 
 def test_unreachable_target_stays_within_limits_and_is_reported(caplog):
-    run = StationHarness.make("default")
+    run = StationHarness.make(load_scenario("default", overrides=NEUTRAL))
     X0 = run.station.initial_endpoint_pose("left")
     far = RigidTransform(X0.rotation(), [1.6, 0.9, 1.0])  # 1.5 m from the shoulder
     run.fix("baxter.left.X_WE_desired", far)
@@ -64,7 +65,6 @@ def test_long_feasible_move_is_not_flagged():
 
 def test_shipped_cubes_and_targets_are_reachable_with_the_gripper_down():
     from drake_dmp.errors import UnreachableGoalError
-    from drake_dmp.station import load_scenario
     from drake_dmp.station.harness import R_WE_DOWN
     from drake_dmp.station.ik import solve_arm_ik
 
@@ -97,16 +97,14 @@ def test_unreachable_ik_goal_is_a_typed_error():
 
 
 def test_gripper_squeeze_is_force_limited():
-    from drake_dmp.station import load_scenario
 
-    s = load_scenario("one_cube")
+    s = load_scenario("one_cube", overrides=NEUTRAL)
     s.control.gripper_force_limit = 4.0   # the PD (2000 N/m x 6 mm) asks for more: saturates
     for force in checks.grip_forces(s):
         assert 0.8 * 4.0 < force < 1.05 * 4.0
 
 
 def test_joint_centering_moves_the_elbow_in_the_null_space_only():
-    from drake_dmp.station import load_scenario
 
     s = load_scenario("default", overrides=NEUTRAL)
     s.control.joint_centering_gain = 2.0
@@ -122,7 +120,6 @@ def test_joint_centering_moves_the_elbow_in_the_null_space_only():
 
 def test_stuck_creeping_command_is_flagged_within_half_a_second_of_stalling():
     """40 cm below neutral: the command creeps near the joint limits (Drake: "stuck" at ~1.04 s)."""
-    from drake_dmp.station import load_scenario
     from drake_dmp.station.monitor import IK_STATUS_FIELDS
 
     run = StationHarness.make(load_scenario("default", overrides=NEUTRAL))
@@ -140,7 +137,6 @@ def test_stuck_creeping_command_is_flagged_within_half_a_second_of_stalling():
 
 def test_arm_pressed_on_the_table_is_reported_blocked():
     """Gripper down over the table, commanded 6 cm into it: the command converges, the arm cannot."""
-    from drake_dmp.station import load_scenario
     from drake_dmp.station.harness import R_WE_DOWN
     from drake_dmp.station.ik import solve_arm_ik
     from drake_dmp.station.monitor import IK_STATUS_FIELDS

@@ -17,7 +17,7 @@ from drake_dmp.station.obstacles import (
 )
 from drake_dmp.station.scenario import ObstacleConfig, box_obstacles, load_scenario, obstacle_overrides
 
-BOX = "{name: b, shape: box, size: [0.06, 0.06, 0.15], xy: [0.48, -0.50]}"
+BOX = "{name: b, shape: box, size: [0.06, 0.06, 0.15], xy: [0.50, -0.15]}"
 
 
 @pytest.mark.parametrize("text, field, words", [
@@ -46,7 +46,7 @@ def test_bad_obstacles_name_the_field(text, field, words):
 
 def test_obstacles_load_and_the_override_adds_to_them():
     s = load_scenario("default", overrides=f"obstacles: [{BOX}]")
-    assert s.obstacles == [ObstacleConfig("b", "box", [0.06, 0.06, 0.15], [0.48, -0.50], 0.0)]
+    assert s.obstacles == [ObstacleConfig("b", "box", [0.06, 0.06, 0.15], [0.50, -0.15], 0.0)]
     text = obstacle_overrides(s, box_obstacles([(0.5, 0.3, 0.05, 0.07, 0.12)]))
     both = load_scenario("default", overrides=text)
     assert [o.name for o in both.obstacles] == ["b", "box_0"]
