@@ -74,17 +74,20 @@ def simulate_command(args) -> int:
     pert = Perturbation("cli", args.seed, start_offset=tuple(args.start_offset or (0.0,) * 6),
                         cubes_xy=tuple(tuple(c) for c in (args.cube_xy or ())),
                         target_xy=tuple(args.target_xy) if args.target_xy else None, obstacles=boxes)
-    meshcat = _meshcat(args, np.asarray(demo.positions), pert)
+    meshcat, plans = _meshcat(args, np.asarray(demo.positions), pert), []
     with _video(args.video, camera) as video:
         out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
-                      coupling=args.phase_stop, video=video, avoid=not args.no_avoid)
+                      coupling=args.phase_stop, video=video, avoid=not args.no_avoid,
+                      on_plan=None if meshcat is None else _plan_shower(args, meshcat, demo, pert, plans))
     if video is not None:
         _say(f"wrote {video.path} ({video.frames} frames, {video.camera.width}x{video.camera.height} "
              f"at {video.camera.fps:g} fps)")
     if meshcat is not None:
         from ..reports.views import dress_run
 
-        dressed = dress_run(meshcat, out, np.asarray(demo.positions), pert)  # the caption has the outcome now
+        # the caption has the outcome now; a recorded run's path grows with the motion in the replay
+        dressed = dress_run(meshcat, out, np.asarray(demo.positions), pert, planned=plans[-1] if plans else None,
+                            recorded=bool(args.html))
     if args.html:
         from ..reports.replay import write_html
 
@@ -129,6 +132,18 @@ def _meshcat(args, demonstration, perturbation):
         _say(f"watch the run at {meshcat.web_url()}")
         announce_run(meshcat, args.task, demonstration, perturbation)
     return meshcat
+
+
+def _plan_shower(args, meshcat, demo, perturbation, plans):
+    """``execute``'s ``on_plan``: keep the DMP's planned path (for the replay) and, live, show it
+    before the run next to the demonstration's."""
+    def show(planned):
+        plans.append(planned)
+        if args.meshcat:
+            from ..reports.views import announce_run
+
+            announce_run(meshcat, args.task, np.asarray(demo.positions), perturbation, planned)
+    return show
 
 
 def _video_camera(args):
@@ -184,9 +199,10 @@ def demo_command(args) -> int:
     from ..demonstrations.io import save_demonstration
     from ..reports.replay import new_meshcat, write_diagram, write_html
     from ..reports.video import VideoWriter
-    from ..reports.views import draw_paths, dress_run, show_caption
+    from ..reports.views import draw_paths, dress_run
     from ..station.scenario import load_scenario
     from ..station.video_camera import VideoCamera
+    from ..station.visualization import show_caption
     from ..tasks.demonstrator import record, save_segments
     from ..tasks.execution import execute, learn
     from ..tasks.perturbations import Perturbation
@@ -201,7 +217,7 @@ def demo_command(args) -> int:
     rec = record(task, scenario, args.seed, meshcat=mc, recording=True)
     title = f"{task}: scripted demonstration (seed {args.seed})"
     legend = draw_paths(mc, demonstration=np.asarray(rec.demo.positions))
-    show_caption(mc, title, paths=["demonstration"])
+    show_caption(mc, title, legend=legend)
     files = [save_demonstration(rec.demo, out / "demonstration.csv"),
              write_html(mc, out / "demonstration.html", title=title, legend=legend)]
     save_segments(rec.segments, out / "demonstration.csv.segments.json")  # simulate --demo reads it
@@ -211,12 +227,14 @@ def demo_command(args) -> int:
     model = learn(rec.demo, task)
     files.append(model.save(out / "model.json"))
     _say("[3/5] replaying it on Baxter from a modified start (and filming it) ...")
-    mc2 = new_meshcat()
+    mc2, plans = new_meshcat(), []
     pert = Perturbation("start", args.seed, start_offset=DEMO_START_OFFSET)
     with VideoWriter(out / "dmp_execution.mp4" if shutil.which("ffmpeg") else out / "dmp_execution.gif",
                      VideoCamera(*DEMO_VIDEO)) as video:
-        res = execute(task, scenario, model, rec.demo, pert, meshcat=mc2, html=True, video=video)
-    files.append(write_html(mc2, out / "dmp_execution.html", **dress_run(mc2, res, np.asarray(rec.demo.positions), pert)))
+        res = execute(task, scenario, model, rec.demo, pert, meshcat=mc2, html=True, video=video, on_plan=plans.append)
+    dressed = dress_run(mc2, res, np.asarray(rec.demo.positions), pert, planned=plans[-1] if plans else None,
+                        recorded=True)
+    files.append(write_html(mc2, out / "dmp_execution.html", **dressed))
     files.append(video.path)
     result = res.as_json()
     (out / "outcome.json").write_text(to_json(result, indent=2))

@@ -6,6 +6,7 @@ It runs with ``simulate``'s defaults: the default scene and the arm its tasks us
 from __future__ import annotations
 
 import logging
+import sys
 
 log = logging.getLogger(__name__)
 
@@ -19,10 +20,12 @@ def teleop_command(args) -> int:
     scenario = load_scenario(args.scenario)
     side = args.side or task_arm(scenario)
     log.info("teleop: scenario %s, %s arm", args.scenario or "default", side)
-    recorder = TeleopRecorder(scenario, TeleopConfig(side=side))
+    recorder = TeleopRecorder(args.scenario or "default", TeleopConfig(side=side))  # named in the caption
     print(f"open {recorder.meshcat.web_url()} ; press Escape or 'Stop recording' to finish", flush=True)
     result = recorder.record(args.duration, path=args.out, html=args.html)
     print(f"wrote {args.out}: {len(result.demo.t)} samples, {result.demo.t[-1]:.2f} s", flush=True)
+    if sys.stdin.isatty():  # the view's caption says what was saved; the recorded path stays drawn
+        input(f"the view stays on {recorder.meshcat.web_url()}; press Enter to exit ")
     return 0
 
 

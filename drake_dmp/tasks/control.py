@@ -27,6 +27,7 @@ class PoseSource(LeafSystem):
         super().__init__()
         t = np.asarray(t, dtype=float)
         poses = [RigidTransform(RotationMatrix(np.asarray(r)), np.asarray(x)) for x, r in zip(p, R)]
+        self.positions = np.asarray(p, dtype=float)  # (T, 3) the planned positions, to draw them
         self._traj = PiecewisePose.MakeLinear(list(t + t0), poses)
         self._t0, self._t1 = float(t[0] + t0), float(t[-1] + t0)
         self.DeclareAbstractOutputPort("X_WE", lambda: AbstractValue.Make(RigidTransform()), self._calc)

@@ -246,7 +246,9 @@ class ExecutionOptions:
     follows the moved cube or target (False keeps the goal of the start: the static baseline);
     ``avoid``: keep the tool clear of the scene's obstacles and of the cubes a segment does not
     move through the DMP's ``dmp.coupling_acceleration`` (:func:`avoidance_schedule`), with
-    ``avoid_gains`` (default :data:`AVOID_GAINS`).
+    ``avoid_gains`` (default :data:`AVOID_GAINS`); ``on_plan``: called before the run with the
+    endpoint positions ``(T, 3)`` the command plans (the DMP's rollout from the actual start, or
+    the sequenced segments), e.g. to draw them.
     """
 
     shove: tuple | None = None
@@ -259,6 +261,7 @@ class ExecutionOptions:
     follow_goal: bool = True
     avoid: bool = True
     avoid_gains: dict | None = None
+    on_plan: object = None
 
 
 @dataclass
@@ -328,6 +331,10 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     for w in warnings:
         log.warning("%s: %s", task, w)
     command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
+    if opts.on_plan is not None:
+        opts.on_plan(command.positions if sequenced else model.rollout(
+            start=X0.translation(), goal=setup.goal, start_orientation=X0.rotation().matrix(),
+            goal_orientation=setup.R_goal).positions)
     moves_cube = task == "reach" and setup.after is not None
     follow = _goal_follower(command, setup, task) if _follows_cube(task, setup, opts) and not sequenced else None
     avoid = (Avoidance(avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose())),

@@ -21,6 +21,10 @@ Controls (all in the Meshcat page's control panel; keys work while the 3-D view 
 The sliders are read between the 50 ms samples, so every consumer of the target inside one step
 sees the same value (the ZeroOrderHold advice of ``MeshcatPoseSliders`` holds by construction).
 
+The view shows a caption (:func:`teleop_caption`: the scene, the arm, the controls, the recording's
+state and, once it ends, what was saved) and the recorded endpoint path, growing as it is recorded
+(and in the HTML replay as it was recorded).
+
     rec = TeleopRecorder("one_cube")            # prints nothing; the URL is rec.meshcat.web_url()
     result = rec.record()                      # until "Stop recording" (Escape) is pressed
     result.save("teleop.csv")                  # or .npz; drake_dmp.fit(result.demo) learns it
@@ -31,6 +35,7 @@ from __future__ import annotations
 import dataclasses as dc
 import logging
 import time
+from pathlib import Path
 
 import numpy as np
 from pydrake.geometry import Rgba, Sphere
@@ -48,7 +53,8 @@ from ..station.camera import frame_station
 from ..station.controllers import initial_gripper_width
 from ..station.monitor import IK_STATUS_FIELDS
 from ..station.scenario import Scenario, as_scenario
-from ..station.visualization import save_recording, start_meshcat, start_recording
+from ..station.visualization import (CAPTION, draw_growing_tube, save_recording, show_caption, start_meshcat,
+                                     start_recording)
 from ..systems.collectable import LeafSystem
 from .operator import THESIS_STEP
 
@@ -68,6 +74,19 @@ TOGGLE_KEY, STOP_KEY = "KeyG", "Escape"
 #: Standard-mapping gamepad: (axis index, sign) per slider coordinate; stick up/left reads negative.
 GAMEPAD_AXES = {"x": (1, -1.0), "y": (0, -1.0), "z": (3, -1.0), "yaw": (2, -1.0)}
 GAMEPAD_TOGGLE, GAMEPAD_STOP = 0, 9
+#: The recorded path: drawn as the demonstrations are in the task views (dark grey), redrawn
+#: every ``PATH_REDRAW`` s of recording (only its last piece is sent again).
+PATH, PATH_RGBA, PATH_REDRAW = "teleop/path", (0.15, 0.15, 0.15, 1.0), 0.25
+
+
+def teleop_caption(scene: str, side: str, state: str) -> tuple[str, list[str]]:
+    """``(title, lines)`` of the teleop view: the ``scene`` and arm, what the controls do, ``state``
+    (e.g. ``"recording 3.0 s, 61 samples"``, or what a finished recording saved)."""
+    return f"teleop: {side} arm, {scene}", [
+        "sliders / keys: x W/S, y A/D, z E/Q (or arrows, PgUp/PgDn)",
+        "roll L/J, pitch I/K, yaw O/U; gripper X/Z, G toggles",
+        "Escape or 'Stop recording' ends the recording",
+        state]
 
 
 @dc.dataclass
@@ -157,6 +176,9 @@ class TeleopRecorder:
     def __init__(self, scenario: Scenario | str | None = "one_cube", config: TeleopConfig | None = None,
                  meshcat=None, arm_q=None, cube_poses=None):
         self.scenario = as_scenario(scenario)
+        cubes = [c.name for c in self.scenario.cubes]
+        self.scene = ((f"scene {Path(scenario).stem}" if isinstance(scenario, (str, Path)) else "scene")
+                      + (f" ({', '.join(cubes)} cube{'s' if len(cubes) > 1 else ''})" if cubes else ""))
         self.config = config or TeleopConfig()
         self.config.validate(self.scenario)
         if meshcat is None:
@@ -202,7 +224,13 @@ class TeleopRecorder:
         self._toggles_seen = 0
         self._residual = dict.fromkeys(POSE_AXES, 0.0)
         self._pad_buttons = np.zeros(0)
+        self.show_state("not recording yet")
         log.info("teleop on %s arm: open %s", side, meshcat.web_url())
+
+    def show_state(self, state: str) -> None:
+        """Show the caption (:func:`teleop_caption`) with the recording's ``state`` in the view."""
+        title, lines = teleop_caption(self.scene, self.config.side, state)
+        show_caption(self.meshcat, title, lines, [(PATH_RGBA, "recorded path")])
 
     # --- reading and commanding -------------------------------------------------------------------
     def _eval(self, port_name: str):
@@ -297,12 +325,15 @@ class TeleopRecorder:
             raise field_error(ParameterError, "duration", duration,
                               f"must be at least two samples ({2 * c.sample_period} s) or None")
         self.meshcat.AddButton(self.stop_button, STOP_KEY)  # re-adding resets its click count
+        self.meshcat.Delete(PATH)  # the last recording's path
         if html is not None:
             start_recording(self.meshcat)
         self.simulator.set_target_realtime_rate(c.target_realtime_rate)
         t0, wall0 = self.context.get_time(), time.perf_counter()
         n_max = None if duration is None else round(duration / c.sample_period)
         every = max(1, round(c.log_period / c.sample_period))
+        redraw = max(1, round(PATH_REDRAW / c.sample_period))
+        self.show_state("recording ...")
         rows: list[tuple] = []
         k, stopped = 0, None
         try:
@@ -312,6 +343,9 @@ class TeleopRecorder:
                     on_sample(self, k)
                 if k % every == 0 and k:
                     self._log_progress(k * c.sample_period, rows[-1], wall0)
+                    self.show_state(f"recording: {k * c.sample_period:.1f} s, {k + 1} samples")
+                if k % redraw == 0 and k:
+                    self._draw_path(rows, since=(k - redraw) * c.sample_period)
                 if n_max is not None and k >= n_max:
                     stopped = "duration"
                     break
@@ -333,12 +367,25 @@ class TeleopRecorder:
         p_err, a_err = result.tracking_error()
         log.info("teleop: %d samples (%.2f s simulated, %.2f s wall), stopped by %s; final error %.1f mm / %.2f deg",
                  len(rows), demo.t[-1], wall, stopped, 1e3 * p_err[-1], np.degrees(a_err[-1]))
-        if html is not None:
-            save_recording(self.meshcat, html)
         if path is not None:
             result.save(path)
             log.info("teleop: wrote %s", path)
+        saved = f"saved {path}" if path is not None else "not saved"
+        self.show_state(f"stopped by {stopped} after {demo.t[-1]:.2f} s, {len(rows)} samples: {saved}")
+        if html is not None:
+            self.meshcat.StopRecording()
+            self._draw_path(rows, t0=t0, recorded=True)  # the replay's path grows as it was recorded
+            save_recording(self.meshcat, html)
+        else:
+            self._draw_path(rows)
         return result
+
+    def _draw_path(self, rows, since: float = -np.inf, t0: float = 0.0, recorded: bool = False) -> None:
+        """The recorded endpoint path of ``rows`` (samples from ``t = 0`` at the sample period, the
+        recording's time being ``t0`` later); see :func:`draw_growing_tube`."""
+        t = np.arange(len(rows)) * self.config.sample_period
+        draw_growing_tube(self.meshcat, PATH, t0 + t, [r[0][:3, 3] for r in rows], PATH_RGBA,
+                          since=t0 + since, recorded=recorded)
 
     def _sample(self) -> tuple:
         X_WE, X_target = self.endpoint(), self.target()
@@ -354,7 +401,7 @@ class TeleopRecorder:
                  t / wall if wall > 0 else float("inf"))
 
     def close(self) -> None:
-        """Remove the sliders, buttons and target marker from Meshcat (the scene stays)."""
+        """Remove the sliders, buttons, target marker, path and caption from Meshcat (the scene stays)."""
         self.sliders.Delete()
         self.meshcat.DeleteSlider(self.gripper_slider)
         self.meshcat.DeleteButton(self.toggle_button)
@@ -362,4 +409,5 @@ class TeleopRecorder:
         for name in self.nudge_buttons:
             self.meshcat.DeleteButton(name)
         self.meshcat.Delete("teleop")
+        self.meshcat.Delete(CAPTION)
 

@@ -1,11 +1,13 @@
 """Replays in a real browser: headless Chromium opens an HTML replay offline and takes screenshots.
 
 The replay is a 1.5-s station run (the left hand moves over the table) with the task camera, the
-paths, a title box and the caption in the scene.  Checked from the pictures: the table and the
-hand are drawn where the camera puts them (pixels there differ from a picture of the empty scene
-from the same camera), the scene fills a good part of the picture, the pictures at two animation
-times (``?t=``) differ, and the caption is drawn, light with dark text, where it rides with the
-camera: below the table, clear of the robot.
+paths (the demonstration's, the DMP's plan and its executed path, growing with the motion) and
+the caption in the scene, dressed as ``simulate --html`` dresses a run.  Checked from the
+pictures: the table and the hand are drawn where the camera puts them (pixels there differ from a
+picture of the empty scene from the same camera), the scene fills a good part of the picture, the
+pictures at two animation times (``?t=``) differ, the executed path is drawn at the end of the
+motion and not yet at its start, and the caption is drawn once: light with dark text where it
+rides with the camera, below the table, clear of the robot; the page's caption text is hidden.
 
 Without Chromium the test skips saying so; under CI (``CI=true``) it fails instead.
 """
@@ -16,6 +18,7 @@ import os
 import shutil
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -23,9 +26,11 @@ from matplotlib.image import imread
 from pydrake.math import RigidTransform
 
 from drake_dmp.reports import views
+from drake_dmp.station import visualization
 from drake_dmp.reports.replay import new_meshcat, write_html
 from drake_dmp.station.camera import frame_station, project
 from drake_dmp.station.harness import StationHarness
+from drake_dmp.tasks.perturbations import Perturbation
 
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome")
 WIDTH, HEIGHT = 1280, 800
@@ -36,7 +41,10 @@ CHANGED = 0.06  # a pixel "differs" when a colour channel differs by more than t
 #: picture (with Meshcat's default camera: 4.8 %), the two times on about 9 %.
 MIN_SCENE_FRACTION = 0.2
 MIN_MOTION_FRACTION = 0.02
-CAPTION = ("browser test", ["perturbation: none", "outcome: the hand moved"], ["demonstration", "dmp"])
+def _cyan(picture: np.ndarray) -> np.ndarray:
+    """Where ``picture`` has the executed path's colour, as shaded (measured about (0.4, 0.8, 0.88))."""
+    r, g, b = picture[..., 0], picture[..., 1], picture[..., 2]
+    return (b - r > 0.3) & (g - r > 0.25)
 
 
 def _chromium() -> str:
@@ -83,15 +91,18 @@ def shots(tmp_path_factory):
     meshcat.StopRecording()
     meshcat.PublishRecording()
     line = X0.translation() + np.linspace(0.0, 1.0, 30)[:, None] * MOVE
-    legend = views.draw_paths(meshcat, demonstration=line, dmp=line + [0.0, 0.0, 0.02])
-    views.show_caption(meshcat, *CAPTION)
-    replay = write_html(meshcat, folder / "replay.html", title="browser test",
-                        lines=["perturbation: none", "outcome: the hand moved"], legend=legend)
+    executed = SimpleNamespace(t=np.linspace(0.0, DURATION, 30), positions=line + [0.0, 0.0, 0.01])
+    outcome = SimpleNamespace(task="browser test", success=True, reason="", cubes=[],
+                              log=SimpleNamespace(endpoint=executed))
+    dressed = views.dress_run(meshcat, outcome, demonstration=line + [0.0, 0.04, 0.0], perturbation=Perturbation(),
+                              planned=line, recorded=True)
+    replay = write_html(meshcat, folder / "replay.html", **dressed)
     empty = new_meshcat()
     camera = frame_station(empty, run.station)  # the same camera on an empty scene
     background = write_html(empty, folder / "empty.html")
+    with_text = write_html(empty, folder / "empty_with_text.html", **dressed)  # the same scene, and the text
     urls = {"start": f"{replay.as_uri()}?t=0", "end": f"{replay.as_uri()}?t={DURATION}",
-            "empty": background.as_uri()}
+            "empty": background.as_uri(), "empty_with_text": with_text.as_uri()}
     with ThreadPoolExecutor(2) as pool:
         jobs = {k: pool.submit(screenshot, chromium, u, folder / f"{k}.png") for k, u in urls.items()}
         pictures = {k: j.result() for k, j in jobs.items()}
@@ -100,11 +111,12 @@ def shots(tmp_path_factory):
         os.makedirs(keep, exist_ok=True)
         for k in urls:
             shutil.copy(folder / f"{k}.png", os.path.join(keep, f"replay_{k}.png"))
-    return pictures, camera, run.station, X0.translation(), replay
+    caption = (dressed["title"], dressed["lines"], dressed["legend"])
+    return pictures, camera, run.station, X0.translation(), replay, (executed.positions, caption)
 
 
 def test_the_replay_draws_the_table_and_the_hand(shots):
-    pictures, (p_WC, p_WT), station, hand, _ = shots
+    pictures, (p_WC, p_WT), station, hand, *_ = shots
     assert pictures["start"].shape[:2] == (HEIGHT, WIDTH)
     drawn = _differs(pictures["start"], pictures["empty"])
     table = station.scenario.table
@@ -116,16 +128,25 @@ def test_the_replay_draws_the_table_and_the_hand(shots):
 
 
 def test_two_animation_times_differ_where_the_hand_moved(shots):
-    pictures, (p_WC, p_WT), _, hand, _ = shots
+    pictures, (p_WC, p_WT), _, hand, *_ = shots
     moved = _differs(pictures["start"], pictures["end"])
     assert moved.mean() > MIN_MOTION_FRACTION, f"only {moved.mean():.2%} of the picture changed"
     assert _window(moved, project([hand], p_WC, p_WT, WIDTH, HEIGHT)[0], half=25).mean() > 0.2
 
 
-def test_the_page_carries_the_title_and_the_time_link(shots):
-    text = shots[-1].read_text()
-    assert 'id="drake-dmp-title"' in text and "browser test" in text and "outcome: the hand moved" in text
+def test_the_page_carries_the_caption_as_hidden_text_and_the_time_link(shots):
+    text = shots[4].read_text()
+    assert '<div id="drake-dmp-title" hidden><p>browser test</p>' in text and "<p>outcome: success</p>" in text
+    assert "<title>browser test</title>" in text
     assert "URLSearchParams" in text and text.rstrip().endswith("</html>")
+
+
+def test_the_executed_path_grows_with_the_motion(shots):
+    pictures, (p_WC, p_WT), *_, (executed, _) = shots
+    # two thirds of the way: drawn at the end, not yet at the start (the hand is elsewhere then)
+    pixel = project([executed[20]], p_WC, p_WT, WIDTH, HEIGHT)[0]
+    at_start, at_end = (_window(_cyan(pictures[k]), pixel, half=6).mean() for k in ("start", "end"))
+    assert at_end > 0.05 and at_start < 0.2 * at_end, f"executed path pixels: start {at_start:.0%}, end {at_end:.0%}"
 
 
 def test_without_chromium_it_skips_saying_why_but_fails_under_ci(monkeypatch):
@@ -138,19 +159,19 @@ def test_without_chromium_it_skips_saying_why_but_fails_under_ci(monkeypatch):
         _chromium()
 
 
-def caption_box(width: int = WIDTH, height: int = HEIGHT, fov_deg: float = 75.0):
+def caption_box(caption, width: int = WIDTH, height: int = HEIGHT, fov_deg: float = 75.0):
     """The caption's pixel rectangle ``(col0, row0, col1, row1)`` from its place in the camera frame."""
-    w, h = views.caption_size(views.caption_picture(*CAPTION))
-    tan_v = np.tan(np.radians(fov_deg) / 2.0) * views.CAPTION_DEPTH
+    w, h = visualization.caption_size(visualization.caption_picture(*caption))
+    tan_v = np.tan(np.radians(fov_deg) / 2.0) * visualization.CAPTION_DEPTH
     tan_h = tan_v * width / height
     cols = [(1.0 + x / tan_h) * width / 2.0 for x in (-w / 2.0, w / 2.0)]
-    rows = [(1.0 - y / tan_v) * height / 2.0 for y in (views.CAPTION_BOTTOM + h, views.CAPTION_BOTTOM)]
+    rows = [(1.0 - y / tan_v) * height / 2.0 for y in (visualization.CAPTION_BOTTOM + h, visualization.CAPTION_BOTTOM)]
     return round(cols[0]), round(rows[0]), round(cols[1]), round(rows[1])
 
 
-def test_the_caption_is_drawn_readable_below_the_robot(shots):
-    pictures, (p_WC, p_WT), station, hand, _ = shots
-    c0, r0, c1, r1 = caption_box()
+def test_the_caption_is_drawn_once_readable_below_the_robot(shots):
+    pictures, (p_WC, p_WT), station, hand, _, (_, caption) = shots
+    c0, r0, c1, r1 = caption_box(caption)
     assert 0 <= c0 < c1 <= WIDTH and 0 <= r0 < r1 <= HEIGHT
     inner = pictures["start"][r0 + 5:r1 - 5, c0 + 5:c1 - 5]
     light, dark = inner.min(axis=-1) > 0.8, inner.max(axis=-1) < 0.35
@@ -160,3 +181,9 @@ def test_the_caption_is_drawn_readable_below_the_robot(shots):
     for point in ((*table.xy, table.height), hand, station.initial_endpoint_pose("right").translation()):
         col, row = project([point], p_WC, p_WT, WIDTH, HEIGHT)[0]
         assert not (c0 <= col <= c1 and r0 <= row <= r1), f"the caption covers {point}"
+
+
+def test_the_pages_caption_text_is_not_drawn(shots):
+    pictures = shots[0]
+    shown = _differs(pictures["empty"], pictures["empty_with_text"])
+    assert not shown.any(), f"the hidden caption text changed {shown.sum()} pixels"

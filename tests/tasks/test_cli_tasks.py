@@ -89,11 +89,12 @@ def test_simulate_meshcat_shows_the_caption_and_the_demonstration_before_the_run
 
     from drake_dmp.cli.tasks import _meshcat
     from drake_dmp.reports import views
+    from drake_dmp.station.visualization import CAPTION
     from drake_dmp.tasks.perturbations import Perturbation
 
     assert _meshcat(SimpleNamespace(meshcat=False, html=None, task="reach"), None, None) is None
     path = np.stack([np.linspace(0.5, 0.7, 10), np.zeros(10), np.full(10, 0.9)], axis=1)
     meshcat = _meshcat(SimpleNamespace(meshcat=True, html=None, task="reach"), path, Perturbation())
     assert meshcat.web_url() in capsys.readouterr().err
-    assert meshcat.HasPath(views.CAPTION) and meshcat.HasPath(f"{views.PATHS}/demonstration")
+    assert meshcat.HasPath(CAPTION) and meshcat.HasPath(f"{views.PATHS}/demonstration")
     assert not meshcat.HasPath(f"{views.PATHS}/dmp")  # drawn once the run is over

@@ -164,3 +164,23 @@ def test_command_line_entry_records_a_file(tmp_path, capsys):
     assert len(demo.t) == 11 and demo.orientations.shape == (11, 3, 3)
     assert (tmp_path / "teleop.html").stat().st_size > 10_000
     assert "wrote" in capsys.readouterr().out
+
+
+def test_the_view_shows_the_recordings_state_and_its_growing_path(recorder, tmp_path, monkeypatch):
+    from drake_dmp.station.visualization import CAPTION
+    from drake_dmp.tasks.teleop import PATH, teleop_caption
+
+    states, show = [], recorder.show_state
+    monkeypatch.setattr(recorder, "show_state", lambda state: (states.append(state), show(state)))
+    m = recorder.meshcat
+    m.SetSliderValue(recorder.slider_names["y"], m.GetSliderValue(recorder.slider_names["y"]) - 0.1)
+    drawn = []
+    recorder.record(duration=2.0, path=tmp_path / "teleop.csv",
+                    on_sample=lambda rec, k: drawn.append(m.HasPath(f"{PATH}/001")))
+    assert states[0] == "recording ..." and "recording: 1.0 s, 21 samples" in states
+    assert states[-1] == f"stopped by duration after 2.00 s, 41 samples: saved {tmp_path / 'teleop.csv'}"
+    assert m.HasPath(CAPTION) and m.HasPath(f"{PATH}/000") and m.HasPath(f"{PATH}/001")  # still pieces: none
+    assert not drawn[0] and drawn[-2]  # the path grew during the recording, not only once it ended
+    title, lines = teleop_caption(recorder.scene, "left", states[-1])
+    assert title == "teleop: left arm, scene one_cube (red cube)" and lines[-1] == states[-1]
+    assert any("W/S" in line for line in lines) and any("Escape" in line for line in lines)
