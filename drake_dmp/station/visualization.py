@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import tempfile
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -162,13 +163,16 @@ CAPTION_SCALE = 3.9e-4
 CAPTION_MAX_WIDTH = 0.40
 CAPTION_FONT = 22  # px of the rendered picture
 CAPTION_PAD = 10  # px
+CAPTION_WRAP = 64  # characters: a longer line is wrapped (the quad would shrink the font to fit it)
 
 
 def caption_picture(title: str, lines=(), legend=()):
-    """The caption as a ``PIL.Image`` (RGBA): ``title`` in bold, the ``lines``, then for each
-    ``(rgba, text)`` of ``legend`` a bar in that colour and its text."""
+    """The caption as a ``PIL.Image`` (RGBA): ``title`` in bold, the ``lines`` (wrapped at
+    :data:`CAPTION_WRAP` characters), then for each ``(rgba, text)`` of ``legend`` a bar in that
+    colour and its text."""
     font = ImageFont.load_default(size=CAPTION_FONT)
-    rows = [(str(title), None, 1)] + [(str(x), None, 0) for x in lines]
+    rows = [(str(title), None, 1)] + [(row, None, 0) for x in lines
+                                      for row in textwrap.wrap(str(x), CAPTION_WRAP, subsequent_indent="    ")]
     rows += [(str(text), rgba, 0) for rgba, text in legend]
     bar = 2 * CAPTION_FONT
     probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))

@@ -81,7 +81,7 @@ PATH, PATH_RGBA, PATH_REDRAW = "teleop/path", (0.15, 0.15, 0.15, 1.0), 0.25
 
 def teleop_caption(scene: str, side: str, state: str) -> tuple[str, list[str]]:
     """``(title, lines)`` of the teleop view: the ``scene`` and arm, what the controls do, ``state``
-    (e.g. ``"recording 3.0 s, 61 samples"``, or what a finished recording saved)."""
+    (e.g. ``"recording ..."``, or what a finished recording saved)."""
     return f"teleop: {side} arm, {scene}", [
         "sliders / keys: x W/S, y A/D, z E/Q (or arrows, PgUp/PgDn)",
         "roll L/J, pitch I/K, yaw O/U; gripper X/Z, G toggles",
@@ -327,13 +327,13 @@ class TeleopRecorder:
         self.meshcat.AddButton(self.stop_button, STOP_KEY)  # re-adding resets its click count
         self.meshcat.Delete(PATH)  # the last recording's path
         if html is not None:
-            start_recording(self.meshcat)
+            start_recording(self.meshcat, set_visualizations_while_recording=True)  # the operator sees the arm
         self.simulator.set_target_realtime_rate(c.target_realtime_rate)
         t0, wall0 = self.context.get_time(), time.perf_counter()
         n_max = None if duration is None else round(duration / c.sample_period)
         every = max(1, round(c.log_period / c.sample_period))
         redraw = max(1, round(PATH_REDRAW / c.sample_period))
-        self.show_state("recording ...")
+        self.show_state("recording ... (the path is drawn as it is recorded)")
         rows: list[tuple] = []
         k, stopped = 0, None
         try:
@@ -343,7 +343,6 @@ class TeleopRecorder:
                     on_sample(self, k)
                 if k % every == 0 and k:
                     self._log_progress(k * c.sample_period, rows[-1], wall0)
-                    self.show_state(f"recording: {k * c.sample_period:.1f} s, {k + 1} samples")
                 if k % redraw == 0 and k:
                     self._draw_path(rows, since=(k - redraw) * c.sample_period)
                 if n_max is not None and k >= n_max:
@@ -389,7 +388,8 @@ class TeleopRecorder:
 
     def _sample(self) -> tuple:
         X_WE, X_target = self.endpoint(), self.target()
-        self.meshcat.SetTransform("teleop/target", X_target)
+        # also into a recording (the replay's marker moves with the sliders)
+        self.meshcat.SetTransform("teleop/target", X_target, self.context.get_time())
         status = np.array(self._eval(f"baxter.{self.config.side}.ik_status"), dtype=float)
         return X_WE.GetAsMatrix4(), X_target.GetAsMatrix4(), self.gripper_width(), status
 

@@ -31,6 +31,7 @@ from drake_dmp.reports.replay import new_meshcat, write_html
 from drake_dmp.station.camera import frame_station, project
 from drake_dmp.station.harness import StationHarness
 from drake_dmp.tasks.perturbations import Perturbation
+from drake_dmp.tasks.teleop import PATH_RGBA
 
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome")
 WIDTH, HEIGHT = 1280, 800
@@ -169,21 +170,65 @@ def caption_box(caption, width: int = WIDTH, height: int = HEIGHT, fov_deg: floa
     return round(cols[0]), round(rows[0]), round(cols[1]), round(rows[1])
 
 
-def test_the_caption_is_drawn_once_readable_below_the_robot(shots):
-    pictures, (p_WC, p_WT), station, hand, _, (_, caption) = shots
+def assert_caption_drawn(picture, caption, camera, clear_of) -> None:
+    """``caption`` ``(title, lines, legend)`` is drawn in ``picture``, light with dark text, where
+    it rides with the camera, and covers none of the points ``clear_of``."""
     c0, r0, c1, r1 = caption_box(caption)
     assert 0 <= c0 < c1 <= WIDTH and 0 <= r0 < r1 <= HEIGHT
-    inner = pictures["start"][r0 + 5:r1 - 5, c0 + 5:c1 - 5]
+    inner = picture[r0 + 5:r1 - 5, c0 + 5:c1 - 5]
     light, dark = inner.min(axis=-1) > 0.8, inner.max(axis=-1) < 0.35
     assert light.mean() > 0.6, f"the caption's box is light on only {light.mean():.0%} of its place"
     assert 0.01 < dark.mean() < 0.4, f"dark (text) pixels: {dark.mean():.1%} of the caption"
-    table = station.scenario.table
-    for point in ((*table.xy, table.height), hand, station.initial_endpoint_pose("right").translation()):
-        col, row = project([point], p_WC, p_WT, WIDTH, HEIGHT)[0]
+    for point in clear_of:
+        col, row = project([point], *camera, WIDTH, HEIGHT)[0]
         assert not (c0 <= col <= c1 and r0 <= row <= r1), f"the caption covers {point}"
+
+
+def _clear_of(station, hand):
+    """The table's centre and both hands: what a caption must not cover."""
+    table = station.scenario.table
+    return (*table.xy, table.height), hand, station.initial_endpoint_pose("right").translation()
+
+
+def test_the_caption_is_drawn_once_readable_below_the_robot(shots):
+    pictures, camera, station, hand, _, (_, caption) = shots
+    assert_caption_drawn(pictures["start"], caption, camera, _clear_of(station, hand))
 
 
 def test_the_pages_caption_text_is_not_drawn(shots):
     pictures = shots[0]
     shown = _differs(pictures["empty"], pictures["empty_with_text"])
     assert not shown.any(), f"the hidden caption text changed {shown.sum()} pixels"
+
+
+@pytest.fixture(scope="module")
+def teleop_shot(tmp_path_factory):
+    """A 2-s teleop recording (the left hand driven 0.2 m along -y), its HTML replay and a screenshot
+    of it once played."""
+    from drake_dmp.tasks.teleop import TeleopConfig, TeleopRecorder, teleop_caption
+
+    chromium = _chromium()
+    folder = tmp_path_factory.mktemp("teleop")
+    rec = TeleopRecorder("one_cube", TeleopConfig(target_realtime_rate=0.0), meshcat=new_meshcat())
+    y = rec.slider_names["y"]
+    rec.meshcat.SetSliderValue(y, rec.meshcat.GetSliderValue(y) - 0.2)
+    states = []
+    show = rec.show_state
+    rec.show_state = lambda state: (states.append(state), show(state))
+    result = rec.record(duration=2.0, path=folder / "teleop.csv", html=folder / "teleop.html")
+    picture = screenshot(chromium, (folder / "teleop.html").as_uri(), folder / "teleop.png")
+    keep = os.environ.get("DRAKE_DMP_SHOTS")
+    if keep:
+        shutil.copy(folder / "teleop.png", os.path.join(keep, "teleop_replay.png"))
+    caption = (*teleop_caption(rec.scene, "left", states[-1]), [(PATH_RGBA, "recorded path")])
+    camera = frame_station(new_meshcat(), rec.station, "left")  # the teleop view's camera
+    return picture, caption, camera, rec.station, result.demo.positions
+
+
+def test_a_teleop_replay_shows_its_caption_and_the_recorded_path(teleop_shot):
+    picture, caption, camera, station, path = teleop_shot
+    assert caption[1][-1].startswith("stopped by duration after 2.00 s") and "saved" in caption[1][-1]
+    assert_caption_drawn(picture, caption, camera, _clear_of(station, path[-1]))
+    middle = path[np.argmin(np.abs(path[:, 1] - 0.5 * (path[0, 1] + path[-1, 1])))]  # half-way along y
+    dark = picture.max(axis=-1) < 0.3
+    assert _window(dark, project([middle], *camera, WIDTH, HEIGHT)[0], half=4).mean() > 0.05, "no recorded path"

@@ -55,3 +55,10 @@ def test_a_growing_path_is_drawn_in_pieces_and_sends_only_the_new_ones():
     meshcat.StartRecording()
     meshcat.StopRecording()
     assert visualization.draw_growing_tube(meshcat, "path", t, p, (0, 0, 0, 1), recorded=True) == 4
+
+
+def test_a_long_caption_line_is_wrapped_not_shrunk():
+    short = visualization.caption_picture("t", ["x" * 40])
+    long = visualization.caption_picture("t", ["word " * 30])
+    assert long.height > short.height and long.width <= visualization.CAPTION_WRAP * visualization.CAPTION_FONT
+    assert visualization.caption_size(long)[0] < visualization.CAPTION_MAX_WIDTH  # the font keeps its size

@@ -177,7 +177,7 @@ def test_the_view_shows_the_recordings_state_and_its_growing_path(recorder, tmp_
     drawn = []
     recorder.record(duration=2.0, path=tmp_path / "teleop.csv",
                     on_sample=lambda rec, k: drawn.append(m.HasPath(f"{PATH}/001")))
-    assert states[0] == "recording ..." and "recording: 1.0 s, 21 samples" in states
+    assert len(states) == 2 and states[0].startswith("recording ...")  # shown when the state changes
     assert states[-1] == f"stopped by duration after 2.00 s, 41 samples: saved {tmp_path / 'teleop.csv'}"
     assert m.HasPath(CAPTION) and m.HasPath(f"{PATH}/000") and m.HasPath(f"{PATH}/001")  # still pieces: none
     assert not drawn[0] and drawn[-2]  # the path grew during the recording, not only once it ended
