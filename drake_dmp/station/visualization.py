@@ -22,11 +22,11 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
+from PIL import Image, ImageDraw, ImageFont
 from pydrake.geometry import Mesh, Rgba, StartMeshcat
 from pydrake.lcm import DrakeLcm
 from pydrake.math import RigidTransform
 from pydrake.visualization import ApplyVisualizationConfig
-from PIL import Image, ImageDraw, ImageFont
 
 from ..errors import ParameterError, field_error
 from .camera import frame_station
@@ -125,18 +125,18 @@ GROW_PIECE = 0.25  # s of motion per piece of a growing path
 
 
 def draw_growing_tube(meshcat, path: str, t, points, rgba, radius: float = TUBE_RADIUS,
-                      recorded: bool = False, since: float = -np.inf, piece_seconds: float = GROW_PIECE) -> int:
+                      recorded: bool = False, since: float = -np.inf) -> int:
     """Draw the timed polyline ``(t, points)`` at ``path`` as pieces ``path/000``, ``path/001``, ...
-    of ``piece_seconds`` of ``t`` each (neighbours share a point); only the pieces that end at or
-    after ``since`` are sent (a path being recorded sends its last piece again, not all of it).
-    Returns the number of pieces drawn.
+    of :data:`GROW_PIECE` seconds of ``t`` each (neighbours share a point); only the pieces that
+    end at or after ``since`` are sent (a path being recorded sends its last piece again, not all
+    of it).  Returns the number of pieces drawn.
 
     With ``recorded`` (``meshcat``'s recording holds the motion, stopped and not yet published,
     or published: publish again) each piece turns visible in the recording at the time of its
     first sample, so the replay's path grows with the motion.
     """
     t, p = np.asarray(t, dtype=float), np.asarray(points, dtype=float).reshape(-1, 3)
-    starts = np.flatnonzero(np.diff(np.floor((t - t[0]) / piece_seconds), prepend=-1.0) > 0) if len(t) else []
+    starts = np.flatnonzero(np.diff(np.floor((t - t[0]) / GROW_PIECE), prepend=-1.0) > 0) if len(t) else []
     pieces = 0
     for k, i0 in enumerate(starts):
         i1 = starts[k + 1] + 1 if k + 1 < len(starts) else len(p)

@@ -53,8 +53,14 @@ from ..station.camera import frame_station
 from ..station.controllers import initial_gripper_width
 from ..station.monitor import IK_STATUS_FIELDS
 from ..station.scenario import Scenario, as_scenario
-from ..station.visualization import (CAPTION, draw_growing_tube, save_recording, show_caption, start_meshcat,
-                                     start_recording)
+from ..station.visualization import (
+    CAPTION,
+    draw_growing_tube,
+    save_recording,
+    show_caption,
+    start_meshcat,
+    start_recording,
+)
 from ..systems.collectable import LeafSystem
 from .operator import THESIS_STEP
 

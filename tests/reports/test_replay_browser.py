@@ -26,8 +26,8 @@ from matplotlib.image import imread
 from pydrake.math import RigidTransform
 
 from drake_dmp.reports import views
-from drake_dmp.station import visualization
 from drake_dmp.reports.replay import new_meshcat, write_html
+from drake_dmp.station import visualization
 from drake_dmp.station.camera import frame_station, project
 from drake_dmp.station.harness import StationHarness
 from drake_dmp.tasks.perturbations import Perturbation

@@ -74,7 +74,8 @@ def test_simulate_video_gif_films_the_run_with_captioned_replay(tmp_path, capsys
     assert all(f.std() > 10 for f in frames)  # robot, table and background, not a blank picture
     assert np.abs(frames[-1] - frames[0]).mean() > 1.0  # the arm moved
     text = page.read_text()
-    assert 'id="drake-dmp-title"' in text and "outcome: success" in text and "demonstration" in text
+    assert 'id="drake-dmp-title" hidden' in text and "outcome: success" in text and "demonstration" in text
+    assert "DMP (planned)" in text and "DMP (executed)" in text  # execute's plan reached the replay
 
 
 def test_simulate_video_rejects_unknown_format_before_running(tmp_path, capsys):
@@ -87,7 +88,7 @@ def test_simulate_meshcat_shows_the_caption_and_the_demonstration_before_the_run
 
     import numpy as np
 
-    from drake_dmp.cli.tasks import _meshcat
+    from drake_dmp.cli.tasks import _meshcat, _plan_shower
     from drake_dmp.reports import views
     from drake_dmp.station.visualization import CAPTION
     from drake_dmp.tasks.perturbations import Perturbation
@@ -98,3 +99,7 @@ def test_simulate_meshcat_shows_the_caption_and_the_demonstration_before_the_run
     assert meshcat.web_url() in capsys.readouterr().err
     assert meshcat.HasPath(CAPTION) and meshcat.HasPath(f"{views.PATHS}/demonstration")
     assert not meshcat.HasPath(f"{views.PATHS}/dmp")  # drawn once the run is over
+    plans = []
+    _plan_shower(SimpleNamespace(meshcat=True, task="reach"), meshcat, SimpleNamespace(positions=path),
+                 Perturbation(), plans)(path + [0.0, 0.0, 0.01])  # execute's plan, before the run
+    assert len(plans) == 1 and meshcat.HasPath(f"{views.PATHS}/plan")

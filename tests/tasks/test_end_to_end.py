@@ -76,9 +76,18 @@ def test_push_one_survives_a_shove_with_phase_stopping(push_one, scenario, force
 
 def test_reach_nominal(reach, scenario):
     rec, model = reach
-    out = execute("reach", scenario, model, rec.demo)
+    plans = []
+    out = execute("reach", scenario, model, rec.demo, on_plan=plans.append)
     assert out.success, (out.reason, out.reach)
     assert out.reach.position_error < 0.015 and out.reach.cube_moved < 0.01
+    _assert_plan_is_tracked(plans, out)
+
+
+def _assert_plan_is_tracked(plans, out):
+    """``execute`` reported one plan before the run: from the run's start, ending where the run ends."""
+    assert len(plans) == 1 and plans[0].ndim == 2 and plans[0].shape[1] == 3
+    executed = out.log.endpoint.positions
+    assert np.linalg.norm(plans[0][0] - executed[0]) < 1e-3 and np.linalg.norm(plans[0][-1] - executed[-1]) < 0.02
 
 
 def test_push_one_at_a_placement_never_demonstrated(push_one, scenario):
@@ -86,9 +95,11 @@ def test_push_one_at_a_placement_never_demonstrated(push_one, scenario):
 
     rec, model, _ = push_one
     pert = perturbations.draw("placement", "push-one", 1, scene_geometry(scenario), side=-1.0)
-    out = execute("push-one", scenario, model, rec.demo, pert, segments=rec.segments)
+    plans = []
+    out = execute("push-one", scenario, model, rec.demo, pert, segments=rec.segments, on_plan=plans.append)
     assert out.success, out.reason
     assert out.cubes[0].error_xy < 0.02
+    _assert_plan_is_tracked(plans, out)  # the sequenced segments' samples
 
 
 @pytest.mark.parametrize("task", ["push-two", "pick-place"])
