@@ -163,10 +163,10 @@ def dress_run(meshcat, outcome, demonstration=None, perturbation=None, planned=N
     if outcome.log is not None:
         executed = outcome.log.endpoint
         meshcat.Delete(f"{PATHS}/dmp")  # an earlier run's pieces
-        name = "dmp"
-        if draw_growing_tube(meshcat, f"{PATHS}/{name}", executed.t, executed.positions, PATH_STYLE[name][0],
-                             PATH_STYLE[name][2], recorded=recorded):
-            legend += path_legend([name])
+        rgba, _, radius = PATH_STYLE["dmp"]
+        if draw_growing_tube(meshcat, f"{PATHS}/dmp", executed.t, executed.positions, rgba, radius,
+                             recorded=recorded):
+            legend += path_legend(["dmp"])
         if recorded:
             meshcat.PublishRecording()
     title, lines = run_caption(outcome, perturbation)
