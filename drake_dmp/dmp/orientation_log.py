@@ -43,6 +43,12 @@ def log_quaternion_rollout(o, t, tau, state, integration: Integration = DEFAULT_
     method = "exact" if integration.method in (None, "etd", "rk4") else integration.method
     y, v, _ = translation_rollout(view, t, tau, (y0, np.zeros(3), v0), view.scaling_terms(y0, np.zeros(3)),
                                   Integration(method, integration.substeps, integration.fine_forcing))
+    return log_motion(rg, y, v)
+
+
+def log_motion(rg, y, v) -> tuple[np.ndarray, np.ndarray]:
+    """``(R, omega)`` of log states ``y``, ``v = y'`` (``(T, 3)`` each) towards the goal ``rg``:
+    ``R = exp([y]x) R_g``, ``omega = -J_r(gamma) gamma'`` with ``gamma = -y``."""
     return Rotation.from_rotvec(y).as_matrix() @ rg, so3.omega_from_log_error_rate(-y, -v)
 
 

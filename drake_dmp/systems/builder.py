@@ -12,7 +12,9 @@ ports (dotted names):
 * outputs ``dmp.pose`` (``RigidTransform`` X_WE), ``dmp.spatial_velocity`` (``SpatialVelocity``
   V_WE), ``dmp.phase``; with a translation part ``dmp.position``, ``dmp.velocity``,
   ``dmp.acceleration``; with an orientation part ``dmp.quaternion`` (w, x, y, z),
-  ``dmp.rotation_matrix`` (9, row-major), ``dmp.euler_zyx``, ``dmp.angular_velocity``;
+  ``dmp.rotation_matrix`` (9, row-major), ``dmp.euler_zyx``, ``dmp.angular_velocity``; with a
+  ``log_quaternion`` orientation also its state ``dmp.orientation_log`` (``y = -gamma``) and
+  ``dmp.orientation_log_rate``;
 * inputs ``dmp.temporal_scale`` (tau; unconnected: ``duration / phase_horizon``), ``dmp.coupling``
   (tracking error for phase stopping; unconnected: none), with a translation part
   ``dmp.coupling_acceleration`` (D, [m/s^2] added to the position's ``dv/dt``, e.g.
@@ -107,6 +109,7 @@ class DmpDiagram(Diagram):
         self._inputs: set[str] = set()
         self._canonical: dict[float, CanonicalSystem] = {}
         self._phase_stop = (float(o.phase_stop_gain), int(o.coupling_size))
+        self._goal_input = bool(o.goal_port)
         self._goal_ports: dict[str, list] = {}
         b = self._b
         pose = self._add("pose", PoseAssembler(self.position_columns, model.orientation is not None,
@@ -161,8 +164,21 @@ class DmpDiagram(Diagram):
         if key not in self._canonical:
             gain, size = self._phase_stop
             suffix = "" if not self._canonical else f"_{len(self._canonical)}"
-            if self.step == "exact" and gain == 0.0:  # linear: C++ (no coupling, no temporal scale)
+            if self.step == "exact" and gain == 0.0 and not self._goal_input:  # the forcing tables read x
                 canonical = self._add(f"canonical{suffix}", exact.canonical_linear(self.tau, key, self.time_step))
+                self._canonical[key] = (canonical.get_output_port(), None)
+            elif self.step == "exact":  # C++: linear, or the symbolic stopped phase (no temporal scale)
+                if gain == 0.0:
+                    canonical = self._add(f"canonical{suffix}", exact.canonical_linear(
+                        self.tau, key, self.time_step, across_step=True))
+                else:
+                    ratios, canonical = exact.canonical_stopping(self.tau, key, gain, size, self.time_step)
+                    self._add(f"canonical{suffix}", canonical)
+                    self._add(f"canonical{suffix}.stopping", ratios)
+                    coupling = self._add(f"canonical{suffix}.coupling", OptionalInput(size))
+                    self._input("dmp.coupling", coupling.input_port)
+                    self._b.Connect(coupling.output_port, ratios.get_input_port())
+                    self._b.Connect(ratios.get_output_port(), canonical.get_input_port())
                 split = self._add(f"canonical{suffix}.phases", Demultiplexer([1, 3]))
                 self._b.Connect(canonical.get_output_port(), split.get_input_port())
                 self._canonical[key] = (split.get_output_port(0), split.get_output_port(1))
@@ -221,23 +237,38 @@ class DmpDiagram(Diagram):
         coupled = prefix == "translation"
         transformation = self._add(f"{prefix}.transformation", exact.transformation_affine(
             y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled))
-        acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
-            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled))
         forcing_size = dim * (len(STEP_FRACTIONS) + goal_port)
-        if goal_port or self._phase_stop[0] != 0.0:
+        scaling = (lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal))
+        terms = exact.affine_scaling(scaling, g) if goal_port else None
+        stopping = self._phase_stop[0] != 0.0
+        if goal_port and terms is None:  # a goal the forcing is not affine in: Python, once per step
             forcing = self._add(f"{prefix}.forcing", ForcingTerm(
-                dmp.weights, dmp.basis.centers, dmp.basis.widths,
-                lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal), g, phases=len(STEP_FRACTIONS),
-                with_goal=goal_port))
+                dmp.weights, dmp.basis.centers, dmp.basis.widths, scaling, g, phases=len(STEP_FRACTIONS),
+                with_goal=True))
             self._b.Connect(self._phase(gains.alpha_x, step=True), forcing.phase_port)
             forcing_port = forcing.forcing_port
-            self._goal_ports[prefix] = [forcing.goal_port] if goal_port else []
-        else:
-            forcing = self._add(f"{prefix}.forcing", exact.forcing_table(
-                dmp, dmp.scaling_terms(y0, g), self.tau, self.duration, self.time_step))
-            self._b.Connect(self._phase(gains.alpha_x), forcing.get_input_port())
-            forcing_port = forcing.get_output_port()
+            self._goal_ports[prefix] = [forcing.goal_port]
+        else:  # C++ tables of the phase (unscaled with a goal input), then the goal's scaling
+            table_scaling = (np.eye(dim), np.zeros(dim)) if goal_port else scaling(g)
+            if stopping or goal_port:
+                phases = self._phase(gains.alpha_x, step=True)
+            if stopping:
+                forcing_port = self._lookups(f"{prefix}.forcing", dmp, table_scaling, phases)
+            else:
+                table = self._add(f"{prefix}.forcing", exact.forcing_table(
+                    dmp, table_scaling, self.tau, self.duration, self.time_step))
+                self._b.Connect(self._phase(gains.alpha_x), table.get_input_port())
+                forcing_port = table.get_output_port()
             self._goal_ports[prefix] = []
+            if goal_port:
+                goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
+                product = self._add(f"{prefix}.goal_scaling", exact.goal_forcing(terms, dim))
+                stack = self._add(f"{prefix}.goal_scaling_inputs", Multiplexer([3 * dim, 3, dim]))
+                for i, port in enumerate((forcing_port, phases, goal.output_port)):
+                    self._b.Connect(port, stack.get_input_port(i))
+                self._b.Connect(stack.get_output_port(), product.get_input_port())
+                forcing_port = product.get_output_port()
+                self._goal_ports[prefix] = [goal.input_port]
         inputs = forcing_port
         if coupled:
             coupling = self._add(f"{prefix}.coupling", OptionalInput(dim))
@@ -247,6 +278,8 @@ class DmpDiagram(Diagram):
             self._b.Connect(coupling.output_port, mux.get_input_port(1))
             inputs = mux.get_output_port()
         self._b.Connect(inputs, transformation.get_input_port())
+        acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
+            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled))
         stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([2 * dim, inputs.size()]))
         self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
         self._b.Connect(inputs, stacked.get_input_port(1))
@@ -256,6 +289,20 @@ class DmpDiagram(Diagram):
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
         return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
+
+    def _lookups(self, name: str, dmp, scaling, phases):
+        """The forcing at each of the step's three ``phases`` (a port), from one C++ table of the
+        phase (:func:`.exact.phase_table`); returns the ``(F_k, F_{k+1/2}, F_{k+1})`` port."""
+        split = self._add(f"{name}.phases", Demultiplexer(3))
+        self._b.Connect(phases, split.get_input_port())
+        dim = dmp.weights.shape[1]
+        stack = self._add(name, Multiplexer([dim] * 3))
+        tables = exact.phase_table(dmp, scaling, self.tau, self.duration, self.time_step, copies=3)
+        for i, table in enumerate(tables):
+            self._add(f"{name}.table_{i}", table)
+            self._b.Connect(split.get_output_port(i), table.get_input_port())
+            self._b.Connect(table.get_output_port(), stack.get_input_port(i))
+        return stack.get_output_port()
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
         r0 = dmp.start if start is None else as_rotation(start, "start_orientation")
@@ -298,6 +345,8 @@ class DmpDiagram(Diagram):
         combiner = self._add("orientation.combiner", LogQuaternionCombiner(rg))
         self._b.Connect(position, combiner.log_port)
         self._b.Connect(velocity, combiner.log_rate_port)
+        self._b.ExportOutput(position, "dmp.orientation_log")
+        self._b.ExportOutput(velocity, "dmp.orientation_log_rate")
         return combiner
 
     def _add_axes(self, dmp, r0, rg, start_angular_velocity, goal_port):

@@ -18,6 +18,11 @@ from .collectable import LeafSystem
 from .common import STEP_FRACTIONS, check_positive, check_time_step, optional_tau, optional_vector
 
 
+def stopped_tau(tau, alpha_e: float, e):
+    """``tau (1 + alpha_e |e|^2)``: the temporal scale slowed by phase stopping (floats or symbolic)."""
+    return tau * (1.0 + alpha_e * (e @ e))
+
+
 class CanonicalSystem(LeafSystem):
     """Phase ``x``: state 1, input ``temporal_scale`` (optional) and ``coupling`` (optional).
 
@@ -56,8 +61,7 @@ class CanonicalSystem(LeafSystem):
         """``tau (1 + alpha_e |e|^2)``: the temporal scale slowed by phase stopping."""
         tau = optional_tau(self.temporal_scale_port, context, self.tau)
         if self.alpha_e != 0.0:
-            e = optional_vector(self.coupling_port, context, self._no_coupling)
-            tau *= 1.0 + self.alpha_e * float(e @ e)
+            tau = float(stopped_tau(tau, self.alpha_e, optional_vector(self.coupling_port, context, self._no_coupling)))
         return tau
 
     def DoCalcTimeDerivatives(self, context, derivatives):

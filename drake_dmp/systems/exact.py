@@ -26,16 +26,21 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.math import BarycentricMesh
-from pydrake.systems.primitives import AffineSystem, BarycentricMeshSystem, LinearSystem
+from pydrake.symbolic import Variable
+from pydrake.systems.primitives import AffineSystem, BarycentricMeshSystem, LinearSystem, SymbolicVectorSystem
 
 from ..dmp.dynamics import affine_coefficients, forcing
 from ..dmp.phase import phase
+from .canonical import stopped_tau
 from .common import STEP_FRACTIONS
 
 #: Knots of a forcing table past the duration: geometric in time, out to this many durations
 #: (C++ lookups slow down with the knot count: the table has one knot per step only where the
 #: samples are).
 TAIL_KNOTS, TAIL_SPAN = 40, 6.0
+#: Knots per step of the table of the stopped phase (:func:`phase_table`): its linear
+#: interpolation between them is the only error phase stopping adds to the exact step.
+KNOTS_PER_STEP = 2
 
 
 def _expm(m: np.ndarray) -> np.ndarray:
@@ -110,14 +115,21 @@ def step_phases(tau: float, alpha_x: float, dt: float) -> np.ndarray:
     return phase(dt * np.asarray(STEP_FRACTIONS), tau, alpha_x)
 
 
-def canonical_linear(tau: float, alpha_x: float, dt: float) -> LinearSystem:
+def canonical_linear(tau: float, alpha_x: float, dt: float, across_step: bool = False) -> LinearSystem:
     """The canonical system without phase stopping, stepped exactly: state ``x`` (from 1), output
-    ``(x, x_k, x_{k+1/2}, x_{k+1})``, the phase and the phases across the step."""
+    the phase ``x`` followed, with ``across_step``, by the phases across the step
+    ``(x_k, x_{k+1/2}, x_{k+1})``."""
     ratios = step_phases(tau, alpha_x, dt)
-    c = np.concatenate([[1.0], ratios])[:, None]
-    system = LinearSystem(ratios[-1:, None], np.zeros((1, 0)), c, np.zeros((4, 0)), dt)
+    c = np.concatenate([[1.0], ratios if across_step else []])[:, None]
+    system = LinearSystem(ratios[-1:, None], np.zeros((1, 0)), c, np.zeros((c.size, 0)), dt)
     system.configure_default_state(np.ones(1))
     return system
+
+
+def _tail(duration: float, last: float) -> np.ndarray:
+    """The tables' knot times past the steps' (``last``): geometric out to ``TAIL_SPAN`` durations."""
+    tail = duration * np.geomspace(1.0, TAIL_SPAN, TAIL_KNOTS + 1)[1:]
+    return tail[tail > last]
 
 
 def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> BarycentricMeshSystem:
@@ -130,11 +142,91 @@ def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> Baryc
 
     count = int(np.ceil(duration / dt)) + 2
     half = values(np.arange(2 * count + 1) * (dt / 2))  # step k reads rows 2k, 2k + 1, 2k + 2
-    tail = duration * np.geomspace(1.0, TAIL_SPAN, TAIL_KNOTS + 1)[1:]
+    tail = _tail(duration, (count - 1) * dt)
     tail_values = values((tail[:, None] + dt * np.asarray(STEP_FRACTIONS)).reshape(-1))
     rows = np.vstack([np.hstack([half[0:-1:2], half[1::2], half[2::2]]),
-                      tail_values.reshape(TAIL_KNOTS, -1)])
+                      tail_values.reshape(tail.size, -1)])
     # the mesh's points ascend: x = 0 (no forcing), then the steps' phases from the last to 1
     values = np.vstack([np.zeros(rows.shape[1]), rows[::-1]])
     knots = np.append(phase(np.concatenate([np.arange(count) * dt, tail]), tau, dmp.gains.alpha_x), 0.0)
     return BarycentricMeshSystem(BarycentricMesh([set(knots.tolist())]), np.asfortranarray(values.T))
+
+
+def phase_table(dmp, scaling, tau: float, duration: float, dt: float, copies: int = 1) -> list:
+    """``copies`` C++ tables of the forcing ``F(x)`` of a phase ``x`` (input ``x``, output D),
+    tabulated at the unstopped phases of every :data:`KNOTS_PER_STEP`-th of a step up to
+    ``duration`` (exact at the step's start, middle and end while the phase is not stopped), at
+    :data:`TAIL_KNOTS` later times and at ``x = 0``, linear in ``x`` between.  For the stopped
+    phase (:func:`canonical_stopping`), read at each of the step's phases.  ``scaling``: the
+    part's ``(S, b)``; the values are :func:`drake_dmp.dmp.dynamics.forcing`."""
+    count = int(np.ceil(duration / dt)) + 2
+    times = np.arange(KNOTS_PER_STEP * count + 1) * (dt / KNOTS_PER_STEP)
+    knots = phase(np.concatenate([times, _tail(duration, times[-1])]), tau, dmp.gains.alpha_x)
+    rows = forcing(knots, dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
+    values = np.asfortranarray(np.vstack([np.zeros(rows.shape[1]), rows[::-1]]).T)  # ascending: x = 0 first
+    mesh = BarycentricMesh([set(np.append(knots, 0.0).tolist())])
+    return [BarycentricMeshSystem(mesh, values) for _ in range(copies)]
+
+
+def canonical_stopping(tau: float, alpha_x: float, alpha_e: float, coupling_size: int, dt: float):
+    """The canonical system with phase stopping, stepped exactly in C++: ``(ratios, canonical)``.
+
+    ``ratios`` (stateless) maps the tracking error ``e`` (held over the step) to the phase ratios
+    ``x(t_k + s) / x_k = exp(-alpha_x s / tau')`` at :data:`STEP_FRACTIONS` of the step (2.5,
+    ``tau' =`` :func:`.canonical.stopped_tau`: the formulas of the Python ``CanonicalSystem`` on
+    symbolic variables); Drake caches them while ``e`` does not change.  ``canonical`` has state
+    ``x - 1`` (so that the default state 0 is the phase 1), input the ratios, output
+    ``(x, x_k, x_{k+1/2}, x_{k+1})``.
+    """
+    e = np.array([Variable(f"e{i}") for i in range(int(coupling_size))])
+    steps = dt * np.asarray(STEP_FRACTIONS)
+    with _symbolic():
+        ratios = SymbolicVectorSystem(input=e, output=phase(steps, stopped_tau(tau, alpha_e, e), alpha_x))
+        s = Variable("x_minus_1")
+        r = np.array([Variable(f"r{i}") for i in range(len(STEP_FRACTIONS))])
+        x = 1.0 + s
+        canonical = SymbolicVectorSystem(state=[s], input=r, dynamics=[x * r[-1] - 1.0],
+                                         output=np.concatenate([[x], x * r]), time_period=dt)
+    return ratios, canonical
+
+
+def affine_scaling(scaling, goal) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(S_g, b_g)``, each ``(D + 1, ...)``, with ``S(g) = S_g[0] + sum_j g_j S_g[1 + j]`` (same for
+    ``b``) when ``scaling`` (``goal -> (S, b)``) is affine in the goal (the ``per_axis`` and
+    ``goal_shift`` scalings), found by probing it at 0 and the unit goals; ``None`` when it is not
+    (``rotodilation``: checked at ``2 goal + 1``)."""
+    goal = np.asarray(goal, dtype=float)
+    dim = goal.size
+    probes = [scaling(p) for p in np.vstack([np.zeros(dim), np.eye(dim)])]
+    s = np.array([np.asarray(p[0], dtype=float) for p in probes])
+    b = np.array([np.asarray(p[1], dtype=float) for p in probes])
+    s[1:] -= s[0]
+    b[1:] -= b[0]
+    check = 2.0 * goal + 1.0
+    s_check, b_check = scaling(check)
+    if not (np.allclose(s[0] + np.tensordot(check, s[1:], 1), s_check, rtol=1e-12, atol=1e-12)
+            and np.allclose(b[0] + check @ b[1:], b_check, rtol=1e-12, atol=1e-12)):
+        return None
+    return s, b
+
+
+def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int) -> SymbolicVectorSystem:
+    """The forcing across the step for a goal input, in C++: input the unscaled forcing
+    ``x phi(x)`` at the step's three phases (3D), the phases (3) and the goal ``g`` (D); output
+    ``F_i = S(g) (x_i phi(x_i)) + x_i b(g)`` (3D, 2.4 with the affine ``(S, b)`` of
+    :func:`affine_scaling`) followed by ``g``."""
+    f = np.array([Variable(f"f{i}") for i in range(3 * dim)]).reshape(3, dim)
+    x = np.array([Variable(f"x{i}") for i in range(3)])
+    g = np.array([Variable(f"g{j}") for j in range(dim)])
+    s_g, b_g = (np.asarray(t).astype(object) for t in terms)
+    with _symbolic():
+        scale = s_g[0] + sum(g[j] * s_g[1 + j] for j in range(dim))
+        offset = b_g[0] + sum(g[j] * b_g[1 + j] for j in range(dim))
+        out = [scale @ f[i] + x[i] * offset for i in range(3)]
+        return SymbolicVectorSystem(input=np.concatenate([f.reshape(-1), x, g]), output=np.concatenate(out + [g]))
+
+
+def _symbolic():
+    """numpy's arithmetic on arrays of symbolic expressions, without the floating-point flags the
+    object loops leave behind (they are not the expressions' values)."""
+    return np.errstate(invalid="ignore", divide="ignore")

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dmp import so3
+from ..dmp.orientation_log import log_motion
 from .collectable import LeafSystem
 from .rotation import _declare_orientation_outputs
 
@@ -32,3 +33,8 @@ class LogQuaternionCombiner(LeafSystem):
 
     def angular_velocity(self, context) -> np.ndarray:
         return so3.omega_from_log_error_rate(-self.log_port.Eval(context), -self.log_rate_port.Eval(context))
+
+    def motion(self, log_error, log_error_rate) -> tuple[np.ndarray, np.ndarray]:
+        """``(R (T, 3, 3), omega (T, 3))`` of sampled inputs ``(T, 3)`` each, in one vectorised call
+        (:func:`drake_dmp.dmp.orientation_log.log_motion`, as the numpy rollout maps its samples)."""
+        return log_motion(self._goal, np.array(log_error, dtype=float), np.array(log_error_rate, dtype=float))

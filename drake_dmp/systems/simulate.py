@@ -16,7 +16,8 @@ reaches all of Drake's schemes by name):
   ``dmp.temporal_scale`` input).
 
 Outputs are sampled by one ``VectorLogSink`` publishing every ``dt`` (``samples`` points from 0 to
-``duration`` inclusive).
+``duration`` inclusive); a ``log_quaternion`` orientation is sampled as its log state and mapped to
+rotations and angular velocities after the run, in one vectorised call.
 """
 
 from __future__ import annotations
@@ -80,7 +81,10 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
     names = ["dmp.phase"]
     if diagram.position_columns:
         names += ["dmp.position", "dmp.velocity", "dmp.acceleration"]
-    if model.orientation is not None:
+    log_orientation = model.orientation is not None and diagram.HasOutputPort("dmp.orientation_log")
+    if log_orientation:  # the log state, mapped to (R, omega) once after the run (the combiner's formulas)
+        names += ["dmp.orientation_log", "dmp.orientation_log_rate"]
+    elif model.orientation is not None:
         names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
     # A Diagram can belong to one parent only: a caller's DmpDiagram is sampled by stepping so
     # that it stays free to be wired into a station afterwards; our own one gets log sinks.
@@ -107,7 +111,10 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
     if diagram.position_columns:
         traj.positions, traj.velocities, traj.accelerations = (
             logs["dmp.position"], logs["dmp.velocity"], logs["dmp.acceleration"])
-    if model.orientation is not None:
+    if log_orientation:
+        traj.orientations, traj.angular_velocities = diagram.systems["orientation.combiner"].motion(
+            logs["dmp.orientation_log"], logs["dmp.orientation_log_rate"])
+    elif model.orientation is not None:
         traj.orientations = logs["dmp.rotation_matrix"].reshape(-1, 3, 3)
         traj.angular_velocities = logs["dmp.angular_velocity"]
     traj.phase = logs["dmp.phase"][:, 0]

@@ -112,16 +112,18 @@ class TransformationSystem(LeafSystem):
 
 
 class OptionalInput(LeafSystem):
-    """Passes its vector input ``u`` through to output ``y``; zero while ``u`` is unconnected.
+    """Passes its vector input ``u`` through to output ``y``; ``default`` (zero) while ``u`` is
+    unconnected.
 
-    The output depends on the input's ticket only, so when nothing is connected it is computed
-    once per context: the exact step's C++ chain reads an optional input at no per-step cost.
+    The output depends on the input's ticket only, so when nothing is connected (or a constant)
+    it is computed once per context: the exact step's C++ chain reads an optional input at no
+    per-step cost.
     """
 
-    def __init__(self, size: int):
+    def __init__(self, size: int, default=None):
         super().__init__()
         self.input_port = self.DeclareVectorInputPort("u", size)
-        zero = np.zeros(size)
+        value = np.zeros(size) if default is None else check_array("default", default, (size,))
         self.output_port = self.DeclareVectorOutputPort(
-            "y", size, lambda c, o: o.SetFromVector(optional_vector(self.input_port, c, zero)),
+            "y", size, lambda c, o: o.SetFromVector(optional_vector(self.input_port, c, value)),
             {self.input_port.ticket()})

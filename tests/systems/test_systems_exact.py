@@ -125,3 +125,104 @@ def test_exact_step_ports(fitted):
     assert names(phase_stop_gain=1.0)[0] == {"dmp.coupling", "dmp.coupling_acceleration"}
     assert names(goal_port=True, phase_stop_gain=1.0)[0] == {"dmp.coupling", "dmp.coupling_acceleration", "dmp.goal",
                                                             "dmp.goal_orientation"}
+
+
+def test_affine_scaling_is_the_models_scaling(pose_demo):
+    """The goal's scaling probed once (per_axis, goal_shift) is the model's at any goal; the
+    rotodilation, not affine in the goal, is refused (it keeps the Python forcing)."""
+    import drake_dmp
+    from drake_dmp.demonstrations.types import Demonstration
+    from drake_dmp.systems import exact
+
+    demo = Demonstration(pose_demo.t, pose_demo.positions)
+    rng = np.random.default_rng(3)
+    for scaling in ("per_axis", "goal_shift", "rotodilation"):
+        dmp = drake_dmp.fit(demo, n_basis=20, scaling=scaling).translation
+
+        def terms_of(goal, dmp=dmp):
+            return dmp.scaling_terms(dmp.start, goal)
+
+        terms = exact.affine_scaling(terms_of, dmp.goal)
+        if scaling == "rotodilation":
+            assert terms is None
+            continue
+        for goal in rng.normal(size=(4, 3)):
+            s, b = terms_of(goal)
+            assert np.allclose(terms[0][0] + np.tensordot(goal, terms[0][1:], 1), s, atol=1e-12)
+            assert np.allclose(terms[1][0] + goal @ terms[1][1:], b, atol=1e-12)
+
+
+def test_cpp_goal_forcing_is_the_forcing_formula(fitted):
+    """The symbolic product of the goal input equals dynamics.forcing at the step's phases."""
+    from drake_dmp.dmp.dynamics import forcing
+    from drake_dmp.systems import exact
+
+    dmp = fitted("axes").translation
+
+    def terms_of(goal):
+        return dmp.scaling_terms(dmp.start, goal)
+
+    system = exact.goal_forcing(exact.affine_scaling(terms_of, dmp.goal), 3)
+    context = system.CreateDefaultContext()
+    x = np.array([0.7, 0.65, 0.6])
+    goal = dmp.goal + [0.1, -0.2, 0.05]
+    unscaled = forcing(x, dmp.weights, dmp.basis.centers, dmp.basis.widths, np.eye(3), np.zeros(3))
+    system.get_input_port().FixValue(context, np.concatenate([unscaled.reshape(-1), x, goal]))
+    out = system.get_output_port().Eval(context)
+    ref = forcing(x, dmp.weights, dmp.basis.centers, dmp.basis.widths, *terms_of(goal))
+    assert np.allclose(out[:9], ref.reshape(-1), rtol=1e-12, atol=1e-9)
+    assert np.array_equal(out[9:], goal)
+
+
+def test_cpp_stopped_phase_is_the_canonical_systems(fitted):
+    """The C++ stopped phase steps as the Python CanonicalSystem's closed form (one formula)."""
+    from drake_dmp.systems import exact
+    from drake_dmp.systems.canonical import CanonicalSystem
+
+    tau, alpha_x, alpha_e, dt, e = 0.3, 1.0, 50.0, 0.01, np.array([0.1, -0.05, 0.02])
+    ratios, canonical = exact.canonical_stopping(tau, alpha_x, alpha_e, 3, dt)
+    python = CanonicalSystem(alpha_x, tau, alpha_e=alpha_e, coupling_size=3, time_step=dt)
+    context = python.CreateDefaultContext()
+    python.coupling_port.FixValue(context, e)
+    context.SetDiscreteState(0, [0.4])
+    r_context = ratios.CreateDefaultContext()
+    ratios.get_input_port().FixValue(r_context, e)
+    r = ratios.get_output_port().Eval(r_context)
+    c_context = canonical.CreateDefaultContext()
+    canonical.get_input_port().FixValue(c_context, r)
+    c_context.SetDiscreteState(0, [0.4 - 1.0])
+    assert np.allclose(canonical.get_output_port().Eval(c_context)[1:], python.phase_step_port.Eval(context), rtol=1e-14)
+    assert canonical.CreateDefaultContext().get_discrete_state_vector().GetAtIndex(0) == 0.0  # x = 1
+
+
+def test_exact_step_stopped_phase_table_error(pose_demo):
+    """While the phase is stopped it leaves the tables' knots: the forcing tables' interpolation
+    stays within 1e-6 m of the forcing evaluated at every step (the Python forcing term of a
+    rotodilation goal input, same C++ phase) under a strong, varying tracking error."""
+    import drake_dmp
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import LogVectorOutput, Sine
+
+    from drake_dmp.demonstrations.types import Demonstration
+
+    model = drake_dmp.fit(Demonstration(pose_demo.t, pose_demo.positions), n_basis=200, scaling="rotodilation")
+    dt = 1.0 / 300
+    logs = []
+    for goal_port in (False, True):
+        diagram = build_dmp_diagram(model, duration=1.0, time_step=dt, step="exact", phase_stop_gain=50.0,
+                                    goal_port=goal_port)
+        names = {diagram.systems[n].__class__.__name__ for n in diagram.systems}
+        assert ("ForcingTerm" in names) == goal_port
+        builder = DiagramBuilder()
+        builder.AddSystem(diagram)
+        error = builder.AddSystem(Sine(np.array([0.1, 0.05, 0.0]), np.array([3.0, 5.0, 1.0]), np.zeros(3), True))
+        builder.Connect(error.get_output_port(0), diagram.GetInputPort("dmp.coupling"))
+        sink = LogVectorOutput(diagram.GetOutputPort("dmp.position"), builder, dt)
+        simulator = Simulator(builder.Build())
+        simulator.get_mutable_context()
+        if goal_port:
+            diagram.GetInputPort("dmp.goal").FixValue(diagram.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
+                                                      model.translation.goal)
+        simulator.AdvanceTo(1.0)
+        logs.append(sink.FindLog(simulator.get_context()).data())
+    assert 1e-9 < np.abs(logs[0] - logs[1]).max() < 1e-6
