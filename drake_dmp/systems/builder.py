@@ -43,6 +43,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, Multiplexer
 
 from ..dmp import so3
+from ..dmp.dynamics import forcing
 from ..dmp.orientation_log import log_state
 from ..dmp.phase import tau_for
 from ..dmp.rollout import as_rotation, euler_rates_from_omega
@@ -291,17 +292,22 @@ class DmpDiagram(Diagram):
         return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
 
     def _lookups(self, name: str, dmp, scaling, phases):
-        """The forcing at each of the step's three ``phases`` (a port), from one C++ table of the
-        phase (:func:`.exact.phase_table`); returns the ``(F_k, F_{k+1/2}, F_{k+1})`` port."""
+        """The forcing at the step's three ``phases`` (a port): the middle and the end from C++
+        tables of the phase (:func:`.exact.phase_table`), the start held from the previous step's
+        end (:func:`.exact.step_hold`); returns the ``(F_k, F_{k+1/2}, F_{k+1})`` port."""
         split = self._add(f"{name}.phases", Demultiplexer(3))
         self._b.Connect(phases, split.get_input_port())
         dim = dmp.weights.shape[1]
         stack = self._add(name, Multiplexer([dim] * 3))
-        tables = exact.phase_table(dmp, scaling, self.tau, self.duration, self.time_step, copies=3)
-        for i, table in enumerate(tables):
+        tables = exact.phase_table(dmp, scaling, self.tau, self.duration, self.time_step, copies=2)
+        for i, table in enumerate(tables, start=1):
             self._add(f"{name}.table_{i}", table)
             self._b.Connect(split.get_output_port(i), table.get_input_port())
             self._b.Connect(table.get_output_port(), stack.get_input_port(i))
+        start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
+        hold = self._add(f"{name}.start", exact.step_hold(start, self.time_step))
+        self._b.Connect(tables[-1].get_output_port(), hold.get_input_port())
+        self._b.Connect(hold.get_output_port(), stack.get_input_port(0))
         return stack.get_output_port()
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):

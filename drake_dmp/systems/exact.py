@@ -168,6 +168,17 @@ def phase_table(dmp, scaling, tau: float, duration: float, dt: float, copies: in
     return [BarycentricMeshSystem(mesh, values) for _ in range(copies)]
 
 
+def step_hold(initial, dt: float) -> LinearSystem:
+    """A discrete hold: state and output the input of the previous step (``initial`` before the
+    first).  The forcing at a step's end is the forcing at the next step's start, so the stopped
+    phase's forcing needs two table lookups per step, not three."""
+    initial = np.asarray(initial, dtype=float)
+    size = initial.size
+    system = LinearSystem(np.zeros((size, size)), np.eye(size), np.eye(size), np.zeros((size, size)), dt)
+    system.configure_default_state(initial)
+    return system
+
+
 def canonical_stopping(tau: float, alpha_x: float, alpha_e: float, coupling_size: int, dt: float):
     """The canonical system with phase stopping, stepped exactly in C++: ``(ratios, canonical)``.
 
