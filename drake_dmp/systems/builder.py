@@ -228,9 +228,10 @@ class DmpDiagram(Diagram):
 
     def _add_exact_translation(self, prefix: str, dmp, state, goal_port: bool, wire_goal: bool):
         """:meth:`_add_translation` in the exact step (:mod:`.exact`): the transformation system a
-        C++ ``AffineSystem`` fed the forcing across each step by a C++ table of the phase (fixed
-        goal, no phase stopping) or a ``ForcingTerm`` of the step's phases that appends the goal in
-        use; the position part also takes ``dmp.coupling_acceleration`` (zero while unconnected)."""
+        C++ ``AffineSystem`` fed the forcing across each step by C++ tables of the phase (scaled by
+        the goal input in C++ when the scaling is affine in it) or, for a rotodilation goal input, a
+        ``ForcingTerm`` of the step's phases that appends the goal in use; the position part also
+        takes ``dmp.coupling_acceleration`` (zero while unconnected)."""
         y0, g, v0 = state
         dim = y0.size
         v0 = np.zeros(dim) if v0 is None else _vector(f"{prefix}.start_velocity", np.zeros(dim), v0)

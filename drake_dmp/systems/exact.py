@@ -11,18 +11,23 @@ state outputs have no direct feedthrough; a stateless one gives the acceleration
 part may take a coupling acceleration ``c`` (:mod:`drake_dmp.dmp.coupling`) as one more input,
 held over the step: ``dv/dt`` gains ``+ c`` and the step map ``+ Bc c_k``.
 
-The phase step is the closed form 2.5, ``x(t_k + s) = x_k exp(-alpha_x s / tau')``; without
-phase stopping it is a C++ discrete :class:`~pydrake.systems.primitives.LinearSystem`
-(:func:`canonical_linear`).  The forcing at the three phases of a step (:data:`STEP_FRACTIONS`)
-comes, for a fixed goal without phase stopping, from a C++
-:class:`~pydrake.systems.primitives.BarycentricMeshSystem`: the three values tabulated against
-``x_k`` at the phases of the steps (:func:`forcing_table`, exact there); with a goal input or
-phase stopping, from :class:`.forcing.ForcingTerm` of the three phases (one Python evaluation
-per step).
-
+The phase step is the closed form 2.5, ``x(t_k + s) = x_k exp(-alpha_x s / tau')``: without
+phase stopping a C++ discrete :class:`~pydrake.systems.primitives.LinearSystem`
+(:func:`canonical_linear`), with it a :class:`~pydrake.systems.primitives.SymbolicVectorSystem`
+(:func:`canonical_stopping`, the Python formulas on symbolic variables, evaluated in C++).  The
+forcing at the three phases of a step (:data:`STEP_FRACTIONS`) comes from C++
+:class:`~pydrake.systems.primitives.BarycentricMeshSystem` tables: without phase stopping the
+three values tabulated against ``x_k`` at the phases of the steps (:func:`forcing_table`, exact
+there); with it ``F(x)`` tabulated at every half step (:func:`phase_table`, exact while the phase
+is not stopped, linear in ``x`` between knots).  A goal input scales unscaled tables in C++
+(:func:`goal_forcing`) when the model's spatial scaling is affine in the goal
+(:func:`affine_scaling`); otherwise (rotodilation) :class:`.forcing.ForcingTerm` evaluates the
+forcing in Python once per step.
 """
 
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 from pydrake.math import BarycentricMesh
@@ -49,10 +54,11 @@ def _expm(m: np.ndarray) -> np.ndarray:
     return expm(m)
 
 
+@functools.lru_cache(maxsize=64)
 def step_matrices(tau: float, alpha_y_dot: float, alpha_y: float, dt: float):
-    """``(Ad, Bg, (B0, Bm, B1), Bc)`` (2x2, 2x1 each) of the exact step of one axis: goal and
-    coupling acceleration held constant, forcing the parabola through ``F_k``, ``F_{k+1/2}``,
-    ``F_{k+1}``."""
+    """``(Ad, Bg, (B0, Bm, B1), Bc)`` (2x2, 2x1 each, read-only) of the exact step of one axis:
+    goal and coupling acceleration held constant, forcing the parabola through ``F_k``,
+    ``F_{k+1/2}``, ``F_{k+1}``.  Cached: the Diagrams of one model and step repeat them."""
     k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
     # augmented state (y, v, g, F, r, w, c): dF/dt = r, dr/dt = w; w, g and c constant over the step
     m = np.zeros((7, 7))
@@ -65,7 +71,17 @@ def step_matrices(tau: float, alpha_y_dot: float, alpha_y: float, dt: float):
     # F(s) = F_k + r s + w s^2 / 2 through the three values: r, w linear in (F_k, F_{k+1/2}, F_{k+1})
     r = np.array([-3.0, 4.0, -1.0]) / dt
     w = np.array([4.0, -8.0, 4.0]) / dt**2
-    return ad, bg, tuple(bf * (i == 0) + br * r[i] + bw * w[i] for i in range(3)), bc
+    out = (ad, bg, *(bf * (i == 0) + br * r[i] + bw * w[i] for i in range(3)), bc)
+    for m in out:
+        m.setflags(write=False)
+    return out[0], out[1], out[2:5], out[5]
+
+
+def _per_axis(m: np.ndarray, dim: int) -> np.ndarray:
+    """One axis' matrix ``m`` for ``dim`` independent axes: ``kron(m, I)`` (numpy's ``kron`` costs
+    ~10x this at these sizes)."""
+    rows, cols = m.shape
+    return (m[:, None, :, None] * np.eye(dim)[None, :, None, :]).reshape(rows * dim, cols * dim)
 
 
 def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: float, alpha_y: float,
@@ -79,13 +95,11 @@ def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: 
     acceleration is :func:`acceleration_affine`).
     """
     dim = len(start)
-    eye = np.eye(dim)
     ad, bg, bf, bc = step_matrices(tau, alpha_y_dot, alpha_y, dt)
     goal = np.asarray(goal, dtype=float)
-    a = np.kron(ad, eye)
-    b = np.hstack([np.kron(bi, eye) for bi in bf] + ([np.kron(bg, eye)] if goal_input else [])
-                  + ([np.kron(bc, eye)] if coupling_input else []))
-    f0 = np.zeros(2 * dim) if goal_input else np.kron(bg, eye) @ goal
+    a = _per_axis(ad, dim)
+    b = _per_axis(np.hstack(list(bf) + ([bg] if goal_input else []) + ([bc] if coupling_input else [])), dim)
+    f0 = np.zeros(2 * dim) if goal_input else _per_axis(bg, dim) @ goal
     system = AffineSystem(a, b, f0, np.eye(2 * dim), np.zeros((2 * dim, b.shape[1])), np.zeros(2 * dim), dt)
     system.configure_default_state(np.concatenate([start, start_velocity]))
     return system
@@ -137,13 +151,13 @@ def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> Baryc
     phase ``x_k``, tabulated at the phases of the unstopped steps up to ``duration`` (exact there),
     at :data:`TAIL_KNOTS` later times and at ``x = 0``.  ``scaling``: the part's ``(S, b)``; the
     values are :func:`drake_dmp.dmp.dynamics.forcing`."""
-    def values(t):  # the forcing at the phases of times t (one vectorised call on a monotone grid)
-        return forcing(phase(t, tau, dmp.gains.alpha_x), dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
-
     count = int(np.ceil(duration / dt)) + 2
-    half = values(np.arange(2 * count + 1) * (dt / 2))  # step k reads rows 2k, 2k + 1, 2k + 2
-    tail = _tail(duration, (count - 1) * dt)
-    tail_values = values((tail[:, None] + dt * np.asarray(STEP_FRACTIONS)).reshape(-1))
+    halves = np.arange(2 * count + 1) * (dt / 2)  # step k reads rows 2k, 2k + 1, 2k + 2
+    tail = _tail(duration, halves[-1])
+    times = np.concatenate([halves, (tail[:, None] + dt * np.asarray(STEP_FRACTIONS)).reshape(-1)])
+    # one vectorised call on a monotone grid
+    f = forcing(phase(times, tau, dmp.gains.alpha_x), dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
+    half, tail_values = f[:halves.size], f[halves.size:]
     rows = np.vstack([np.hstack([half[0:-1:2], half[1::2], half[2::2]]),
                       tail_values.reshape(tail.size, -1)])
     # the mesh's points ascend: x = 0 (no forcing), then the steps' phases from the last to 1

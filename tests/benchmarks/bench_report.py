@@ -124,6 +124,9 @@ def _diagram_goals(rows, section: str, dur) -> list[dict]:
             val = _ratio(row.get("rollout_s"), api.get("rollout_s")) if "error" not in row else None
             err = max(row.get("max_vs_rk", float("inf")), row.get("rot_max_vs_rk", 0.0)) if val is not None else None
             note = "" if err is None else f"max error vs the continuous solution {err:.1e} (goal <= 1e-6)"
+            steps = (row.get("integrator_stats") or {}).get("discrete_updates")
+            if val is not None and steps:  # what the time is made of: the Simulator's steps
+                note += f"; {row['rollout_s'] / steps * 1e6:.0f} us per step incl. the build, api {api['rollout_s'] * 1e3:.2f} ms"
             out.append({"goal": f"{section} {variant} n={n}{_on(dur)} vs {api['variant']}",
                         "target": f"time/api <= {target:.0f}, error <= 1e-6", "value": val,
                         "met": None if val is None else bool(val <= target and err <= 1e-6), "note": note})

@@ -4,11 +4,18 @@ variant of its inputs, the orientation kinds it serves and the ones it refuses."
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput, Sine
 from scipy.spatial.transform import Rotation
 
+import drake_dmp
+from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.dmp import so3
+from drake_dmp.dmp.dynamics import forcing
 from drake_dmp.errors import ParameterError
+from drake_dmp.systems import exact
 from drake_dmp.systems.builder import build_dmp_diagram
+from drake_dmp.systems.canonical import CanonicalSystem
 from drake_dmp.systems.simulate import simulate_dmp
 
 # the inputs each variant builds: goal input (Python forcing) and phase stopping (Python phase)
@@ -47,9 +54,6 @@ def test_exact_step_matches_the_numpy_rollout(fitted, kind, variant):
 
 
 def test_exact_step_of_a_translation_only_model(pose_demo):
-    import drake_dmp
-    from drake_dmp.demonstrations.types import Demonstration
-
     model = drake_dmp.fit(Demonstration(pose_demo.t, pose_demo.positions), n_basis=100)
     options = movement(model)
     for variant in VARIANTS.values():
@@ -130,9 +134,6 @@ def test_exact_step_ports(fitted):
 def test_affine_scaling_is_the_models_scaling(pose_demo):
     """The goal's scaling probed once (per_axis, goal_shift) is the model's at any goal; the
     rotodilation, not affine in the goal, is refused (it keeps the Python forcing)."""
-    import drake_dmp
-    from drake_dmp.demonstrations.types import Demonstration
-    from drake_dmp.systems import exact
 
     demo = Demonstration(pose_demo.t, pose_demo.positions)
     rng = np.random.default_rng(3)
@@ -154,8 +155,6 @@ def test_affine_scaling_is_the_models_scaling(pose_demo):
 
 def test_cpp_goal_forcing_is_the_forcing_formula(fitted):
     """The symbolic product of the goal input equals dynamics.forcing at the step's phases."""
-    from drake_dmp.dmp.dynamics import forcing
-    from drake_dmp.systems import exact
 
     dmp = fitted("axes").translation
 
@@ -176,9 +175,6 @@ def test_cpp_goal_forcing_is_the_forcing_formula(fitted):
 
 def test_cpp_stopped_phase_is_the_canonical_systems(fitted):
     """The C++ stopped phase steps as the Python CanonicalSystem's closed form (one formula)."""
-    from drake_dmp.systems import exact
-    from drake_dmp.systems.canonical import CanonicalSystem
-
     tau, alpha_x, alpha_e, dt, e = 0.3, 1.0, 50.0, 0.01, np.array([0.1, -0.05, 0.02])
     ratios, canonical = exact.canonical_stopping(tau, alpha_x, alpha_e, 3, dt)
     python = CanonicalSystem(alpha_x, tau, alpha_e=alpha_e, coupling_size=3, time_step=dt)
@@ -199,11 +195,7 @@ def test_exact_step_stopped_phase_table_error(pose_demo):
     """While the phase is stopped it leaves the tables' knots: the forcing tables' interpolation
     stays within 1e-6 m of the forcing evaluated at every step (the Python forcing term of a
     rotodilation goal input, same C++ phase) under a strong, varying tracking error."""
-    import drake_dmp
-    from pydrake.systems.framework import DiagramBuilder
-    from pydrake.systems.primitives import LogVectorOutput, Sine
 
-    from drake_dmp.demonstrations.types import Demonstration
 
     model = drake_dmp.fit(Demonstration(pose_demo.t, pose_demo.positions), n_basis=200, scaling="rotodilation")
     dt = 1.0 / 300
