@@ -108,7 +108,7 @@ class DmpDiagram(Diagram):
         self.systems: dict[str, object] = {}
         self._b = DiagramBuilder()
         self._inputs: set[str] = set()
-        self._canonical: dict[float, CanonicalSystem] = {}
+        self._canonical: dict[float, tuple] = {}  # alpha_x -> (phase port, port of the step's phases)
         self._phase_stop = (float(o.phase_stop_gain), int(o.coupling_size))
         self._goal_input = bool(o.goal_port)
         self._goal_ports: dict[str, list] = {}
@@ -240,7 +240,34 @@ class DmpDiagram(Diagram):
         transformation = self._add(f"{prefix}.transformation", exact.transformation_affine(
             y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled))
         forcing_size = dim * (len(STEP_FRACTIONS) + goal_port)
-        scaling = (lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal))
+        forcing_port = self._exact_forcing(prefix, dmp, y0, g, goal_port)
+        inputs = forcing_port
+        if coupled:
+            coupling = self._add(f"{prefix}.coupling", OptionalInput(dim))
+            self._input("dmp.coupling_acceleration", coupling.input_port)
+            mux = self._add(f"{prefix}.inputs", Multiplexer([forcing_size, dim]))
+            self._b.Connect(forcing_port, mux.get_input_port(0))
+            self._b.Connect(coupling.output_port, mux.get_input_port(1))
+            inputs = mux.get_output_port()
+        self._b.Connect(inputs, transformation.get_input_port())
+        acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
+            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled))
+        stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([2 * dim, inputs.size()]))
+        self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
+        self._b.Connect(inputs, stacked.get_input_port(1))
+        self._b.Connect(stacked.get_output_port(), acceleration.get_input_port())
+        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim, dim]))
+        self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
+        if wire_goal:
+            self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
+        return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
+
+    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool):
+        """The port of the forcing across each exact step (``(F_k, F_{k+1/2}, F_{k+1})``, then the
+        goal in use with ``goal_port``), and the part's goal ports in ``self._goal_ports``."""
+        dim = y0.size
+        gains = dmp.gains
+        scaling = lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal)
         terms = exact.affine_scaling(scaling, g) if goal_port else None
         stopping = self._phase_stop[0] != 0.0
         if goal_port and terms is None:  # a goal the forcing is not affine in: Python, once per step
@@ -271,26 +298,7 @@ class DmpDiagram(Diagram):
                 self._b.Connect(stack.get_output_port(), product.get_input_port())
                 forcing_port = product.get_output_port()
                 self._goal_ports[prefix] = [goal.input_port]
-        inputs = forcing_port
-        if coupled:
-            coupling = self._add(f"{prefix}.coupling", OptionalInput(dim))
-            self._input("dmp.coupling_acceleration", coupling.input_port)
-            mux = self._add(f"{prefix}.inputs", Multiplexer([forcing_size, dim]))
-            self._b.Connect(forcing_port, mux.get_input_port(0))
-            self._b.Connect(coupling.output_port, mux.get_input_port(1))
-            inputs = mux.get_output_port()
-        self._b.Connect(inputs, transformation.get_input_port())
-        acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
-            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled))
-        stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([2 * dim, inputs.size()]))
-        self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
-        self._b.Connect(inputs, stacked.get_input_port(1))
-        self._b.Connect(stacked.get_output_port(), acceleration.get_input_port())
-        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim, dim]))
-        self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
-        if wire_goal:
-            self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
-        return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
+        return forcing_port
 
     def _lookups(self, name: str, dmp, scaling, phases):
         """The forcing at the step's three ``phases`` (a port): the middle and the end from C++
