@@ -7,7 +7,8 @@
 * :mod:`.rotation` - ``RotationalTransformationSystem`` on SO(3) (2.14-2.23, Ude et al. 2014) and
   ``EulerAxesCombiner`` for the per-axis variant;
 * :mod:`.pose` - ``PoseAssembler``: ``X_WE`` (RigidTransform) and ``V_WE`` (SpatialVelocity);
-* :mod:`.exact` - the linear parts as C++ systems for the exact fixed step (``step="exact"``);
+* :mod:`.exact` - the exact fixed step (``step="exact"``) in C++: the linear parts, forcing tables,
+  the stopped phase and the goal's scaling;
 * :mod:`.builder` - ``build_dmp_diagram(model, ...)`` -> ``DmpDiagram`` with dotted ports;
 * :mod:`.simulate` - ``simulate_dmp(model or diagram, ...)`` -> the model's ``Trajectory``.
 

@@ -53,7 +53,7 @@ class CanonicalSystem(LeafSystem):
             self._state = self.DeclareDiscreteState(np.ones(1))
             self.DeclarePeriodicDiscreteUpdateEvent(self.time_step, 0.0, self._discrete_update)
         self.phase_port = self.DeclareStateOutputPort("phase", self._state)
-        if self.time_step is not None:  # the phase across the step, for the exact step
+        if self.time_step is not None:  # the phase across the step (the C++ form: exact.canonical_stopping)
             self.phase_step_port = self.DeclareVectorOutputPort(
                 "phase_step", len(STEP_FRACTIONS), self._calc_phase_step, {self.all_state_ticket(), self.all_input_ports_ticket()})
 
