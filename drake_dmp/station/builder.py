@@ -157,7 +157,8 @@ class Station:
         return q0
 
 
-def add_station(builder: DiagramBuilder, scenario: Scenario | str | Path | None = None, meshcat=None) -> Station:
+def add_station(builder: DiagramBuilder, scenario: Scenario | str | Path | None = None, meshcat=None,
+                monitor_period: float | None = None) -> Station:
     """Add the plant (Baxter, table, cubes), SceneGraph and Baxter's controllers to ``builder``.
 
     Parameters
@@ -170,6 +171,9 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | Path | None 
     meshcat
         A Meshcat to visualize in; ``None`` creates one only when
         ``scenario.visualization.enable_meshcat_creation`` is set.
+    monitor_period
+        Seconds between the reachability monitor's updates (``monitor.py``); default: the
+        diff-IK period.
 
     Returns
     -------
@@ -208,7 +212,7 @@ def add_station(builder: DiagramBuilder, scenario: Scenario | str | Path | None 
         st.inputs[f"baxter.{side}.gripper_width"] = command.width_input(side)
 
     for side in scenario.baxter.active_arms:
-        _add_arm(builder, st, side, command, endpoints)
+        _add_arm(builder, st, side, command, endpoints, monitor_period)
 
     for cube in scenario.cubes:
         pick = add(f"cube.{cube.name}.pose", BodyPoseSelector(handles.cube_bodies[cube.name].index()))
@@ -244,7 +248,7 @@ def add_station_plant(builder: DiagramBuilder, scenario: Scenario):
     return plant, scene_graph, baxter, handles
 
 
-def _add_arm(builder: DiagramBuilder, st: Station, side: str, command, endpoints) -> None:
+def _add_arm(builder: DiagramBuilder, st: Station, side: str, command, endpoints, monitor_period=None) -> None:
     """Pose hold, diff IK and reachability monitor of one active arm, wired and exported."""
     add, plant, baxter, scenario = builder.AddNamedSystem, st.plant, st.baxter, st.scenario
     ctrl_plant, ctrl_baxter, q0 = st.controller_plant, st.controller_baxter, st.q0
@@ -252,7 +256,7 @@ def _add_arm(builder: DiagramBuilder, st: Station, side: str, command, endpoints
     ik = add(f"baxter.{side}.diff_ik", ctl.make_diff_ik(ctrl_plant, ctrl_baxter, side, scenario, q0))
     monitor = add(f"baxter.{side}.reachability", ReachabilityMonitor(
         ctrl_plant, ctrl_baxter, side, scenario.control,
-        ctl.diff_ik_parameters(ctrl_plant, ctrl_baxter, side, scenario.control, q0)))
+        ctl.diff_ik_parameters(ctrl_plant, ctrl_baxter, side, scenario.control, q0), monitor_period))
     builder.Connect(hold.get_output_port(), ik.GetInputPort("X_AE_desired"))
     builder.Connect(hold.get_output_port(), monitor.GetInputPort("X_WE_desired"))
     builder.Connect(ik.get_output_port(), monitor.GetInputPort("q_command"))

@@ -20,6 +20,7 @@ Data path of one arm (``side``)::
 from __future__ import annotations
 
 import logging
+import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -157,7 +158,8 @@ class BaxterCommand(LeafSystem):
         nq = len(q0)
         self._q0 = self.DeclareNumericParameter(BasicVector(np.asarray(q0, dtype=float)))
         self._widths = self.DeclareNumericParameter(BasicVector([float(widths[s]) for s in SIDES]))
-        self._arm_idx = {s: baxter.arm_position_indices(s) for s in SIDES}
+        self._arm_idx = {s: np.asarray(baxter.arm_position_indices(s)) for s in SIDES}
+        self._ranges = {s: baxter.jaw_gap_range(s) for s in SIDES}
         self._finger_idx = {s: [baxter.joint(n).position_start() for n in baxter.finger_joint_names[s]]
                             for s in SIDES}
         self._q_ports = {s: self.DeclareVectorInputPort(f"{s}.q", nq) for s in self._active}
@@ -178,19 +180,20 @@ class BaxterCommand(LeafSystem):
     def _calc(self, context, output):
         q = np.array(context.get_numeric_parameter(self._q0).get_value())
         for side in self._active:
-            q[self._arm_idx[side]] = self._q_ports[side].Eval(context)[self._arm_idx[side]]
-        for side in SIDES:
+            idx = self._arm_idx[side]
+            q[idx] = self._q_ports[side].Eval(context)[idx]
+        defaults = context.get_numeric_parameter(self._widths).get_value()
+        for k, side in enumerate(SIDES):
             port = self._w_ports[side]
-            default = context.get_numeric_parameter(self._widths).GetAtIndex(SIDES.index(side))
-            width = float(port.Eval(context)[0]) if port.HasValue(context) else default
-            closed, opened = self._baxter.jaw_gap_range(side)
-            if not np.isfinite(width):
+            width = float(port.Eval(context)[0]) if port.HasValue(context) else float(defaults[k])
+            closed, opened = self._ranges[side]
+            if not math.isfinite(width):
                 raise field_error(ParameterError, f"baxter.{side}.gripper_width", width, "must be a finite width [m]")
             if not closed - 1e-9 <= width <= opened + 1e-9 and side not in self._warned:
                 self._warned.add(side)
                 log.warning("baxter.%s.gripper_width=%.4f m is outside the jaw range [%.4f, %.4f] m: clipped "
                             "(use Station.gripper_closed/gripper_open; warned once)", side, width, closed, opened)
-            q_f = 0.5 * (float(np.clip(width, closed, opened)) - closed)
+            q_f = 0.5 * (min(max(width, closed), opened) - closed)
             lf, rf = self._finger_idx[side]
             q[lf], q[rf] = q_f, -q_f
         output.SetFromVector(q)

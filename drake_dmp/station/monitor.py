@@ -26,7 +26,9 @@ Criteria (tolerances in :class:`~drake_dmp.station.scenario.ControlConfig`):
   seconds (pressed against the table, a cube or itself);
 * *velocity_ratio* > 1: the PD tracking drove a joint past its velocity limit (logged once).
 
-Each flag change is logged (warning when raised).
+Each flag change is logged (warning when raised).  The monitor updates every diff-IK period, or
+every ``period`` seconds given (a multiple of it: the timers and the progress window count in
+its own updates, so a flag is raised up to one ``period`` later).
 """
 
 from __future__ import annotations
@@ -75,8 +77,9 @@ def _pose_errors(a, b) -> tuple[float, float]:
 class ReachabilityMonitor(LeafSystem):
     """Flags an unreachable target and a blocked arm; see the module docstring for ``ik_status``."""
 
-    def __init__(self, ctrl_plant, baxter, side: str, control, params):
-        """``params``: the diff IK parameters of the arm's integrator (``controllers.diff_ik_parameters``)."""
+    def __init__(self, ctrl_plant, baxter, side: str, control, params, period: float | None = None):
+        """``params``: the diff IK parameters of the arm's integrator (``controllers.diff_ik_parameters``);
+        ``period``: seconds between updates (default: ``control.diff_ik_period``)."""
         super().__init__()
         params.set_time_step(control.diff_ik_period)
         self._params = params
@@ -84,7 +87,8 @@ class ReachabilityMonitor(LeafSystem):
         self._context = ctrl_plant.CreateDefaultContext()
         self._tol_p, self._tol_a = control.unreachable_position_tol, np.radians(control.unreachable_angle_tol_deg)
         self._blk_p, self._blk_a = control.blocked_position_tol, np.radians(control.blocked_angle_tol_deg)
-        self._after, self._period = control.unreachable_after, control.diff_ik_period
+        self._after = control.unreachable_after
+        self._period = float(control.diff_ik_period if period is None else period)
         self._progress = control.unreachable_progress
         self._n = max(2, round(self._after / self._period) + 1)
         self._v_idx = baxter.arm_velocity_indices(side)

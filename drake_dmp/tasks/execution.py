@@ -38,6 +38,7 @@ from ..station.scenario import (
 from ..station.scene import OBSTACLE_PREFIX
 from ..station.workspace import reach_margin
 from ..systems.builder import build_dmp_diagram
+from ..systems.playback import DmpPlayback, fixed_step_rollout, playable
 from . import success
 from .control import PoseSource
 from .demonstrator import open_gripper, task_arm, task_tool
@@ -246,7 +247,10 @@ class ExecutionOptions:
     follows the moved cube or target (False keeps the goal of the start: the static baseline);
     ``avoid``: keep the tool clear of the scene's obstacles and of the cubes a segment does not
     move through the DMP's ``dmp.coupling_acceleration`` (:func:`avoidance_schedule`), with
-    ``avoid_gains`` (default :data:`AVOID_GAINS`).
+    ``avoid_gains`` (default :data:`AVOID_GAINS`); ``playback``: a DMP nothing is coupled to (no
+    phase stopping, obstacle coupling or moving goal) in the discrete mode runs as its own
+    fixed-step rollout (:class:`~drake_dmp.systems.playback.DmpPlayback`, the same poses) instead
+    of as a Diagram beside the plant.
     """
 
     shove: tuple | None = None
@@ -259,6 +263,7 @@ class ExecutionOptions:
     follow_goal: bool = True
     avoid: bool = True
     avoid_gains: dict | None = None
+    playback: bool = True
 
 
 @dataclass
@@ -327,7 +332,8 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         warnings.append("the sequenced segment DMPs (a placement) are played open loop, without obstacle coupling")
     for w in warnings:
         log.warning("%s: %s", task, w)
-    command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced)
+    open_loop = not (opts.coupling or avoiding or _follows_cube(task, setup, opts))
+    command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced, open_loop)
     moves_cube = task == "reach" and setup.after is not None
     follow = _goal_follower(command, setup, task) if _follows_cube(task, setup, opts) and not sequenced else None
     avoid = (Avoidance(avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose())),
@@ -335,7 +341,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
                     coupling=opts.coupling, video=opts.video, goal=follow, avoid=avoid)
     events = [(setup.t_move, _cube_mover(rig, setup, task))] if moves_cube else []
-    run, wall = _simulate(rig, motion_time + SETTLE + (3.0 if opts.coupling else 0.0), q_start,
+    run, wall = _simulate(rig, _run_time(motion_time, opts), q_start,
                           opts.meshcat if opts.html is not None else None, events)
     out = judge(task, run, setup.after or setup.geometry, rig, side,
                 goal_height=_grasp_height(demo, setup.geometry0, task), cubes=task_cubes(task, setup.geometry0))
@@ -412,13 +418,35 @@ def _cube_mover(rig, setup: _Setup, task: str):
     return move_body(rig.station.scene.cube_bodies[setup.geometry.cube_names[k]], setup.after.cubes_xy[k])
 
 
-def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, sequenced: bool):
+def _run_time(motion_time: float, opts: ExecutionOptions) -> float:
+    """Seconds simulated: the motion, then :data:`SETTLE` (3 s more with phase stopping)."""
+    return motion_time + SETTLE + (3.0 if opts.coupling else 0.0)
+
+
+def playback_dmp(model, X0: RigidTransform, goal, R_goal, scenario, end_time: float,
+                 dmp_time_step=DMP_TIME_STEP) -> DmpPlayback | None:
+    """The open-loop :func:`command_dmp` as its fixed-step rollout up to ``end_time`` [s], or None
+    when it would run continuously (:func:`dmp_step`) or the model is not a full pose."""
+    dt = dmp_step(model, scenario, dmp_time_step)
+    if dt is None or not playable(model):
+        return None
+    return DmpPlayback(fixed_step_rollout(model, X0.translation(), goal, X0.rotation().matrix(), R_goal, dt,
+                                          end_time), dt)
+
+
+def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, sequenced: bool,
+             open_loop: bool = False):
     """The pose source of the run, its gripper schedule and the motion's duration."""
     side = setup.side
     gripper = open_gripper(probe, side) if task == "reach" else None
     if not sequenced:
-        command = command_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, opts.coupling,
-                              opts.dmp_time_step, goal_port=_follows_cube(task, setup, opts))
+        command = None
+        if open_loop and opts.playback:
+            command = playback_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario,
+                                   _run_time(model.duration, opts), opts.dmp_time_step)
+        if command is None:
+            command = command_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, opts.coupling,
+                                  opts.dmp_time_step, goal_port=_follows_cube(task, setup, opts))
         if spec(task).uses_gripper and opts.segments:
             gripper = segment_gripper(opts.segments, probe.station.gripper_closed(side))
         return command, gripper, model.duration

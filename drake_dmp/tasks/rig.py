@@ -38,6 +38,9 @@ log = logging.getLogger(__name__)
 POSTURE = {"right": [0.6, -0.8, 0.8, 1.8, -0.6, 0.8, 2.0],
            "left": [-0.6, -0.8, -0.8, 1.8, 0.6, 0.8, -2.0]}
 CENTERING_GAIN = 2.0  # 1/s
+#: The rig's reachability monitor updates every this many diff-IK periods: a task only logs its
+#: flags (decisions: "The task rig's monitor at a lower rate").
+MONITOR_PERIODS = 5
 
 
 @dataclass
@@ -176,7 +179,7 @@ def build_rig(scenario, side: str, command_system=None, *, gripper=None, shove=N
     """
     scenario = task_scenario(scenario, side)
     builder = DiagramBuilder()
-    st = add_station(builder, scenario, meshcat)
+    st = add_station(builder, scenario, meshcat, MONITOR_PERIODS * scenario.control.diff_ik_period)
     frame_station(meshcat, st, side)
     coupler = None
     if command_system is not None:

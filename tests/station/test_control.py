@@ -155,3 +155,29 @@ def test_arm_pressed_on_the_table_is_reported_blocked():
     assert status["unreachable"] == 0.0 and status["position_error"] < 0.005
     assert status["blocked"] == 1.0 and status["measured_position_error"] > 0.03
     assert status["velocity_ratio"] < 1.0
+
+
+def test_monitor_at_a_lower_rate_flags_the_unreachable_target():
+    """``add_station(monitor_period=...)``: the monitor updates every 5th diff-IK period and still
+    flags a target out of reach (its timers count its own period)."""
+    from pydrake.systems.framework import DiagramBuilder
+
+    from drake_dmp.station import load_scenario
+    from drake_dmp.station.builder import add_station, make_simulator
+
+    scenario = load_scenario("default")
+    builder = DiagramBuilder()
+    st = add_station(builder, scenario, monitor_period=5 * scenario.control.diff_ik_period)
+    diagram = builder.Build()
+    monitor = st.systems["baxter.left.reachability"]
+    simulator = make_simulator(diagram, scenario)
+    context = simulator.get_mutable_context()
+    st.set_initial_conditions(context)
+    X0 = st.initial_endpoint_pose("left")
+    hold = st.systems["baxter.left.pose_hold"]
+    hold.get_input_port().FixValue(hold.GetMyMutableContextFromRoot(context),
+                                   RigidTransform(X0.rotation(), [1.6, 0.9, 1.0]))
+    simulator.AdvanceTo(2.0)
+    status = monitor.GetOutputPort("ik_status").Eval(monitor.GetMyContextFromRoot(context))
+    assert status[0] == 1.0 and status[1] > 0.3
+    assert monitor.GetUniquePeriodicDiscreteUpdateAttribute().period_sec() == 5 * scenario.control.diff_ik_period

@@ -11,9 +11,10 @@ from scipy.spatial.transform import Rotation
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.errors import ParameterError
+from pydrake.systems.analysis import Simulator
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.systems.simulate import simulate_dmp
-from drake_dmp.tasks.execution import CONTROL_SUBSTEPS, MAX_STEP_RATIO, command_dmp, dmp_step, learn
+from drake_dmp.tasks.execution import CONTROL_SUBSTEPS, MAX_STEP_RATIO, command_dmp, dmp_step, learn, playback_dmp
 
 
 def _demo(duration: float) -> Demonstration:
@@ -68,3 +69,35 @@ def test_step_mode_choice_and_fallback_for_short_demonstrations(scenario):
     for bad in ("Control", "fast", [0.01]):  # not the keyword, not a number: typed, naming the field
         with pytest.raises(ParameterError, match="dmp_time_step"):
             dmp_step(long, scenario, bad)
+
+
+def test_playback_holds_the_diagrams_fixed_step_poses_at_its_steps(scenario):
+    """The open-loop DMP as its own rollout: at every step time a controller sees the pose the
+    Diagram's discrete state holds then (before that step's update), and after the motion it keeps
+    converging to the goal as the Diagram does."""
+    model = learn(_demo(10.0), "reach")
+    X0 = RigidTransform(RotationMatrix(Rotation.from_rotvec([0.05, -0.1, 0.08]).as_matrix() @ model.orientation.start),
+                        model.translation.start + [0.02, -0.03, 0.01])
+    goal, R_goal = model.translation.goal + [0.03, 0.02, -0.01], model.orientation.goal
+    diagram = command_dmp(model, X0, goal, R_goal, scenario)
+    playback = playback_dmp(model, X0, goal, R_goal, scenario, model.duration + 0.5)
+    assert playback.get_name() == "dmp" and playback.time_step == diagram.time_step
+    assert playback.end_time >= model.duration + 0.5
+    simulator = Simulator(diagram)
+    context, own = simulator.get_mutable_context(), playback.CreateDefaultContext()
+    worst = 0.0
+    for k in range(1, round((model.duration + 0.5) / scenario.control.diff_ik_period)):
+        simulator.AdvanceTo(k * scenario.control.diff_ik_period)  # the Diagram's update at t is not done yet
+        own.SetTime(context.get_time())
+        X, Y = (s.GetOutputPort("dmp.pose").Eval(c) for s, c in ((diagram, context), (playback, own)))
+        worst = max(worst, np.abs(X.GetAsMatrix34() - Y.GetAsMatrix34()).max())
+    assert worst < 1e-10
+    own.SetTime(playback.end_time + 5.0)  # held after its end
+    np.testing.assert_allclose(playback.GetOutputPort("dmp.pose").Eval(own).translation(),
+                               playback.trajectory.positions[-1], atol=0)
+
+
+def test_no_playback_for_a_continuous_dmp(scenario):
+    model = learn(_demo(10.0), "reach")
+    X0 = RigidTransform(RotationMatrix(model.orientation.start), model.translation.start)
+    assert playback_dmp(model, X0, model.translation.goal, model.orientation.goal, scenario, 4.0, None) is None
