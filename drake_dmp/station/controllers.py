@@ -130,14 +130,14 @@ class PoseHold(LeafSystem):
     def __init__(self, X_default: RigidTransform):
         super().__init__()
         self._X = self.DeclareAbstractParameter(AbstractValue.Make(RigidTransform(X_default)))
-        self.DeclareAbstractInputPort("X_WE_desired", AbstractValue.Make(RigidTransform()))
+        self._input = self.DeclareAbstractInputPort("X_WE_desired", AbstractValue.Make(RigidTransform()))
         self.DeclareAbstractOutputPort("X_WE", lambda: AbstractValue.Make(RigidTransform()), self._calc)
 
     def set_default_pose(self, context, X: RigidTransform) -> None:
         context.get_mutable_abstract_parameter(self._X).set_value(RigidTransform(X))
 
     def _calc(self, context, output):
-        port = self.get_input_port(0)
+        port = self._input
         X = port.Eval(context) if port.HasValue(context) else context.get_abstract_parameter(self._X).get_value()
         output.set_value(X)
 

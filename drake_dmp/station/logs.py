@@ -97,13 +97,13 @@ class StationLogger(LeafSystem):
         self._joint_names = tuple(joint_names)
         self._plant, self._contacts_every = plant, int(contacts_every)
         if self._contacts_every > 0:
-            self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
-            self.DeclareAbstractInputPort("query_object", AbstractValue.Make(QueryObject()))
-        self.DeclareVectorInputPort("baxter.state", nx)
-        for s in self._sides:
-            self.DeclareAbstractInputPort(f"baxter.{s}.X_WE", AbstractValue.Make(RigidTransform()))
-        for c in self._cubes:
-            self.DeclareAbstractInputPort(f"cube.{c}.X_WC", AbstractValue.Make(RigidTransform()))
+            self._contact_port = self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
+            self._query_port = self.DeclareAbstractInputPort("query_object", AbstractValue.Make(QueryObject()))
+        self._state_port = self.DeclareVectorInputPort("baxter.state", nx)
+        self._end_ports = [self.DeclareAbstractInputPort(f"baxter.{s}.X_WE", AbstractValue.Make(RigidTransform()))
+                           for s in self._sides]
+        self._cube_ports = [self.DeclareAbstractInputPort(f"cube.{c}.X_WC", AbstractValue.Make(RigidTransform()))
+                            for c in self._cubes]
         self.DeclarePeriodicPublishEvent(1.0 / rate_hz, 0.0, self._sample)
         self.clear()
 
@@ -112,15 +112,16 @@ class StationLogger(LeafSystem):
         self._contacts: set = set()
 
     def _sample(self, context):
-        x = np.array(self.GetInputPort("baxter.state").Eval(context))
-        ends = [self.GetInputPort(f"baxter.{s}.X_WE").Eval(context).GetAsMatrix34() for s in self._sides]
-        cubes = [self.GetInputPort(f"cube.{c}.X_WC").Eval(context).GetAsMatrix34() for c in self._cubes]
-        if self._rows and context.get_time() <= self._rows[-1][0]:
+        t = context.get_time()
+        x = np.array(self._state_port.Eval(context))
+        ends = [port.Eval(context).GetAsMatrix34() for port in self._end_ports]
+        cubes = [port.Eval(context).GetAsMatrix34() for port in self._cube_ports]
+        if self._rows and t <= self._rows[-1][0]:
             self._rows.pop()  # a re-initialised simulator publishes t again
-        self._rows.append((context.get_time(), x, ends, cubes))
+        self._rows.append((t, x, ends, cubes))
         if self._contacts_every > 0 and (len(self._rows) - 1) % self._contacts_every == 0:
-            inspector = self.GetInputPort("query_object").Eval(context).inspector()
-            self._contacts |= contact_pairs(self._plant, self.GetInputPort("contact_results").Eval(context), inspector)
+            inspector = self._query_port.Eval(context).inspector()
+            self._contacts |= contact_pairs(self._plant, self._contact_port.Eval(context), inspector)
 
     def log(self) -> StationLog:
         n, nq = len(self._rows), self._nx // 2

@@ -10,6 +10,8 @@
 
 from __future__ import annotations
 
+import bisect
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
@@ -46,14 +48,14 @@ class GripperSchedule(LeafSystem):
 
     def __init__(self, times, widths):
         super().__init__()
-        self._times = np.asarray(times, dtype=float)
-        self._widths = np.asarray(widths, dtype=float)
+        self._times = [float(t) for t in np.asarray(times, dtype=float)]
+        self._widths = [float(w) for w in np.asarray(widths, dtype=float)]
         self.DeclareVectorOutputPort("width", 1, self._calc)
         self.set_name("gripper_schedule")
 
     def _calc(self, context, out):
-        k = max(int(np.searchsorted(self._times, context.get_time(), side="right")) - 1, 0)
-        out.SetAtIndex(0, float(self._widths[k]))
+        k = max(bisect.bisect_right(self._times, context.get_time()) - 1, 0)
+        out.SetAtIndex(0, self._widths[k])
 
 
 class Shove(LeafSystem):
