@@ -1,7 +1,7 @@
 """Station logs: endpoint poses, joint positions and velocities, cube poses at a fixed rate.
 
-A :class:`StationLogger` samples its inputs on a periodic publish event (``logging.rate_hz``,
-first sample at t = 0) and keeps the samples in memory; :meth:`StationLogger.log` returns a
+A :class:`StationLogger` samples Baxter's and the cubes' states on a periodic publish event
+(``logging.rate_hz``, first sample at t = 0) and keeps the samples in memory; :meth:`StationLogger.log` returns a
 :class:`StationLog`: the endpoint of each side and each cube as a
 :class:`~drake_dmp.dmp.trajectory.PoseTrajectory`, Baxter's joint positions and velocities as
 arrays, and :meth:`StationLog.to_csv` writes them with poses as position (m) and quaternion
@@ -20,16 +20,16 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import QueryObject
-from pydrake.math import RigidTransform
 from pydrake.multibody.plant import ContactResults
 
-from ..dmp.rotations import matrix_to_quat
+from ..dmp.rotations import matrix_to_quat, quat_to_matrix
 from ..dmp.trajectory import PoseTrajectory
 from ..systems.collectable import LeafSystem
 from .contacts import contact_pairs
 from .facts import SIDES
 
 POSE_COLUMNS = ("x", "y", "z", "qw", "qx", "qy", "qz")
+CUBE_STATE = 13  # a free body's [qw, qx, qy, qz, x, y, z, w_WB, v_WB]
 
 
 def pose_rows(motion: PoseTrajectory) -> np.ndarray:
@@ -88,22 +88,27 @@ class StationLog:
 
 
 class StationLogger(LeafSystem):
-    """Samples endpoint poses, Baxter's state and cube poses every ``1/rate_hz`` seconds."""
+    """Samples Baxter's state and the cubes' floating positions every ``1/rate_hz`` seconds.
 
-    def __init__(self, nx: int, sides, cube_names, rate_hz: float, joint_names=(), plant=None,
+    The samples are plain vectors (the plant's state outputs); :meth:`log` turns them into poses:
+    the endpoints by FK of ``ctrl_plant`` (as the station's ``baxter.<side>.X_WE``), the cubes
+    from their ``(qw, qx, qy, qz, x, y, z)``.
+    """
+
+    def __init__(self, ctrl_plant, gripper_frames: dict, cube_names, rate_hz: float, joint_names=(), plant=None,
                  contacts_every: int = 0):
         super().__init__()
-        self._sides, self._cubes, self._nx = tuple(sides), tuple(cube_names), nx
+        self._ctrl_plant, self._frames = ctrl_plant, dict(gripper_frames)
+        self._sides, self._cubes = tuple(self._frames), tuple(cube_names)
+        self._nq = ctrl_plant.num_positions()
+        self._nx = self._nq + ctrl_plant.num_velocities()
         self._joint_names = tuple(joint_names)
         self._plant, self._contacts_every = plant, int(contacts_every)
         if self._contacts_every > 0:
             self._contact_port = self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
             self._query_port = self.DeclareAbstractInputPort("query_object", AbstractValue.Make(QueryObject()))
-        self._state_port = self.DeclareVectorInputPort("baxter.state", nx)
-        self._end_ports = [self.DeclareAbstractInputPort(f"baxter.{s}.X_WE", AbstractValue.Make(RigidTransform()))
-                           for s in self._sides]
-        self._cube_ports = [self.DeclareAbstractInputPort(f"cube.{c}.X_WC", AbstractValue.Make(RigidTransform()))
-                            for c in self._cubes]
+        self._state_port = self.DeclareVectorInputPort("baxter.state", self._nx)
+        self._cube_ports = [self.DeclareVectorInputPort(f"cube.{c}.state", CUBE_STATE) for c in self._cubes]
         self.DeclarePeriodicPublishEvent(1.0 / rate_hz, 0.0, self._sample)
         self.clear()
 
@@ -114,23 +119,34 @@ class StationLogger(LeafSystem):
     def _sample(self, context):
         t = context.get_time()
         x = np.array(self._state_port.Eval(context))
-        ends = [port.Eval(context).GetAsMatrix34() for port in self._end_ports]
-        cubes = [port.Eval(context).GetAsMatrix34() for port in self._cube_ports]
+        cubes = [np.array(port.Eval(context)[:7]) for port in self._cube_ports]
         if self._rows and t <= self._rows[-1][0]:
             self._rows.pop()  # a re-initialised simulator publishes t again
-        self._rows.append((t, x, ends, cubes))
+        self._rows.append((t, x, cubes))
         if self._contacts_every > 0 and (len(self._rows) - 1) % self._contacts_every == 0:
             inspector = self._query_port.Eval(context).inspector()
             self._contacts |= contact_pairs(self._plant, self._contact_port.Eval(context), inspector)
 
+    def _endpoints(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """``(n, 3, 4)`` endpoint poses per side of the ``(n, nq)`` positions."""
+        context = self._ctrl_plant.CreateDefaultContext()
+        out = {s: np.empty((len(q), 3, 4)) for s in self._sides}
+        for k, qk in enumerate(q):
+            self._ctrl_plant.SetPositions(context, qk)
+            for s, frame in self._frames.items():
+                out[s][k] = frame.CalcPoseInWorld(context).GetAsMatrix34()
+        return out
+
     def log(self) -> StationLog:
-        n, nq = len(self._rows), self._nx // 2
+        n, nq = len(self._rows), self._nq
         t = np.array([r[0] for r in self._rows])
         x = np.array([r[1] for r in self._rows]).reshape(n, self._nx)
-        ends = {s: _motion(t, np.array([r[2][i] for r in self._rows]).reshape(n, 3, 4), s)
-                for i, s in enumerate(self._sides)}
-        cubes = {c: _motion(t, np.array([r[3][i] for r in self._rows]).reshape(n, 3, 4), c)
-                 for i, c in enumerate(self._cubes)}
+        ends = {s: _motion(t, X, s) for s, X in self._endpoints(x[:, :nq]).items()}
+        cubes = {}
+        for i, c in enumerate(self._cubes):
+            q = np.array([r[2][i] for r in self._rows]).reshape(n, 7)
+            X = np.concatenate([quat_to_matrix(q[:, :4]).reshape(n, 3, 3), q[:, 4:, None]], axis=2)
+            cubes[c] = _motion(t, X, c)
         return StationLog(t, ends, x[:, :nq], x[:, nq:], cubes, self._joint_names, set(self._contacts))
 
 
@@ -152,16 +168,16 @@ def add_station_logger(builder, station, rate_hz: float | None = None, contacts_
     """
     rate = station.scenario.logging.rate_hz if rate_hz is None else rate_hz
     cubes = [c.name for c in station.scenario.cubes]
-    nx = station.plant.num_multibody_states(station.baxter.model_instance)
+    frames = {s: station.controller_baxter.gripper_frame(s) for s in SIDES}
     logger = builder.AddNamedSystem(name, StationLogger(
-        nx, SIDES, cubes, rate, baxter_position_names(station.controller_plant), station.plant, contacts_every))
+        station.controller_plant, frames, cubes, rate, baxter_position_names(station.controller_plant), station.plant,
+        contacts_every))
     if contacts_every > 0:
         builder.Connect(station.output_port("contact_results"), logger.GetInputPort("contact_results"))
         builder.Connect(station.output_port("query_object"), logger.GetInputPort("query_object"))
     builder.Connect(station.output_port("baxter.state"), logger.GetInputPort("baxter.state"))
-    for s in SIDES:
-        builder.Connect(station.output_port(f"baxter.{s}.X_WE"), logger.GetInputPort(f"baxter.{s}.X_WE"))
     for c in cubes:
-        builder.Connect(station.output_port(f"cube.{c}.X_WC"), logger.GetInputPort(f"cube.{c}.X_WC"))
+        instance = station.scene.cube_bodies[c].model_instance()
+        builder.Connect(station.plant.get_state_output_port(instance), logger.GetInputPort(f"cube.{c}.state"))
     station.systems[name] = logger
     return logger
