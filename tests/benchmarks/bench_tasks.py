@@ -11,7 +11,9 @@
   contact settings, no Python system) with the DMP run's logged arm angles replayed as the joint
   command through C++ systems (``TrajectorySource`` -> ``StateInterpolatorWithDiscreteDerivative`` ->
   the station's desired-state selector); the other arm and the grippers hold their initial values;
-  ``rtf / limit_rtf`` is the task's fraction of the physical limit;
+  ``rtf / limit_rtf`` is the task's fraction of the physical limit; the section also times the
+  start-up of ``drake-dmp simulate reach`` (a fresh interpreter, from launch to the first
+  ``Simulator.AdvanceTo``, the scripted demonstration's; best of :data:`STARTUP_REPEATS`);
 * ``sweep``: the same small validation sweep (``tasks.validate.run_cases``, nominal cases of
   reach and push-one, 2 seeds each; quick: reach only; cases prepared as ``drake-dmp validate``
   prepares them) on 1 and on 2 workers.  One worker runs
@@ -26,6 +28,8 @@ import importlib.util
 import io
 import logging
 import os
+import subprocess
+import sys
 import tempfile
 import time
 from contextlib import redirect_stdout
@@ -37,6 +41,19 @@ log = logging.getLogger("drake_dmp.bench")
 
 TASKS = ("reach", "push-one", "push-two", "pick-place")
 HERE = Path(__file__).resolve().parent
+STARTUP_REPEATS = 3
+#: Run in a fresh interpreter: ``drake-dmp simulate reach`` until its first simulated step, which
+#: prints the wall clock and ends the process.
+STARTUP_PROBE = """
+import os, sys, time
+import pydrake.systems.analysis as analysis
+def first_step(self, t):
+    print(repr(time.time()), flush=True)
+    os._exit(0)
+analysis.Simulator.AdvanceTo = first_step
+from drake_dmp.cli import main
+sys.exit(main(["simulate", "reach"]))
+"""
 
 
 def station_contact(quick: bool) -> dict:
@@ -129,6 +146,22 @@ def station_limit(scenario, task_log) -> float:
     return float(task_log.t[-1] - task_log.t[0]) / (time.perf_counter() - wall)
 
 
+def startup(repeats: int = STARTUP_REPEATS) -> float | None:
+    """Seconds from launching ``drake-dmp simulate reach`` to its first simulated step (best of ``repeats``)."""
+    best = None
+    for _ in range(repeats):
+        t0 = time.time()
+        run = subprocess.run([sys.executable, "-c", STARTUP_PROBE], capture_output=True, text=True, timeout=300)
+        lines = run.stdout.strip().splitlines()
+        try:
+            seconds = float(lines[-1]) - t0
+        except (IndexError, ValueError):
+            log.warning("start-up not measured: %s", run.stderr[-300:])
+            return None
+        best = seconds if best is None else min(best, seconds)
+    return best
+
+
 def tasks(quick: bool) -> dict:
     from drake_dmp.station.scenario import load_scenario
 
@@ -153,7 +186,10 @@ def tasks(quick: bool) -> dict:
         frac = "-" if r.get("of_limit") is None else f"{r['of_limit']:.2f}"
         lines.append(f"  {r['task']:11} {r['rtf']:11.2f} {r['rtf_cpu']:9.2f} {r['demo_rtf']:9.2f} {r['sim_seconds']:6.1f} "
                      f"{r['wall_seconds']:7.1f} {limit:>13} {frac:>8}  {'success' if r['success'] else 'failure: ' + r['reason']}")
-    return {"tasks": rows, "table": "\n".join(lines)}
+    start = startup(1 if quick else STARTUP_REPEATS)
+    lines.append("  start-up of 'drake-dmp simulate reach', launch to the first simulated step: "
+                 + ("not measured" if start is None else f"{start:.2f} s"))
+    return {"tasks": rows, "startup_seconds": start, "table": "\n".join(lines)}
 
 
 def _prepare_cases(task_names, seeds: int, folder: Path):
