@@ -45,7 +45,7 @@ def fixed_step_rollout(model, start, goal, start_orientation, goal_orientation, 
     dt = float(time_step)
     if not (math.isfinite(dt) and dt > 0.0 and end_time >= 0.0):
         raise field_error(ParameterError, "time_step", time_step, "must be a positive step")
-    t = dt * np.arange(int(math.ceil(end_time / dt - 1e-9)) + 1)
+    t = dt * np.arange(math.ceil(end_time / dt - 1e-9) + 1)
     p, o = model.translation, model.orientation
     tau = tau_for(model.duration, model.phase_horizon)
     y0, g = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)

@@ -151,7 +151,8 @@ def startup(repeats: int = STARTUP_REPEATS) -> float | None:
     best = None
     for _ in range(repeats):
         t0 = time.time()
-        run = subprocess.run([sys.executable, "-c", STARTUP_PROBE], capture_output=True, text=True, timeout=300)
+        run = subprocess.run([sys.executable, "-c", STARTUP_PROBE], capture_output=True, text=True, timeout=300,
+                             check=False)
         lines = run.stdout.strip().splitlines()
         try:
             seconds = float(lines[-1]) - t0

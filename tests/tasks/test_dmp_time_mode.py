@@ -6,15 +6,22 @@ Budget: a few seconds (no contact simulation: the execution's Diagram is simulat
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.analysis import Simulator
 from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.errors import ParameterError
-from pydrake.systems.analysis import Simulator
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.systems.simulate import simulate_dmp
-from drake_dmp.tasks.execution import CONTROL_SUBSTEPS, MAX_STEP_RATIO, command_dmp, dmp_step, learn, playback_dmp
+from drake_dmp.tasks.execution import (
+    CONTROL_SUBSTEPS,
+    MAX_STEP_RATIO,
+    command_dmp,
+    dmp_step,
+    learn,
+    playback_dmp,
+)
 
 
 def _demo(duration: float) -> Demonstration:
