@@ -332,8 +332,9 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         warnings.append("the sequenced segment DMPs (a placement) are played open loop, without obstacle coupling")
     for w in warnings:
         log.warning("%s: %s", task, w)
-    open_loop = not (opts.coupling or avoiding or _follows_cube(task, setup, opts))
-    command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, sequenced, open_loop)
+    coupled = opts.coupling or avoiding or _follows_cube(task, setup, opts)
+    mode = "sequenced" if sequenced else "closed loop" if coupled else "open loop"
+    command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, mode)
     moves_cube = task == "reach" and setup.after is not None
     follow = _goal_follower(command, setup, task) if _follows_cube(task, setup, opts) and not sequenced else None
     avoid = (Avoidance(avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose())),
@@ -434,14 +435,14 @@ def playback_dmp(model, X0: RigidTransform, goal, R_goal, scenario, end_time: fl
                                           end_time), dt)
 
 
-def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, sequenced: bool,
-             open_loop: bool = False):
-    """The pose source of the run, its gripper schedule and the motion's duration."""
+def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, mode: str):
+    """The pose source of the run, its gripper schedule and the motion's duration; ``mode`` is
+    ``"sequenced"`` (the segment DMPs), ``"open loop"`` or ``"closed loop"`` (the whole DMP)."""
     side = setup.side
     gripper = open_gripper(probe, side) if task == "reach" else None
-    if not sequenced:
+    if mode != "sequenced":
         command = None
-        if open_loop and opts.playback:
+        if mode == "open loop" and opts.playback:
             command = playback_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario,
                                    _run_time(model.duration, opts), opts.dmp_time_step)
         if command is None:
