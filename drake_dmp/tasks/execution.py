@@ -64,12 +64,12 @@ CONTROL_SUBSTEPS = 2
 #: for the default gains, but its first-order lag grows with it); beyond it ``execute`` falls back
 #: to continuous state.
 MAX_STEP_RATIO = 0.2
-#: Gains of :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` for the tool against the
-#: scene's obstacles; the cubes not being moved are not avoided by default (decisions:
-#: "Obstacle coupling gains"): pass ``avoid_gains={**AVOID_GAINS, "cubes": CUBE_GAINS}``.
-AVOID_GAINS = {"obstacles": {"braking": 30.0, "steering": 30.0, "influence": 0.08}, "cubes": None}
 #: A shorter reach for the cubes: the tool works between them.
 CUBE_GAINS = {"braking": 5.0, "steering": 5.0, "influence": 0.01}
+#: Gains of :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` for the tool against the
+#: scene's obstacles and against the cubes the running segment does not move (decisions:
+#: "Obstacle coupling gains"); ``"cubes": None`` leaves the cubes out.
+AVOID_GAINS = {"obstacles": {"braking": 30.0, "steering": 30.0, "influence": 0.08}, "cubes": CUBE_GAINS}
 #: Run the task with only the task arm active; the idle arm is held by its joint PD
 #: (decisions: "Only the task arm is active").
 TASK_ARM_ONLY = True

@@ -9,7 +9,8 @@ commanded endpoint pose toward a list of waypoints with a saturating stick (spee
   contact with a cube (the segments marked ``careful``);
 * jerks: with a small probability per step a spike, a one-step jolt of the stick;
 * hesitates: it pauses for a random moment at each waypoint before going on, and only moves on
-  once it is close enough (it does not aim perfectly: it stops within ``reach_tol``).
+  once it is close enough (it does not aim perfectly: it stops within ``reach_tol``, or the
+  waypoint's own ``tol`` where it takes more care, e.g. the end of a push).
 
 Everything is a pure function of the waypoints and a seed (``numpy.random.default_rng``), so the
 same seed gives the same demonstration and different seeds give different ones.  The output is
@@ -40,6 +41,11 @@ class Waypoint:
     careful: bool = False      # in contact: slower, less jitter, no spikes
     gripper: float | None = None  # gripper width to command once this waypoint is reached
     label: str = ""
+    tol: float | None = None   # m, "close enough" here (None: the config's ``reach_tol``)
+
+    def __post_init__(self):
+        if self.tol is not None and not (np.isfinite(self.tol) and self.tol > 0):
+            raise field_error(ParameterError, "waypoint.tol", self.tol, "must be positive")
 
 
 @dataclass(frozen=True)
@@ -103,11 +109,12 @@ def drive(start_p, start_R, waypoints: list[Waypoint], seed: int,
         goal_R = np.asarray(wp.R, dtype=float)
         speed = cfg.careful_speed if wp.careful else cfg.speed
         jitter = cfg.jitter * (0.3 if wp.careful else 1.0)
+        tol = cfg.reach_tol if wp.tol is None else wp.tol
         while True:
             R = RollPitchYaw(euler[::-1]).ToRotationMatrix().matrix()
             e_p = goal_p - p
             e_w = rotation_error(goal_R, R)          # world-frame rotation error
-            if np.linalg.norm(e_p) < cfg.reach_tol and np.linalg.norm(e_w) < cfg.turn_tol:
+            if np.linalg.norm(e_p) < tol and np.linalg.norm(e_w) < cfg.turn_tol:
                 break
             if t > cfg.max_time:
                 raise field_error(ParameterError, "operator.max_time", cfg.max_time,

@@ -57,6 +57,14 @@ def spec(name: str) -> TaskSpec:
 #: How far the finger tips reach along tool x (our model: paddle tips 42 mm long on the left hand,
 #: half-round tips of radius 8 mm on the right).
 PUSHER_HALF = {"left": 0.021, "right": 0.008}
+#: How close the operator brings the hand to the end of a push (m): the cube stops where the
+#: hand stops, and the next leg is planned from there (decisions: "Pushes end within 1 mm").
+PUSH_TOL = 0.001
+#: How far the tool's footprint stays from the other cubes where it comes down behind a cube (m),
+#: and how far behind the cube's face it may come down to keep it (decisions: "push-two's descent
+#: beside the other cube").
+DESCENT_MARGIN = 0.02
+MAX_BEHIND = 0.08
 #: World xy of each arm's s1 axis in the neutral pose (facts sheet, FK).
 SHOULDER_XY = {"left": (0.064, 0.259), "right": (0.064, -0.259)}
 
@@ -72,6 +80,7 @@ class Tool:
 
     tip_depth: float = 0.0035       # Baxter's extended fingers: tips 3.5 mm past the endpoint
     pusher_half: float = PUSHER_HALF["left"]  # the finger tips reach +-21 mm along tool x
+    finger_span: float = 0.0225     # the closed fingers' bars: outer faces +-22.5 mm along tool y
     grasp_depth: float = -0.012     # endpoint 12 mm below the cube centre: tips 6 mm above the table
     floor_clearance: float = 0.007  # finger tips above the table while pushing
     open_width: float = 0.057
@@ -103,14 +112,17 @@ def reach_waypoints(geometry: SceneGeometry, tool: Tool, cube: int = 0) -> list[
 
 
 def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
-                   clearance: float = 0.03, lift: float = 0.10, min_leg: float = 0.005) -> list[Waypoint]:
+                   clearance: float = 0.03, lift: float = 0.10, min_leg: float = 0.005,
+                   others=(), margin: float = DESCENT_MARGIN) -> list[Waypoint]:
     """Push cube ``cube`` until its centre is at ``goal_xy``, in straight legs along its face normals.
 
     A push against a face is stable, a push across a corner spins the box, so the displacement
     is split into a leg along the cube's x axis and one along its y axis.  For each leg the tool
     comes down behind the cube (on the side away from the goal) with the finger tips just above
-    the table, pushes, backs off and lifts.  The descent does not keep a margin from the other
-    cubes (decisions: "push-two's descent beside the other cube").
+    the table, pushes, backs off and lifts.  It comes down ``clearance`` behind the cube, farther
+    back (by steps of 5 mm, up to :data:`MAX_BEHIND`) where that keeps the tool's footprint at
+    least ``margin`` from each of ``others``, the ``(xy, yaw)`` of the cubes standing on the table
+    meanwhile (decisions: "push-two's descent beside the other cube").
     """
     p_C = geometry.cube_p(cube)
     yaw = geometry.cubes_yaw[cube]
@@ -133,18 +145,71 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
         # the two finger tips lead along tool x (they reach past the finger bars), a two-point
         # pusher: tool x = +-d, whichever turns the wrist less
         R = tool_down(_nearest_yaw(float(np.arctan2(d[1], d[0])), tool.preferred_yaw))
-        behind = xy - d * (half + tool.pusher_half + clearance)
+        behind = xy - d * (half + tool.pusher_half + _behind(xy, d, half, R, tool, geometry, others, clearance,
+                                                             margin))
         xy = xy + d * abs(length)
         end = xy - d * (half + tool.pusher_half)
         back = end - d * clearance
         out += [
             _wp([*behind, z_push + lift], R, label=f"above {k}"),
             _wp([*behind, z_push], R, label=f"behind {k}"),
-            _wp([*end, z_push], R, careful=True, label=f"push {k}"),
+            _wp([*end, z_push], R, careful=True, tol=PUSH_TOL, label=f"push {k}"),
             _wp([*back, z_push], R, careful=True, label=f"back {k}"),
             _wp([*back, z_push + lift], R, label=f"lift {k}"),
         ]
     return out
+
+
+def _behind(xy, d, half, R, tool: Tool, geometry: SceneGeometry, others, clearance: float, margin: float) -> float:
+    """How far behind the cube's face (beyond the pusher) the tool comes down for a leg along ``d``:
+    ``clearance``, or the first of 5 mm steps beyond it whose tool footprint keeps ``margin`` from
+    every cube of ``others`` (the farthest-reaching step when none does)."""
+    if not len(others):
+        return clearance
+    half_tool = np.array([tool.pusher_half, tool.finger_span])
+    best, best_gap = clearance, -np.inf
+    for c in np.arange(clearance, MAX_BEHIND + 1e-9, 0.005):
+        tool_xy = footprint(xy - d * (half + tool.pusher_half + c), R[:2, :2], half_tool)
+        gap = min(polygon_distance(tool_xy, footprint(np.asarray(o_xy), _yaw_matrix(o_yaw),
+                                                       0.5 * np.asarray(geometry.cube_size[:2])))
+                  for o_xy, o_yaw in others)
+        if gap >= margin:
+            return float(c)
+        if gap > best_gap:
+            best, best_gap = float(c), gap
+    return best
+
+
+def _yaw_matrix(yaw: float) -> np.ndarray:
+    return np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+
+
+def footprint(center_xy, R_xy, half_xy) -> np.ndarray:
+    """The four corners (4, 2) of a rectangle centred at ``center_xy``, axes the columns of ``R_xy``."""
+    signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
+    return np.asarray(center_xy, dtype=float) + (signs * np.asarray(half_xy)) @ np.asarray(R_xy).T
+
+
+def polygon_distance(a, b) -> float:
+    """The distance between two convex polygons (vertices in order, (N, 2)); 0 when they overlap."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    for poly in (a, b):  # separating axis test on the edge normals
+        edges = np.roll(poly, -1, axis=0) - poly
+        normals = np.c_[-edges[:, 1], edges[:, 0]]
+        pa, pb = a @ normals.T, b @ normals.T
+        if np.any((pa.max(axis=0) < pb.min(axis=0)) | (pb.max(axis=0) < pa.min(axis=0))):
+            break
+    else:
+        return 0.0
+    return min(min(_point_segment(p, q, r) for p in src for q, r in zip(dst, np.roll(dst, -1, axis=0)))
+               for src, dst in ((a, b), (b, a)))
+
+
+def _point_segment(p, q, r) -> float:
+    """The distance from point ``p`` to the segment ``q r``."""
+    e = r - q
+    s = np.clip((p - q) @ e / (e @ e), 0.0, 1.0)
+    return float(np.linalg.norm(p - (q + s * e)))
 
 
 def _farthest_behind(xy, axes, lengths, order, geometry, tool, clearance) -> float:
@@ -221,8 +286,11 @@ def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool, cubes: list[i
     slots = cube_slots(name, geometry, cubes)
     if name in ("push-one", "push-two"):
         out: list[Waypoint] = []
+        at = {i: (geometry.cube_p(i)[:2], geometry.cubes_yaw[i]) for i in range(len(geometry.cubes_xy))}
         for i, slot in slots.items():
-            out += push_waypoints(geometry, tool, i, slot, min_leg=min_leg)
+            others = [pose for j, pose in at.items() if j != i]
+            out += push_waypoints(geometry, tool, i, slot, min_leg=min_leg, others=others)
+            at[i] = (np.asarray(slot, dtype=float), geometry.cubes_yaw[i])  # pushed there along its axes
         return out
     return pick_place_waypoints(geometry, tool, cubes[0], slots[cubes[0]])
 
