@@ -68,7 +68,7 @@ MAX_STEP_RATIO = 0.2
 CUBE_GAINS = {"braking": 5.0, "steering": 5.0, "influence": 0.01}
 #: Gains of :func:`~drake_dmp.dmp.coupling.signed_distance_coupling` for the tool against the
 #: scene's obstacles and against the cubes the running segment does not move (decisions:
-#: "Obstacle coupling gains"); ``"cubes": None`` leaves the cubes out.
+#: "The unmoved cubes are obstacles by default"); ``"cubes": None`` leaves the cubes out.
 AVOID_GAINS = {"obstacles": {"braking": 30.0, "steering": 30.0, "influence": 0.08}, "cubes": CUBE_GAINS}
 #: Run the task with only the task arm active; the idle arm is held by its joint PD
 #: (decisions: "Only the task arm is active").

@@ -20,6 +20,7 @@ from pydrake.math import RollPitchYaw
 
 from ..dmp.rotations import wrap_angle
 from ..errors import ParameterError, field_error
+from ..station.geometry import footprint_xy, polygons_separated, yaw_rotation
 from .geometry import SceneGeometry
 from .operator import Waypoint
 
@@ -166,13 +167,12 @@ def _behind(xy, d, half, R, tool: Tool, geometry: SceneGeometry, others, clearan
     every cube of ``others`` (the farthest-reaching step when none does)."""
     if not len(others):
         return clearance
-    half_tool = np.array([tool.pusher_half, tool.finger_span])
+    tool_size = (2 * tool.pusher_half, 2 * tool.finger_span, 0.0)
+    cubes = [footprint_xy(o_xy, yaw_rotation(np.degrees(o_yaw)), geometry.cube_size) for o_xy, o_yaw in others]
     best, best_gap = clearance, -np.inf
     for c in np.arange(clearance, MAX_BEHIND + 1e-9, 0.005):
-        tool_xy = footprint(xy - d * (half + tool.pusher_half + c), R[:2, :2], half_tool)
-        gap = min(polygon_distance(tool_xy, footprint(np.asarray(o_xy), _yaw_matrix(o_yaw),
-                                                       0.5 * np.asarray(geometry.cube_size[:2])))
-                  for o_xy, o_yaw in others)
+        foot = footprint_xy(xy - d * (half + tool.pusher_half + c), R, tool_size)
+        gap = min(polygon_distance(foot, cube) for cube in cubes)
         if gap >= margin:
             return float(c)
         if gap > best_gap:
@@ -180,29 +180,15 @@ def _behind(xy, d, half, R, tool: Tool, geometry: SceneGeometry, others, clearan
     return best
 
 
-def _yaw_matrix(yaw: float) -> np.ndarray:
-    return np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
-
-
-def footprint(center_xy, R_xy, half_xy) -> np.ndarray:
-    """The four corners (4, 2) of a rectangle centred at ``center_xy``, axes the columns of ``R_xy``."""
-    signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
-    return np.asarray(center_xy, dtype=float) + (signs * np.asarray(half_xy)) @ np.asarray(R_xy).T
-
-
 def polygon_distance(a, b) -> float:
-    """The distance between two convex polygons (vertices in order, (N, 2)); 0 when they overlap."""
+    """The distance between two convex polygons (vertex arrays (N, 2), any order); 0 when they overlap."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    for poly in (a, b):  # separating axis test on the edge normals
-        edges = np.roll(poly, -1, axis=0) - poly
-        normals = np.c_[-edges[:, 1], edges[:, 0]]
-        pa, pb = a @ normals.T, b @ normals.T
-        if np.any((pa.max(axis=0) < pb.min(axis=0)) | (pb.max(axis=0) < pa.min(axis=0))):
-            break
-    else:
+    if not polygons_separated(a, b):
         return 0.0
-    return min(min(_point_segment(p, q, r) for p in src for q, r in zip(dst, np.roll(dst, -1, axis=0)))
-               for src, dst in ((a, b), (b, a)))
+    # disjoint convex sets: the closest pair has a vertex on one side; a segment between two
+    # vertices that is not an edge lies inside its polygon, so all vertex pairs may be taken
+    return min(_point_segment(p, q, r) for src, dst in ((a, b), (b, a)) for p in src
+               for i, q in enumerate(dst) for r in dst[i + 1:])
 
 
 def _point_segment(p, q, r) -> float:

@@ -6,10 +6,19 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from drake_dmp.errors import ParameterError
+from drake_dmp.station.geometry import footprint_xy, yaw_rotation
 from drake_dmp.tasks.geometry import Rect, SceneGeometry
 from drake_dmp.tasks.operator import OperatorConfig, Waypoint, drive
-from drake_dmp.tasks.specs import (DESCENT_MARGIN, PUSH_TOL, PUSHER_HALF, Tool, cube_slots, footprint,
-                                   polygon_distance, task_waypoints, tool_down)
+from drake_dmp.tasks.specs import (
+    DESCENT_MARGIN,
+    PUSH_TOL,
+    PUSHER_HALF,
+    Tool,
+    cube_slots,
+    polygon_distance,
+    task_waypoints,
+    tool_down,
+)
 
 #: push-two's demonstrated scene: the second cube moved onto the target's side (``task_scene``).
 GEOM = SceneGeometry(table_top_z=0.78, table=Rect((0.7, 0.0), (0.3, 0.6)), cube_size=(0.045, 0.028, 0.045),
@@ -18,12 +27,11 @@ RIGHT = Tool(pusher_half=PUSHER_HALF["right"], preferred_yaw=0.75 * np.pi)
 
 
 def _tool_footprint(wp, tool):
-    R = np.asarray(wp.R)
-    return footprint(np.asarray(wp.p[:2]), R[:2, :2], [tool.pusher_half, tool.finger_span])
+    return footprint_xy(wp.p, np.asarray(wp.R), (2 * tool.pusher_half, 2 * tool.finger_span, 0.0))
 
 
 def _cube_footprint(xy, geometry):
-    return footprint(xy, np.eye(2), 0.5 * np.asarray(geometry.cube_size[:2]))
+    return footprint_xy(xy, np.eye(3), geometry.cube_size)
 
 
 def test_operator_stops_within_a_waypoints_own_tolerance():
@@ -68,9 +76,8 @@ def test_descents_far_from_other_cubes_keep_the_plain_clearance():
 
 @given(st.floats(-0.2, 0.2), st.floats(-0.2, 0.2), st.floats(-np.pi, np.pi))
 def test_polygon_distance_of_rectangles(dx, dy, yaw):
-    a = footprint([0.0, 0.0], np.eye(2), [0.02, 0.01])
-    R = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
-    b = footprint([dx, dy], R, [0.01, 0.01])
+    a = footprint_xy([0.0, 0.0], np.eye(3), (0.04, 0.02, 0.0))
+    b = footprint_xy([dx, dy], yaw_rotation(np.degrees(yaw)), (0.02, 0.02, 0.0))
     d = polygon_distance(a, b)
     assert d == pytest.approx(polygon_distance(b, a), abs=1e-12)
     centre = np.hypot(dx, dy)
