@@ -13,6 +13,14 @@ import pytest
 
 import drake_dmp
 from drake_dmp.cli import main
+from drake_dmp.station.scenario import load_scenario
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    """The default scene, loaded once per test module."""
+    return load_scenario("default")
+
 
 #: The sweep: three short reach cases (the cheapest task), each deterministic.
 SWEEP = ("--tasks", "reach", "--sets", "start", "--seeds", "3")

@@ -12,7 +12,6 @@ from scipy.spatial.transform import Rotation
 from drake_dmp.demonstrations.thesis import thesis_demo
 from drake_dmp.demonstrations.types import Demonstration
 from drake_dmp.errors import ParameterError
-from drake_dmp.station.scenario import load_scenario
 from drake_dmp.systems.simulate import simulate_dmp
 from drake_dmp.tasks.execution import (
     CONTROL_SUBSTEPS,
@@ -30,11 +29,6 @@ def _demo(duration: float) -> Demonstration:
     o = thesis_demo("euler_nonlinear", n_samples=int(20 * duration) + 1, duration=duration)
     o = Demonstration.from_euler_zyx(o.t, angles=0.3 * o.euler_zyx)  # turns below a half turn
     return Demonstration(p.t, p.positions * 0.1 + [0.7, -0.2, 0.9], o.orientations, p.position_columns)
-
-
-@pytest.fixture(scope="module")
-def scenario():
-    return load_scenario("default")
 
 
 def test_task_dmp_is_the_thesis_update_at_its_step(scenario):

@@ -6,15 +6,9 @@ Budget: about 2-3 minutes on 2 cores (push-one twice, reach a few times).
 import numpy as np
 import pytest
 
-from drake_dmp.station.scenario import load_scenario
 from drake_dmp.tasks.demonstrator import record
 from drake_dmp.tasks.execution import CONTROL_SUBSTEPS, execute, judge, learn
 from drake_dmp.tasks.scene import scene_geometry
-
-
-@pytest.fixture(scope="module")
-def scenario():
-    return load_scenario("default")
 
 
 @pytest.fixture(scope="module")

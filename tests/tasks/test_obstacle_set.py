@@ -10,18 +10,13 @@ import pytest
 
 from drake_dmp.cli import main
 from drake_dmp.errors import ParameterError
-from drake_dmp.station.scenario import apply_overrides, box_obstacles, load_scenario, obstacle_overrides
+from drake_dmp.station.scenario import apply_overrides, box_obstacles, obstacle_overrides
 from drake_dmp.tasks import perturbations
 from drake_dmp.tasks.demonstrator import record
 from drake_dmp.tasks.execution import Outcome, avoidance_schedule, execute, learn
 from drake_dmp.tasks.scene import scene_geometry, task_scene
 from drake_dmp.tasks.specs import Tool
 from drake_dmp.tasks.validate import plan
-
-
-@pytest.fixture(scope="module")
-def scenario():
-    return load_scenario("default")
 
 
 @pytest.fixture(scope="module")
