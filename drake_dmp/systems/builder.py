@@ -207,10 +207,10 @@ class DmpDiagram(Diagram):
         The goal is a named constant or (``goal_port``) the input ``dmp.goal``; with
         ``wire_goal=False`` the caller connects it.
         """
-        y0 = _vector("start" if prefix == "translation" else f"{prefix}.start", dmp.start, start)
-        g = _vector("goal" if prefix == "translation" else f"{prefix}.goal", dmp.goal, goal)
         if self.step == "exact":
-            return self._add_exact_translation(prefix, dmp, (y0, g, start_velocity), goal_port, wire_goal)
+            return self._add_exact_translation(prefix, dmp, part_state(prefix, dmp, start, goal, start_velocity),
+                                               goal_port, wire_goal)
+        y0, g, _ = part_state(prefix, dmp, start, goal, None)
         forcing = self._add(f"{prefix}.forcing", ForcingTerm(
             dmp.weights, dmp.basis.centers, dmp.basis.widths,
             lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal), g))
@@ -234,7 +234,6 @@ class DmpDiagram(Diagram):
         takes ``dmp.coupling_acceleration`` (zero while unconnected)."""
         y0, g, v0 = state
         dim = y0.size
-        v0 = np.zeros(dim) if v0 is None else _vector(f"{prefix}.start_velocity", np.zeros(dim), v0)
         gains = dmp.gains
         coupled = prefix == "translation"
         transformation = self._add(f"{prefix}.transformation", exact.transformation_affine(
@@ -320,8 +319,7 @@ class DmpDiagram(Diagram):
         return stack.get_output_port()
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
-        r0 = dmp.start if start is None else as_rotation(start, "start_orientation")
-        rg = dmp.goal if goal is None else as_rotation(goal, "goal_orientation")
+        r0, rg = orientation_ends(dmp, start, goal)
         if dmp.kind == "axes":
             return self._add_axes(dmp, r0, rg, start_angular_velocity, goal_port)
         if dmp.kind == "log_quaternion":
@@ -353,10 +351,8 @@ class DmpDiagram(Diagram):
         if goal_port:  # y is measured from the goal: a moving goal would need y re-expressed
             raise field_error(ParameterError, "goal_port", goal_port,
                               "is not available for orientation.kind 'log_quaternion' (use 'quaternion')")
-        omega0 = np.zeros(3) if start_angular_velocity is None else _vector(
-            "start_angular_velocity", np.zeros(3), start_angular_velocity)
-        y0, v0 = log_state(dmp, r0, rg, omega0)
-        position, velocity, _ = self._add_translation("orientation.log", dmp.log_view(), y0, np.zeros(3), v0, False)
+        y0, g, v0 = log_part_state(dmp, r0, rg, start_angular_velocity)
+        position, velocity, _ = self._add_translation("orientation.log", dmp.log_view(), y0, g, v0, False)
         combiner = self._add("orientation.combiner", LogQuaternionCombiner(rg))
         self._b.Connect(position, combiner.log_port)
         self._b.Connect(velocity, combiner.log_rate_port)
@@ -397,6 +393,33 @@ class DmpDiagram(Diagram):
         self._b.Connect(angle_mux.get_output_port(), combiner.angles_port)
         self._b.Connect(rate_mux.get_output_port(), combiner.rates_port)
         return combiner
+
+
+def part_state(prefix: str, dmp, start, goal, start_velocity) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(y0, g, v0)`` of a linear part named ``prefix``: the given start, goal and velocity (checked,
+    the errors naming the fields) or the demonstration's start and goal, at rest."""
+    y0 = _vector("start" if prefix == "translation" else f"{prefix}.start", dmp.start, start)
+    g = _vector("goal" if prefix == "translation" else f"{prefix}.goal", dmp.goal, goal)
+    v0 = np.zeros(y0.size) if start_velocity is None else _vector(f"{prefix}.start_velocity", np.zeros(y0.size),
+                                                                  start_velocity)
+    return y0, g, v0
+
+
+def orientation_ends(dmp, start, goal) -> tuple[np.ndarray, np.ndarray]:
+    """The start and goal rotation matrices of an orientation part: given (matrix or quaternion) or
+    the demonstration's."""
+    r0 = dmp.start if start is None else as_rotation(start, "start_orientation")
+    rg = dmp.goal if goal is None else as_rotation(goal, "goal_orientation")
+    return r0, rg
+
+
+def log_part_state(dmp, r0, rg, start_angular_velocity) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(y0, 0, y0')`` of a ``log_quaternion`` orientation's linear part ``y = -gamma`` (goal 0),
+    :func:`drake_dmp.dmp.orientation_log.log_state` of the start, goal and angular velocity."""
+    omega0 = np.zeros(3) if start_angular_velocity is None else _vector(
+        "start_angular_velocity", np.zeros(3), start_angular_velocity)
+    y0, v0 = log_state(dmp, r0, rg, omega0)
+    return y0, np.zeros(3), v0
 
 
 def _step_mode(o: DmpDiagramOptions) -> str:

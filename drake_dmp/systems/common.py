@@ -82,3 +82,20 @@ def check_array(name: str, value, shape: tuple) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise field_error(ParameterError, name, "NaN/inf", "must be finite")
     return arr
+
+
+def run_and_read_log(simulator, sink, duration: float, samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(t, data)`` of ``samples`` samples (``data`` a writable ``(samples, size)`` copy) logged by
+    ``sink`` (a ``VectorLogSink`` publishing every ``duration / (samples - 1)``) while ``simulator``
+    runs from its system's default context (time 0; the log and statistics cleared) to ``duration``."""
+    context = simulator.get_mutable_context()
+    simulator.get_system().SetDefaultContext(context)
+    context.SetTime(0.0)
+    sink.FindMutableLog(context).Clear()
+    simulator.ResetStatistics()
+    simulator.Initialize()
+    simulator.AdvanceTo(duration)
+    sink_log = sink.FindLog(context)
+    if sink_log.num_samples() < samples:  # the last publish time rounded past `duration`
+        sink.ForcedPublish(sink.GetMyContextFromRoot(context))
+    return np.array(sink_log.sample_times()[:samples]), np.array(sink_log.data().T[:samples])

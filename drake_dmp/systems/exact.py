@@ -84,6 +84,18 @@ def _per_axis(m: np.ndarray, dim: int) -> np.ndarray:
     return (m[:, None, :, None] * np.eye(dim)[None, :, None, :]).reshape(rows * dim, cols * dim)
 
 
+def transformation_matrices(start_size: int, goal, tau: float, alpha_y_dot: float, alpha_y: float, dt: float,
+                            goal_input: bool, coupling_input: bool = False):
+    """``(A, B, f0)`` of :func:`transformation_affine`: ``z_{k+1} = A z_k + B u_k + f0`` for ``D =
+    start_size`` axes, ``u`` the forcing across the step, then the goal and the coupling as asked."""
+    ad, bg, bf, bc = step_matrices(tau, alpha_y_dot, alpha_y, dt)
+    goal = np.asarray(goal, dtype=float)
+    a = _per_axis(ad, start_size)
+    b = _per_axis(np.hstack(list(bf) + ([bg] if goal_input else []) + ([bc] if coupling_input else [])), start_size)
+    f0 = np.zeros(2 * start_size) if goal_input else _per_axis(bg, start_size) @ goal
+    return a, b, f0
+
+
 def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: float, alpha_y: float,
                           dt: float, goal_input: bool, coupling_input: bool = False) -> AffineSystem:
     """The exact-step transformation system of ``D`` axes as a discrete ``AffineSystem``.
@@ -95,14 +107,22 @@ def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: 
     acceleration is :func:`acceleration_affine`).
     """
     dim = len(start)
-    ad, bg, bf, bc = step_matrices(tau, alpha_y_dot, alpha_y, dt)
-    goal = np.asarray(goal, dtype=float)
-    a = _per_axis(ad, dim)
-    b = _per_axis(np.hstack(list(bf) + ([bg] if goal_input else []) + ([bc] if coupling_input else [])), dim)
-    f0 = np.zeros(2 * dim) if goal_input else _per_axis(bg, dim) @ goal
+    a, b, f0 = transformation_matrices(dim, goal, tau, alpha_y_dot, alpha_y, dt, goal_input, coupling_input)
     system = AffineSystem(a, b, f0, np.eye(2 * dim), np.zeros((2 * dim, b.shape[1])), np.zeros(2 * dim), dt)
     system.configure_default_state(np.concatenate([start, start_velocity]))
     return system
+
+
+def acceleration_matrices(goal, tau: float, alpha_y_dot: float, alpha_y: float, goal_input: bool,
+                          coupling_input: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """``(D_a, a0)`` of :func:`acceleration_affine`: ``a = D_a (y, v, u) + a0`` (2.3 + the coupling)."""
+    goal = np.asarray(goal, dtype=float)
+    dim = goal.size
+    eye = np.eye(dim)
+    k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
+    blocks = [-k * eye, -d * eye, u * eye, 0 * eye, 0 * eye]
+    blocks += ([k * eye] if goal_input else []) + ([eye] if coupling_input else [])
+    return np.hstack(blocks), (np.zeros(dim) if goal_input else k * goal)
 
 
 def acceleration_affine(goal, tau: float, alpha_y_dot: float, alpha_y: float, goal_input: bool,
@@ -113,15 +133,8 @@ def acceleration_affine(goal, tau: float, alpha_y_dot: float, alpha_y: float, go
     across the step, then the goal and the coupling acceleration as it has them); output ``a``
     (D) at ``y, v``, the goal and ``F_k``.
     """
-    goal = np.asarray(goal, dtype=float)
-    dim = goal.size
-    eye = np.eye(dim)
-    k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
-    blocks = [-k * eye, -d * eye, u * eye, 0 * eye, 0 * eye]
-    blocks += ([k * eye] if goal_input else []) + ([eye] if coupling_input else [])
-    dd = np.hstack(blocks)
-    y0 = np.zeros(dim) if goal_input else k * goal
-    return AffineSystem(np.zeros((0, 0)), np.zeros((0, dd.shape[1])), np.zeros(0), np.zeros((dim, 0)), dd, y0, 0.0)
+    dd, y0 = acceleration_matrices(goal, tau, alpha_y_dot, alpha_y, goal_input, coupling_input)
+    return AffineSystem(np.zeros((0, 0)), np.zeros((0, dd.shape[1])), np.zeros(0), np.zeros((y0.size, 0)), dd, y0, 0.0)
 
 
 def step_phases(tau: float, alpha_x: float, dt: float) -> np.ndarray:
@@ -146,20 +159,27 @@ def _tail(duration: float, last: float) -> np.ndarray:
     return tail[tail > last]
 
 
+def step_forcing(dmp, scaling, tau: float, dt: float, steps) -> np.ndarray:
+    """``(K, 3D)``: the forcing ``(F_k, F_{k+1/2}, F_{k+1})`` at :data:`STEP_FRACTIONS` of the unstopped
+    steps starting at ``k dt`` for ``k < steps`` (an int), or at the given start times (an array);
+    :func:`drake_dmp.dmp.dynamics.forcing` of the phase 2.5, one vectorised call on a monotone grid."""
+    if np.ndim(steps) == 0:  # consecutive steps share their ends: 2K + 1 phases
+        halves = np.arange(2 * int(steps) + 1) * (dt / 2)
+        f = forcing(phase(halves, tau, dmp.gains.alpha_x), dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
+        return np.hstack([f[0:-1:2], f[1::2], f[2::2]])
+    times = (np.asarray(steps, dtype=float)[:, None] + dt * np.asarray(STEP_FRACTIONS)).reshape(-1)
+    f = forcing(phase(times, tau, dmp.gains.alpha_x), dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
+    return f.reshape(len(steps), -1)
+
+
 def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> BarycentricMeshSystem:
     """Input ``x_k``; output the forcing ``(F_k, F_{k+1/2}, F_{k+1})`` (3D) of the step starting at
     phase ``x_k``, tabulated at the phases of the unstopped steps up to ``duration`` (exact there),
     at :data:`TAIL_KNOTS` later times and at ``x = 0``.  ``scaling``: the part's ``(S, b)``; the
     values are :func:`drake_dmp.dmp.dynamics.forcing`."""
     count = int(np.ceil(duration / dt)) + 2
-    halves = np.arange(2 * count + 1) * (dt / 2)  # step k reads rows 2k, 2k + 1, 2k + 2
-    tail = _tail(duration, halves[-1])
-    times = np.concatenate([halves, (tail[:, None] + dt * np.asarray(STEP_FRACTIONS)).reshape(-1)])
-    # one vectorised call on a monotone grid
-    f = forcing(phase(times, tau, dmp.gains.alpha_x), dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
-    half, tail_values = f[:halves.size], f[halves.size:]
-    rows = np.vstack([np.hstack([half[0:-1:2], half[1::2], half[2::2]]),
-                      tail_values.reshape(tail.size, -1)])
+    tail = _tail(duration, count * dt)
+    rows = np.vstack([step_forcing(dmp, scaling, tau, dt, count), step_forcing(dmp, scaling, tau, dt, tail)])
     # the mesh's points ascend: x = 0 (no forcing), then the steps' phases from the last to 1
     values = np.vstack([np.zeros(rows.shape[1]), rows[::-1]])
     knots = np.append(phase(np.concatenate([np.arange(count) * dt, tail]), tau, dmp.gains.alpha_x), 0.0)

@@ -18,11 +18,21 @@ reaches all of Drake's schemes by name):
 Outputs are sampled by one ``VectorLogSink`` publishing every ``dt`` (``samples`` points from 0 to
 ``duration`` inclusive); a ``log_quaternion`` orientation is sampled as its log state and mapped to
 rotations and angular velocities after the run, in one vectorised call.
+
+A model simulated ``"exact"`` without goal input and phase stopping (nothing could be connected)
+runs as the open-loop Diagram of :mod:`.open_loop` (one C++ ``AffineSystem`` fed a precomputed
+forcing sequence), the others as the builder's ``DmpDiagram``.  The fixed-step runs of a model
+(Diagram, log sink and ``Simulator``) are kept, the last :data:`CACHED_RUNS`, keyed by the
+pickled model, span, integrator and options: an identical later call resets the context to the
+default one and simulates again without building; :func:`clear_cache` forgets them.
 """
 
 from __future__ import annotations
 
+import collections
+import dataclasses as dc
 import logging
+import pickle
 import time
 
 import numpy as np
@@ -34,7 +44,9 @@ from ..dmp.dynamics import check_thesis_samples
 from ..dmp.model import Trajectory
 from ..dmp.phase import tau_for
 from ..errors import ParameterError, field_error
-from .builder import DmpDiagram, build_dmp_diagram
+from .builder import DmpDiagram, DmpDiagramOptions, build_dmp_diagram
+from .common import run_and_read_log
+from .open_loop import covers, open_loop_diagram
 
 log = logging.getLogger(__name__)
 
@@ -42,6 +54,8 @@ THESIS = "thesis"
 EXACT = "exact"
 FIXED_STEP = (THESIS, EXACT)  # the integrators that build the Diagram in discrete mode
 ACCURACY = 1e-5  # of the error-controlled schemes: far below any fit's imitation error
+CACHED_RUNS = 8  # fixed-step runs kept for repeated calls (a few hundred kB of Drake objects each)
+_RUNS: collections.OrderedDict = collections.OrderedDict()  # pickled (model, span, options) -> run
 
 
 def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str = "runge_kutta3",
@@ -52,8 +66,9 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
     Parameters
     ----------
     model_or_diagram : DmpModel or DmpDiagram
-        A model is built with ``build_options``; a given Diagram is sampled by stepping, so it
-        stays free to be wired into a station afterwards.
+        A model is built with ``build_options`` (with a fixed-step ``integrator`` the built run is
+        kept for an identical later call, see the module doc); a given Diagram is sampled by
+        stepping, so it stays free to be wired into a station afterwards.
     duration : float, optional
         Simulated seconds; default: the Diagram's or the demonstration's.
     samples : int, optional
@@ -75,43 +90,129 @@ def simulate_dmp(model_or_diagram, duration=None, samples=None, integrator: str 
         ``t``, positions, velocities, accelerations, orientations ``(T, 3, 3)``, angular
         velocities, and one extra attribute ``phase`` (T,).
     """
-    diagram, model, duration, samples = _diagram(model_or_diagram, duration, samples, integrator,
-                                                 build_options)
-    dt = duration / (samples - 1)
-    names = ["dmp.phase"]
-    if diagram.position_columns:
-        names += ["dmp.position", "dmp.velocity", "dmp.acceleration"]
-    log_orientation = model.orientation is not None and diagram.HasOutputPort("dmp.orientation_log")
-    if log_orientation:  # the log state, mapped to (R, omega) once after the run (the combiner's formulas)
-        names += ["dmp.orientation_log", "dmp.orientation_log_rate"]
-    elif model.orientation is not None:
-        names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
-    # A Diagram can belong to one parent only: a caller's DmpDiagram is sampled by stepping so
-    # that it stays free to be wired into a station afterwards; our own one gets log sinks.
-    logged = None if diagram is model_or_diagram else _logged_root(diagram, names, dt)
-    simulator = Simulator(diagram if logged is None else logged[0])
+    if isinstance(model_or_diagram, DmpDiagram):
+        return _simulate_given(model_or_diagram, duration, samples, integrator, accuracy, max_step_size, stats)
+    model = model_or_diagram
+    duration, samples = _span(model, model.duration if duration is None else duration, samples)
+    if integrator not in FIXED_STEP:  # error-controlled: the integrator's state would carry over
+        return _logged_run(model, duration, samples, integrator, (accuracy, max_step_size), build_options).run(stats)
+    key = _run_key(model, duration, samples, integrator, build_options)
+    run = _RUNS.pop(key, None)
+    if run is None:
+        if integrator == EXACT and covers(model, build_options):
+            run = open_loop_diagram(model, duration, samples, DmpDiagramOptions(**build_options))
+        else:
+            run = _logged_run(model, duration, samples, integrator, (accuracy, max_step_size), build_options)
+    if key is not None:
+        _RUNS[key] = run
+        while len(_RUNS) > CACHED_RUNS:
+            _RUNS.popitem(last=False)
+    return run.run(stats)
+
+
+def _run_key(model, duration: float, samples: int, integrator: str, build_options: dict) -> bytes | None:
+    """The cache key of a fixed-step run: everything it is built from, pickled (so a model changed
+    in place is a new key); ``None`` when something does not pickle (then nothing is kept)."""
+    try:
+        return pickle.dumps((model, duration, samples, integrator, sorted(build_options.items())),
+                            protocol=pickle.HIGHEST_PROTOCOL)
+    except (pickle.PicklingError, TypeError, AttributeError):
+        return None
+
+
+def clear_cache() -> None:
+    """Forget the fixed-step runs :func:`simulate_dmp` keeps, so that the next call builds anew."""
+    _RUNS.clear()
+
+
+def _logged_run(model, duration: float, samples: int, integrator: str, settings: tuple, build_options: dict):
+    """``model``'s Diagram built for ``integrator`` inside a root that logs its outputs, and its Simulator."""
+    diagram, model, duration, samples = _diagram(model, duration, samples, integrator, build_options)
+    names = _output_names(diagram)
+    root, sink, sizes = _logged_root(diagram, names, duration / (samples - 1))
+    simulator = Simulator(root)
+    _configure(simulator, integrator, *settings)
+    return _LoggedRun(diagram, integrator, duration, samples, simulator, sink, sizes)
+
+
+@dc.dataclass
+class _LoggedRun:
+    """A DmpDiagram in a root Diagram with one log sink of its outputs, and the root's Simulator."""
+
+    diagram: DmpDiagram
+    integrator: str
+    duration: float
+    samples: int
+    simulator: Simulator
+    sink: object
+    sizes: dict
+
+    def run(self, stats: dict | None = None):
+        """Simulate from the default context (time 0, the start) and sample the outputs."""
+        diagram, simulator = self.diagram, self.simulator
+        start = time.perf_counter()
+        t, data = run_and_read_log(simulator, self.sink, self.duration, self.samples)
+        logs = dict(zip(self.sizes, np.split(data, np.cumsum(list(self.sizes.values()))[:-1], axis=1)))
+        wall = time.perf_counter() - start
+        _stats(simulator, stats, wall)
+        log.info("simulated %s for %.3g s (%s) in %.3g s", diagram.get_name(), self.duration, self.integrator, wall)
+        return _trajectory(diagram, t, logs)
+
+
+def _configure(simulator, integrator: str, accuracy: float, max_step_size: float) -> None:
+    """An error-controlled ``integrator`` by name (a fixed-step Diagram needs none)."""
     if integrator not in FIXED_STEP:
         ApplySimulatorConfig(SimulatorConfig(integration_scheme=integrator, accuracy=accuracy,
                                              max_step_size=max_step_size, use_error_control=True,
                                              target_realtime_rate=0.0), simulator)
-    start = time.perf_counter()
-    simulator.Initialize()
-    if logged is None:
-        t, logs = _sample_by_stepping(simulator, diagram, names, duration, samples)
-    else:
-        t, logs = _read_logs(simulator, logged[1], duration, samples)
-    wall = time.perf_counter() - start
+
+
+def _stats(simulator, stats: dict | None, wall: float) -> None:
     if stats is not None:
         integ = simulator.get_integrator()
         stats.update(derivative_evaluations=int(integ.get_num_derivative_evaluations()),
                      steps=int(integ.get_num_steps_taken()),
                      discrete_updates=int(simulator.get_num_discrete_updates()), wall_time=wall)
+
+
+def _simulate_given(diagram, duration, samples, integrator: str, accuracy: float, max_step_size: float,
+                    stats: dict | None):
+    """A caller's DmpDiagram, sampled by stepping so that it stays free to be wired into a station
+    afterwards (a Diagram can belong to one parent only)."""
+    diagram, model, duration, samples = _diagram(diagram, duration, samples, integrator, {})
+    names = _output_names(diagram)
+    simulator = Simulator(diagram)
+    _configure(simulator, integrator, accuracy, max_step_size)
+    start = time.perf_counter()
+    simulator.Initialize()
+    t, logs = _sample_by_stepping(simulator, diagram, names, duration, samples)
+    wall = time.perf_counter() - start
+    _stats(simulator, stats, wall)
     log.info("simulated %s for %.3g s (%s) in %.3g s", diagram.get_name(), duration, integrator, wall)
+    return _trajectory(diagram, t, logs)
+
+
+def _output_names(diagram) -> list[str]:
+    """The outputs a Trajectory is made of; a ``log_quaternion`` orientation as its log state, mapped
+    to ``(R, omega)`` once after the run (the combiner's formulas)."""
+    names = ["dmp.phase"]
+    if diagram.position_columns:
+        names += ["dmp.position", "dmp.velocity", "dmp.acceleration"]
+    if diagram.model.orientation is not None and diagram.HasOutputPort("dmp.orientation_log"):
+        names += ["dmp.orientation_log", "dmp.orientation_log_rate"]
+    elif diagram.model.orientation is not None:
+        names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
+    return names
+
+
+def _trajectory(diagram, t, logs):
+    """The model's ``Trajectory`` of the sampled outputs ``logs``."""
+    model = diagram.model
     traj = Trajectory(t=np.asarray(t), position_columns=diagram.position_columns)
     if diagram.position_columns:
         traj.positions, traj.velocities, traj.accelerations = (
             logs["dmp.position"], logs["dmp.velocity"], logs["dmp.acceleration"])
-    if log_orientation:
+    if "dmp.orientation_log" in logs:
         traj.orientations, traj.angular_velocities = diagram.systems["orientation.combiner"].motion(
             logs["dmp.orientation_log"], logs["dmp.orientation_log_rate"])
     elif model.orientation is not None:
@@ -134,12 +235,7 @@ def _diagram(model_or_diagram, duration, samples, integrator: str, build_options
     else:
         model = model_or_diagram
         duration = model.duration if duration is None else duration
-    samples = model.n_samples if samples is None else samples
-    duration = float(duration)
-    if not (np.isfinite(duration) and duration > 0):
-        raise field_error(ParameterError, "duration", duration, "must be positive")
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-        raise field_error(ParameterError, "samples", samples, "must be an integer >= 2")
+    duration, samples = _span(model, duration, samples)
     if not isinstance(model_or_diagram, DmpDiagram):
         time_step = duration / (samples - 1) if integrator in FIXED_STEP else None
         if integrator == THESIS:  # the caller chose samples and duration, not a step: name those
@@ -148,6 +244,17 @@ def _diagram(model_or_diagram, duration, samples, integrator: str, build_options
             build_options = {**build_options, "step": EXACT}
         diagram = build_dmp_diagram(model, duration=duration, time_step=time_step, **build_options)
     return diagram, model, duration, samples
+
+
+def _span(model, duration, samples) -> tuple[float, int]:
+    """``(duration, samples)`` checked, ``samples`` defaulting to the demonstration's count."""
+    samples = model.n_samples if samples is None else samples
+    duration = float(duration)
+    if not (np.isfinite(duration) and duration > 0):
+        raise field_error(ParameterError, "duration", duration, "must be positive")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
+        raise field_error(ParameterError, "samples", samples, "must be an integer >= 2")
+    return duration, int(samples)
 
 
 def _check_thesis_samples(model, duration: float, samples: int) -> None:
@@ -162,7 +269,7 @@ def _check_thesis_samples(model, duration: float, samples: int) -> None:
 
 
 def _logged_root(diagram, names, dt):
-    """``(root, (sink, sizes))``: ``diagram`` inside a root Diagram whose outputs ``names`` are
+    """``(root, sink, sizes)``: ``diagram`` inside a root Diagram whose outputs ``names`` are
     multiplexed into one ``VectorLogSink`` (one publish per sample, not one per output)."""
     builder = DiagramBuilder()
     builder.AddSystem(diagram)
@@ -176,20 +283,7 @@ def _logged_root(diagram, names, dt):
     sink.set_name("log[" + ", ".join(names) + "]")
     root = builder.Build()
     root.set_name("simulate_dmp")
-    return root, (sink, sizes)
-
-
-def _read_logs(simulator, logged, duration, samples):
-    sink, sizes = logged
-    simulator.AdvanceTo(duration)
-    context = simulator.get_context()
-    sink_log = sink.FindLog(context)
-    if sink_log.num_samples() < samples:  # the last publish time rounded past `duration`
-        sink.ForcedPublish(sink.GetMyContextFromRoot(context))
-    data = sink_log.data().T[:samples]
-    ends = np.cumsum(list(sizes.values()))
-    logs = dict(zip(sizes, np.split(data, ends[:-1], axis=1)))
-    return np.asarray(sink_log.sample_times()[:samples]), logs
+    return root, sink, sizes
 
 
 def _sample_by_stepping(simulator, diagram, names, duration, samples):
