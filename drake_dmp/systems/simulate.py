@@ -179,7 +179,7 @@ def _simulate_given(diagram, duration, samples, integrator: str, accuracy: float
                     stats: dict | None):
     """A caller's DmpDiagram, sampled by stepping so that it stays free to be wired into a station
     afterwards (a Diagram can belong to one parent only)."""
-    diagram, model, duration, samples = _diagram(diagram, duration, samples, integrator, {})
+    diagram, _, duration, samples = _diagram(diagram, duration, samples, integrator, {})
     names = _output_names(diagram)
     simulator = Simulator(diagram)
     _configure(simulator, integrator, accuracy, max_step_size)
