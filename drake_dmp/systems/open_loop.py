@@ -4,14 +4,14 @@ With no goal input, no phase stopping and no coupling acceleration the forcing a
 is a function of ``k`` alone.  :func:`open_loop_diagram` tabulates it once per linear part
 (:func:`.exact.step_forcing`: the translation and a ``log_quaternion`` orientation's ``y =
 -gamma``), stacks the parts' exact step maps (:func:`.exact.transformation_matrices`)
-block-diagonally into one discrete ``AffineSystem`` and feeds it from one ``TrajectorySource`` of
-a ``DiscreteTimeTrajectory`` of those values at the steps' times (read only there; cheaper to
-build and to read than a table of the step index or a piecewise polynomial); one
-``VectorLogSink`` samples the state.  The acceleration (:func:`.exact.acceleration_matrices`), the phase (2.5) and
-the orientation (:func:`drake_dmp.dmp.orientation_log.log_motion`) are derived from the samples
-after the run, with the formulas the :class:`~drake_dmp.systems.builder.DmpDiagram`'s systems
-evaluate.  :func:`drake_dmp.systems.simulate.simulate_dmp` runs it for ``integrator="exact"``
-when :func:`covers` says so.
+block-diagonally into one discrete ``AffineSystem``, lifted to :data:`STEPS_PER_UPDATE` steps per
+update (its state the last steps' states), fed by a ``TrajectorySource`` of a
+``DiscreteTimeTrajectory`` (the values at the updates' times only); one ``VectorLogSink`` samples
+the state.  The acceleration (:func:`.exact.acceleration_matrices`), the phase (2.5) and the
+orientation (:func:`drake_dmp.dmp.orientation_log.log_motion`) are derived from the samples after
+the run, with the formulas the :class:`~drake_dmp.systems.builder.DmpDiagram`'s systems evaluate.
+:func:`drake_dmp.systems.simulate.simulate_dmp` runs it for ``integrator="exact"`` when
+:func:`covers` says so.
 """
 
 from __future__ import annotations
@@ -34,6 +34,10 @@ from .common import run_and_read_log
 
 #: How near (in steps) the Simulator's update times must come to ``k dt`` to read step ``k``'s forcing.
 TIME_TOLERANCE = 1e-6
+#: Exact steps per discrete update (the lifted system of :func:`_lifted`): the Simulator's cost per
+#: update hardly grows with the state's size, so a few steps at once cost about one (decisions:
+#: "The open-loop exact step").
+STEPS_PER_UPDATE = 5
 
 
 def covers(model, build_options: dict) -> bool:
@@ -65,19 +69,25 @@ class OpenLoopRun:
     forcing: list          # per part: (samples, 3D) forcing across each step
     goal_rotation: object  # of a log_quaternion orientation
     tau: float
-    duration: float
+    dt: float
     samples: int
+    steps_per_update: int
     simulator: Simulator
     sink: object
 
     def run(self, stats: dict | None = None) -> Trajectory:
         """Simulate from the default context (time 0, the start) and sample the outputs."""
         start = time.perf_counter()
-        t, data = run_and_read_log(self.simulator, self.sink, self.duration, self.samples)
+        m = self.steps_per_update
+        updates = -(-(self.samples - 1) // m)
+        _, data = run_and_read_log(self.simulator, self.sink, updates * m * self.dt, updates + 1)
+        n = data.shape[1] // m
+        # log j holds the states of steps jm - m + 1 ... jm; the first, only the start (its last block)
+        states = np.vstack([data[0, -n:], data[1:].reshape(-1, n)])[:self.samples]
         if stats is not None:
             stats.update(derivative_evaluations=0, steps=0, wall_time=time.perf_counter() - start,
-                         discrete_updates=int(self.simulator.get_num_discrete_updates()))
-        return self._trajectory(t, data)
+                         discrete_updates=int(self.simulator.get_num_discrete_updates()), steps_per_update=m)
+        return self._trajectory(self.dt * np.arange(self.samples), states)
 
     def _trajectory(self, t, data) -> Trajectory:
         model = self.model
@@ -119,30 +129,47 @@ def open_loop_diagram(model, duration: float, samples: int, options: DmpDiagramO
     dt = duration / (samples - 1)
     tau = tau_for(duration, model.phase_horizon)
     parts, goal_rotation = _parts(model, options)
-    forcing, blocks = [], []
-    for part in parts:
-        y0, g, _ = part.state
-        gains = part.dmp.gains
-        forcing.append(exact.step_forcing(part.dmp, part.dmp.scaling_terms(y0, g), tau, dt, samples))
-        blocks.append(exact.transformation_matrices(y0.size, g, tau, gains.alpha_y_dot, gains.alpha_y, dt, False))
-    a = _block_diagonal([b[0] for b in blocks])
-    b = _block_diagonal([b[1] for b in blocks])
-    f0 = np.concatenate([b[2] for b in blocks])
+    blocks = [exact.transformation_matrices(p.state[0].size, p.state[1], tau, p.dmp.gains.alpha_y_dot,
+                                            p.dmp.gains.alpha_y, dt, False) for p in parts]
+    sizes = [b[1].shape[1] for b in blocks]
+    m = STEPS_PER_UPDATE
+    updates = -(-(samples - 1) // m)
+    inputs = np.hstack([exact.step_forcing(p.dmp, p.dmp.scaling_terms(*p.state[:2]), tau, dt, (updates + 1) * m)
+                        for p in parts])
+    a, b, f0 = _lifted(_block_diagonal([b[0] for b in blocks]), _block_diagonal([b[1] for b in blocks]),
+                       np.concatenate([b[2] for b in blocks]), m)
     n = a.shape[0]
     builder = DiagramBuilder()
-    values = np.hstack(forcing)[:, :, None]  # sample k: the inputs of the step starting at k dt
-    table = builder.AddSystem(TrajectorySource(DiscreteTimeTrajectory(list(dt * np.arange(samples)), list(values),
-                                                                      TIME_TOLERANCE * dt)))
+    values = inputs.reshape(updates + 1, -1, 1)  # update j: the inputs of steps jm ... jm + m - 1
+    table = builder.AddSystem(TrajectorySource(DiscreteTimeTrajectory(list(m * dt * np.arange(updates + 1)),
+                                                                      list(values), TIME_TOLERANCE * dt)))
     table.set_name("forcing")
-    linear = builder.AddSystem(AffineSystem(a, b, f0, np.eye(n), np.zeros((n, b.shape[1])), np.zeros(n), dt))
+    linear = builder.AddSystem(AffineSystem(a, b, f0, np.eye(n), np.zeros((n, b.shape[1])), np.zeros(n), m * dt))
     linear.set_name("transformation")
-    linear.configure_default_state(np.concatenate([np.concatenate(p.state[::2]) for p in parts]))
+    start = np.zeros(n)
+    start[n - n // m:] = np.concatenate([np.concatenate(p.state[::2]) for p in parts])
+    linear.configure_default_state(start)
     builder.Connect(table.get_output_port(), linear.get_input_port())
-    sink = LogVectorOutput(linear.get_output_port(), builder, dt)
+    sink = LogVectorOutput(linear.get_output_port(), builder, m * dt)
     sink.set_name("log[state]")
     root = builder.Build()
     root.set_name(options.name)
-    return OpenLoopRun(model, parts, forcing, goal_rotation, tau, duration, samples, Simulator(root), sink)
+    return OpenLoopRun(model, parts, [f[:samples] for f in np.hsplit(inputs[:samples], np.cumsum(sizes)[:-1])],
+                       goal_rotation, tau, dt, samples, m, Simulator(root), sink)
+
+
+def _lifted(a: np.ndarray, b: np.ndarray, f0: np.ndarray, m: int):
+    """``(A, B, f0)`` of ``m`` steps of ``z' = a z + b u + f0`` at once: state the last ``m`` states
+    ``(z_{k-m+1}, ..., z_k)``, input ``(u_k, ..., u_{k+m-1})``, next state ``(z_{k+1}, ..., z_{k+m})``."""
+    n, p = b.shape
+    big_a, big_b, big_f = np.zeros((m * n, m * n)), np.zeros((m * n, m * p)), np.zeros(m * n)
+    from_z, from_u, from_f = np.eye(n), np.zeros((n, m * p)), np.zeros(n)  # z_{k+i} in terms of z_k, u, f0
+    for i in range(m):
+        from_z, from_u, from_f = a @ from_z, a @ from_u, a @ from_f + f0
+        from_u[:, i * p:(i + 1) * p] += b
+        rows = slice(i * n, (i + 1) * n)
+        big_a[rows, (m - 1) * n:], big_b[rows], big_f[rows] = from_z, from_u, from_f
+    return big_a, big_b, big_f
 
 
 def _block_diagonal(blocks: list) -> np.ndarray:

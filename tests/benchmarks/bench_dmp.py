@@ -9,7 +9,9 @@ hits all of them alike instead of spoiling one contender's whole series.
 
 Diagram rows time the Diagram build alone (``build_s``) and ``simulate_dmp(model)`` as a whole
 (``rollout_s``; it builds its own Diagram, because a Drake Diagram can be added to one parent
-only, so ``simulate_dmp`` cannot be handed the same Diagram twice).  A contender whose library
+only, so ``simulate_dmp`` cannot be handed the same Diagram twice).  The exact step's rows come
+twice: ``... cold`` clears ``simulate_dmp``'s kept runs before each call (build, Simulator and
+run: a model's first rollout), the plain row repeats the call (the kept run, reset and run again).  A contender whose library
 is missing or raises keeps its row, with the error text: a table never silently drops one.
 """
 
@@ -103,9 +105,11 @@ EXACT_VARIANTS = {"exact": {}, "exact goal": {"goal_port": True}, "exact phase-s
                   "exact live": {"goal_port": True, "phase_stop_gain": 1.0}}
 
 
-def _simulate(model, integrator, stats, options):
-    from drake_dmp.systems.simulate import simulate_dmp
+def _simulate(model, integrator, stats, options, cold: bool = False):
+    from drake_dmp.systems.simulate import clear_cache, simulate_dmp
 
+    if cold:  # the first call for this model and options: builds the Diagram and its Simulator
+        clear_cache()
     kw = {} if integrator is None else {"integrator": integrator}
     return simulate_dmp(model, bc.DURATION, bc.N_SAMPLES, stats=stats, **kw, **options)
 
@@ -127,11 +131,13 @@ def _diagram_contenders(section, n, model, integrators, err_fn, exact=()):
                              err_fn, fit_key="build_s", stats=stats))
     continuous = {}
     for name in exact:
-        stats = {}
-        out.append(Contender(section, "drake-dmp", "diagram " + name, n, lambda m=model: m,
-                             lambda m, s=stats, o=EXACT_VARIANTS[name]: _simulate(m, "exact", s, o),
-                             lambda tr, m=model: {**err_fn(tr), **_vs_continuous(m, tr, continuous)},
-                             time_fit=False, stats=stats))
+        for cold in (True, False):
+            stats = {}
+            out.append(Contender(section, "drake-dmp", "diagram " + name + (" cold" if cold else ""), n,
+                                 lambda m=model: m,
+                                 lambda m, s=stats, o=EXACT_VARIANTS[name], c=cold: _simulate(m, "exact", s, o, c),
+                                 lambda tr, m=model: {**err_fn(tr), **_vs_continuous(m, tr, continuous)},
+                                 time_fit=False, stats=stats))
     return out
 
 

@@ -115,8 +115,9 @@ def _diagram_goals(rows, section: str, dur) -> list[dict]:
     for n in sorted({r["n"] for r in rows if r.get("duration") == dur}):
         api = next((r for r in rows if r["section"] == section and r["n"] == n and r.get("duration") == dur
                     and r["library"] == "drake-dmp" and r["variant"].startswith("api") and "error" not in r), None)
-        for variant, target in (("diagram exact", 3.0), ("diagram exact live", 10.0),
-                                ("diagram exact phase-stop", 10.0)):
+        for variant, target in [(v + cold, t) for v, t in (("diagram exact", 3.0), ("diagram exact live", 10.0),
+                                                           ("diagram exact phase-stop", 10.0))
+                                for cold in (" cold", "")]:
             row = next((r for r in rows if r["section"] == section and r["n"] == n and r.get("duration") == dur
                         and r["variant"] == variant), None)
             if row is None or api is None:
@@ -124,9 +125,11 @@ def _diagram_goals(rows, section: str, dur) -> list[dict]:
             val = _ratio(row.get("rollout_s"), api.get("rollout_s")) if "error" not in row else None
             err = max(row.get("max_vs_rk", float("inf")), row.get("rot_max_vs_rk", 0.0)) if val is not None else None
             note = "" if err is None else f"max error vs the continuous solution {err:.1e} (goal <= 1e-6)"
-            steps = (row.get("integrator_stats") or {}).get("discrete_updates")
+            stats = row.get("integrator_stats") or {}
+            steps = stats.get("discrete_updates", 0) * stats.get("steps_per_update", 1)
             if val is not None and steps:  # what the time is made of: the Simulator's steps
-                note += f"; {row['rollout_s'] / steps * 1e6:.0f} us per step incl. the build, api {api['rollout_s'] * 1e3:.2f} ms"
+                what = "incl. the build" if variant.endswith(" cold") else "of the kept run"
+                note += f"; {row['rollout_s'] / steps * 1e6:.0f} us per step {what}, api {api['rollout_s'] * 1e3:.2f} ms"
             out.append({"goal": f"{section} {variant} n={n}{_on(dur)} vs {api['variant']}",
                         "target": f"time/api <= {target:.0f}, error <= 1e-6", "value": val,
                         "met": None if val is None else bool(val <= target and err <= 1e-6), "note": note})
