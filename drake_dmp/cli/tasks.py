@@ -25,6 +25,9 @@ DEMO_START_OFFSET = (0.015, -0.01, 0.01, 0.0, 0.0, np.radians(4.0))  # the demo'
 WORKER_BYTES = 400e6  # a sweep worker process: Python, pydrake and one station simulation
 CASE_BYTES = 4e3  # a sweep case and its result row; a seed is up to 4 tasks x 5 sets of them
 
+WHOLE_DMP_HELP = ("run a push task from a perturbed start (--start-offset) as the thesis does, one DMP of the "
+                  "whole demonstration, instead of the segment DMPs re-targeted at the scene's waypoints")
+
 #: ``demo``'s video: width, height (pixels) and frame rate, small enough to add little to its runtime
 #: (decisions: "Videos of a run").
 DEMO_VIDEO = (480, 360, 12.0)
@@ -77,7 +80,7 @@ def simulate_command(args) -> int:
     meshcat, plans = _meshcat(args, np.asarray(demo.positions), pert), []
     with _video(args.video, camera) as video:
         out = execute(args.task, scenario, model, demo, pert, meshcat=meshcat, html=args.html, segments=segments,
-                      coupling=args.phase_stop, video=video, avoid=not args.no_avoid,
+                      coupling=args.phase_stop, video=video, avoid=not args.no_avoid, whole_dmp=args.whole_dmp,
                       on_plan=None if meshcat is None else _plan_shower(args, meshcat, demo, pert, plans))
     if video is not None:
         _say(f"wrote {video.path} ({video.frames} frames, {video.camera.width}x{video.camera.height} "
@@ -265,11 +268,13 @@ def validate_command(args) -> int:
             raise ParameterError(f"--out={args.out}: contradicts --resume={args.resume} (a resumed sweep "
                                  "writes into its own directory)")
         cases = reopen(out, {"tasks": args.tasks, "sets": args.sets, "seeds": args.seeds,
-                             "phase_stop": args.phase_stop or None, "avoid": False if args.no_avoid else None})
+                             "phase_stop": args.phase_stop or None, "avoid": False if args.no_avoid else None,
+                             "whole_dmp": args.whole_dmp or None})
     else:
         out = Path(args.out or "validation")
         params = SweepParams(tuple(args.tasks or TASKS), tuple(args.sets) if args.sets else None,
-                             3 if args.seeds is None else args.seeds, args.phase_stop, avoid=not args.no_avoid)
+                             3 if args.seeds is None else args.seeds, args.phase_stop, avoid=not args.no_avoid,
+                             whole_dmp=args.whole_dmp)
         cases = prepare(out, params, say=_say)
     rows = run_pending(out, cases, workers=args.workers, scheduler=args.scheduler, say=_say)
     print(markdown(summarize(rows)))
@@ -306,6 +311,7 @@ def add_parsers(sub) -> None:
     s.add_argument("--json", action="store_true", help="print one JSON object with the outcome")
     s.add_argument("--phase-stop", action="store_true",
                    help="couple the tracking error into the DMP's phase (Ijspeert et al. 2013 phase stopping)")
+    s.add_argument("--whole-dmp", action="store_true", help=WHOLE_DMP_HELP)
     s.set_defaults(handler=simulate_command)
 
     d = sub.add_parser("demo", help="the main job: record, learn and replay push-one on the default scene")
@@ -326,4 +332,5 @@ def add_parsers(sub) -> None:
                    help="continue the sweep in DIR: run only the cases not yet in DIR/results.csv")
     v.add_argument("--phase-stop", action="store_true", help="run every case with phase stopping (see simulate)")
     v.add_argument("--no-avoid", action="store_true", help="run every case without obstacle coupling (see simulate)")
+    v.add_argument("--whole-dmp", action="store_true", help="run every case with --whole-dmp (see simulate)")
     v.set_defaults(handler=validate_command)

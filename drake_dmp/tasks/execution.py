@@ -3,7 +3,8 @@
 The thesis's execution (3.2): one DMP learned on the whole demonstration, its Drake Diagram wired
 with ``dmp.pose`` into the arm's differential IK, simulated with contact; the start is the robot's
 (possibly perturbed) initial endpoint pose, the goal the demonstrated one (moved with the cube for
-``reach``).  With ``coupling`` the tracking error feeds ``dmp.coupling`` (phase stopping, Ijspeert
+``reach``).  A push task from a perturbed start runs the sequenced segment DMPs instead, the first
+from that start (the thesis's whole DMP with ``whole_dmp``).  With ``coupling`` the tracking error feeds ``dmp.coupling`` (phase stopping, Ijspeert
 et al. 2013).  A perturbed placement is one override of the scenario; the DMP runs in the thesis's
 discrete mode, two steps per diff-IK period, with only the task arm active.  A perturbation's
 ``move`` moves the cube (reach: the plant's cube is set elsewhere mid-run) or the target area
@@ -252,7 +253,9 @@ class ExecutionOptions:
     the sequenced segments), e.g. to draw them; ``playback``: a DMP nothing is coupled to (no
     phase stopping, obstacle coupling or moving goal) in the discrete mode runs as its own
     fixed-step rollout (:class:`~drake_dmp.systems.playback.DmpPlayback`, the same poses) instead
-    of as a Diagram beside the plant.
+    of as a Diagram beside the plant; ``whole_dmp``: a push task from a perturbed start runs the
+    thesis's one whole-demonstration DMP instead of the sequenced segment DMPs (see
+    :func:`runs_sequenced`).
     """
 
     shove: tuple | None = None
@@ -267,6 +270,7 @@ class ExecutionOptions:
     avoid_gains: dict | None = None
     on_plan: object = None
     playback: bool = True
+    whole_dmp: bool = False
 
 
 @dataclass
@@ -288,9 +292,10 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
             options: ExecutionOptions | None = None, **option_fields) -> Outcome:
     """Run ``model`` (learned on ``demo``, recorded on ``scenario``) under ``perturbation``.
 
-    With the demonstration's ``segments`` and a moved scene (or for pick-place, whose gripper acts
-    between segments) the motion is the sequence of re-targeted segment DMPs of ``sequence.py``;
-    otherwise the whole-demonstration DMP's Diagram, as the thesis does.
+    With the demonstration's ``segments`` and a moved scene, a push task's perturbed start, or for
+    pick-place, whose gripper acts between segments, the motion is the sequence of re-targeted
+    segment DMPs of ``sequence.py`` (:func:`runs_sequenced`); otherwise the whole-demonstration
+    DMP's Diagram, as the thesis does.
 
     Parameters
     ----------
@@ -325,10 +330,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     gains = AVOID_GAINS if opts.avoid_gains is None else opts.avoid_gains
     avoiding = opts.avoid and (bool(setup.run_scenario.obstacles)
                                or (spec(task).n_cubes > 1 and gains.get("cubes") is not None))
-    # a moved target re-plans the segments; with obstacles pick-place runs the whole-demonstration
-    # DMP (it takes the coupling), its gripper acting at the demonstrated segment ends
-    sequenced = bool(opts.segments) and (pert.moves_scene or (pert.move is not None and task != "reach")
-                                         or (task == "pick-place" and not avoiding))
+    sequenced = runs_sequenced(task, pert, opts, avoiding, bool(setup.run_scenario.obstacles))
     warnings = start_warnings(demo, probe.endpoint_pose(), side, setup.scenario)
     warnings += path_warnings(task, pert, opts.segments, sequenced, opts.coupling)
     if avoiding and sequenced and setup.run_scenario.obstacles:
@@ -356,6 +358,33 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     out.sim_seconds, out.wall_seconds, out.log, out.diagram = float(run.t[-1]), wall, run, rig.diagram
     out.warnings = warnings
     return out
+
+
+#: The tasks that run from a perturbed start as the sequenced segment DMPs (unless
+#: ``ExecutionOptions.whole_dmp``): their pushes need the tool on the cube's face centre line,
+#: which the whole-demonstration DMP misses by part of the start offset (decisions: "Push tasks
+#: from a perturbed start run the sequenced segment DMPs").
+SEQUENCED_STARTS = ("push-one", "push-two")
+
+
+def runs_sequenced(task: str, pert: Perturbation, opts: ExecutionOptions, avoiding: bool,
+                   obstacles: bool) -> bool:
+    """Whether ``execute`` runs the sequenced segment DMPs (else the whole-demonstration DMP).
+
+    It needs the demonstration's segments; then a moved scene re-plans them, pick-place runs them
+    (its gripper acts between segments) unless it avoids something (the whole DMP takes the
+    coupling, its gripper acting at the demonstrated segment ends), and a push task starting away
+    from the demonstrated start runs them unless ``opts.whole_dmp``, phase stopping or obstacles
+    ask for the whole DMP, the one that takes the coupling.
+    """
+    if not opts.segments:
+        return False
+    if pert.moves_scene or (pert.move is not None and task != "reach"):
+        return True
+    if task == "pick-place":
+        return not avoiding
+    return (task in SEQUENCED_STARTS and any(pert.start_offset) and not opts.whole_dmp
+            and not opts.coupling and not obstacles)
 
 
 def _setup(task: str, scenario, demo, pert: Perturbation) -> _Setup:
@@ -576,7 +605,7 @@ def run_case(case) -> dict:
     model = DmpModel.from_dict(json.loads(inputs.model_json))
     segments = list(inputs.segments) if inputs.segments is not None else None
     out = execute(case.task, scenario, model, inputs.demo, case.perturbation, segments=segments,
-                  coupling=case.coupling, avoid=case.avoid)
+                  coupling=case.coupling, avoid=case.avoid, whole_dmp=case.whole_dmp)
     row = {"task": case.task, "set": case.set, "seed": case.seed, **out.as_json()}
     row.pop("cubes", None)
     row.pop("cube_slots", None)

@@ -38,7 +38,8 @@ _NUMBERS = ("cube_error_max", "cube_error_mean", "reach_position_error", "reach_
 @dc.dataclass(frozen=True)
 class SweepParams:
     """What fixes a sweep's cases: its tasks, sets (None: all), seeds, phase stopping, the seed of
-    the recorded demonstrations, the scenario they were recorded in and the obstacle coupling."""
+    the recorded demonstrations, the scenario they were recorded in, the obstacle coupling and
+    whether push tasks run from perturbed starts as the whole-demonstration DMP."""
 
     tasks: tuple
     sets: tuple | None = None
@@ -47,6 +48,7 @@ class SweepParams:
     demo_seed: int = 0
     scenario: str = "default"
     avoid: bool = True
+    whole_dmp: bool = False
 
     def plan(self) -> list[tuple[str, str, int]]:
         return plan(self.tasks, self.sets, self.seeds)
@@ -111,7 +113,8 @@ def _cases(out: Path, params: SweepParams, triples) -> list[Case]:
         segments = load_segments(f"{demo_path}.segments.json")
         inputs[task] = TaskInputs(task, (out / "models" / f"{task}.json").read_text(),
                                   load_demonstration(demo_path), tuple(segments) if segments else None, text)
-    return make_cases(triples, inputs, scenario, coupling=params.phase_stop, avoid=params.avoid)
+    return make_cases(triples, inputs, scenario, coupling=params.phase_stop, avoid=params.avoid,
+                      whole_dmp=params.whole_dmp)
 
 
 def run_pending(out, cases: list[Case], workers: int | None = None, scheduler: str | None = None,

@@ -80,6 +80,7 @@ class Case:
     perturbation: Perturbation
     coupling: bool = False  # phase stopping (Ijspeert et al. 2013), ``--phase-stop``
     avoid: bool = True      # obstacle coupling; ``--no-avoid`` turns it off
+    whole_dmp: bool = False  # push tasks from a perturbed start as the thesis's whole DMP, ``--whole-dmp``
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -117,7 +118,7 @@ def plan(tasks: Iterable[str], sets: Iterable[str] | None, seeds: int) -> list[t
 
 
 def make_cases(triples: Iterable[tuple[str, str, int]], inputs: dict[str, TaskInputs], scenario,
-               coupling: bool = False, avoid: bool = True) -> list[Case]:
+               coupling: bool = False, avoid: bool = True, whole_dmp: bool = False) -> list[Case]:
     """The cases of ``triples``, each drawing its perturbation on the task's scene of ``scenario``.
 
     ``inputs`` maps each task to its :class:`TaskInputs`; the start perturbation's Euler ranges
@@ -137,7 +138,7 @@ def make_cases(triples: Iterable[tuple[str, str, int]], inputs: dict[str, TaskIn
             pert = draw(s, task, seed, geometry, euler_range_deg=euler, side=side, path=path)
         except ParameterError as exc:  # this scene has no such perturbation: an infeasible case
             pert = Perturbation(s, seed, notes={"infeasible": str(exc)})
-        cases.append(Case(task, s, seed, inputs[task], pert, coupling, avoid))
+        cases.append(Case(task, s, seed, inputs[task], pert, coupling, avoid, whole_dmp))
     return cases
 
 

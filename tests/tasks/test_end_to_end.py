@@ -1,6 +1,6 @@
 """Full contact simulations: record a scripted demonstration, learn, execute, judge.
 
-Budget: about 2-3 minutes on 2 cores (push-one twice, reach a few times).
+Budget: about 3 minutes on 2 cores (push-one a few times, reach a few times).
 """
 
 import numpy as np
@@ -94,6 +94,22 @@ def test_push_one_at_a_placement_never_demonstrated(push_one, scenario):
     assert out.success, out.reason
     assert out.cubes[0].error_xy < 0.02
     _assert_plan_is_tracked(plans, out)  # the sequenced segments' samples
+
+
+def test_push_one_from_a_perturbed_start_lands_in_its_slot(push_one, scenario):
+    """The sweep's start seed 2, a start the whole-demonstration DMP carries off the cube's face
+    centre line: the sequenced segment DMPs push the cube to within 5 mm of its slot, unturned."""
+    from drake_dmp.tasks.validate import make_cases, task_inputs
+
+    rec, model, _ = push_one
+    (case,) = make_cases([("push-one", "start", 2)], {"push-one": task_inputs("push-one", model, rec.demo,
+                                                                               rec.segments, scenario)}, scenario)
+    out = execute("push-one", scenario, model, rec.demo, case.perturbation, segments=rec.segments)
+    assert out.success, out.reason
+    assert out.cubes[0].error_xy < 0.005
+    R = out.log.cubes[out.cubes[0].name].orientations
+    turn = np.degrees(np.arctan2(*(R[-1] @ R[0].T)[[1, 0], 0]))
+    assert abs(turn) < 5.0  # pushed square on: the cube does not spin
 
 
 @pytest.mark.parametrize("task", ["push-two", "pick-place"])

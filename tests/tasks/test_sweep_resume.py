@@ -35,6 +35,8 @@ def test_resume_refuses_contradicting_arguments(local_sweep, capsys, tmp_path):
     assert "\n" not in err and "--seeds=5" in err and "seeds=3" in err
     assert main(["validate", "--resume", str(folder), "--tasks", "reach", "--sets", "corners"]) == 2
     assert "--sets=corners" in capsys.readouterr().err
+    assert main(["validate", "--resume", str(folder), "--whole-dmp"]) == 2
+    assert "--whole-dmp=True" in capsys.readouterr().err
     # the same arguments are no contradiction: nothing left to run
     assert main(["validate", "--resume", str(folder), *SWEEP]) == 0
     assert (folder / "results.csv").read_text() == before
