@@ -4,12 +4,13 @@ The thesis's execution (3.2): one DMP learned on the whole demonstration, its Dr
 with ``dmp.pose`` into the arm's differential IK, simulated with contact; the start is the robot's
 (possibly perturbed) initial endpoint pose, the goal the demonstrated one (moved with the cube for
 ``reach``).  A push task from a perturbed start runs the sequenced segment DMPs instead, the first
-from that start (the thesis's whole DMP with ``whole_dmp``).  With ``coupling`` the tracking error feeds ``dmp.coupling`` (phase stopping, Ijspeert
-et al. 2013).  A perturbed placement is one override of the scenario; the DMP runs in the thesis's
-discrete mode, two steps per diff-IK period, with only the task arm active.  A perturbation's
-``move`` moves the cube (reach: the plant's cube is set elsewhere mid-run) or the target area
-(the sequenced segments) during the run, and the DMP's goal input follows it through the goal
-filter of :mod:`.moving`; the run is judged against the scene after the move.
+from that start (the thesis's whole DMP with ``whole_dmp``).  With ``coupling`` the tracking
+error feeds ``dmp.coupling`` (phase stopping, Ijspeert et al. 2013).  A perturbed placement is
+one override of the scenario; the DMP runs in the thesis's discrete mode, two steps per diff-IK
+period, with only the task arm active.  A perturbation's ``move`` moves the cube (reach: the
+plant's cube is set elsewhere mid-run) or the target area (the sequenced segments) during the
+run, and the DMP's goal input follows it through the goal filter of :mod:`.moving`; the run is
+judged against the scene after the move.
 """
 
 from __future__ import annotations

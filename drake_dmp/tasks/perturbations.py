@@ -11,7 +11,8 @@ seed gives the same case):
     (:data:`FIXED_CASES`) whatever its ``--seeds``.
 ``start``
     the initial endpoint pose perturbed by up to 50 % of the cube's size along each axis and 5 deg
-    about each Euler angle (thesis 3.2.3, last paragraph);
+    about each Euler angle (thesis 3.2.3, last paragraph); the push tasks run it as the sequenced
+    segment DMPs, the first from the perturbed start (``execution.runs_sequenced``);
 ``start30``
     the same with up to 30 deg for the Euler components that barely change in the demonstration
     (ibid.).  From the shipped scenes' ``ready`` pose every start of both sets is within reach
