@@ -27,7 +27,7 @@ from ..dmp.learn import fit
 from ..dmp.model import DmpModel
 from ..dmp.phase import tau_for
 from ..errors import ParameterError, UnreachableGoalError, field_error
-from ..station.ik import arm_ik_guesses
+from ..station.ik import arm_ik_guesses, connected_arm_ik
 from ..station.scenario import (
     apply_overrides,
     box_obstacles,
@@ -225,14 +225,15 @@ def command_dmp(model, X0: RigidTransform, goal, R_goal, scenario, coupling: boo
 
 
 def start_configuration(probe, start_offset) -> np.ndarray:
-    """The task arm's angles at the initial endpoint pose moved by ``start_offset`` (see :func:`offset_pose`).
+    """The task arm's angles at the initial endpoint pose moved by ``start_offset`` (see :func:`offset_pose`),
+    in a configuration connected to the initial one (:func:`~drake_dmp.station.ik.connected_arm_ik`,
+    with the station's further guesses :func:`~drake_dmp.station.ik.arm_ik_guesses`).
 
-    The IK solution nearest the initial angles; when the local solve from them fails, the
-    station's further guesses (:func:`~drake_dmp.station.ik.arm_ik_guesses`) are tried.  Raises
-    :class:`UnreachableGoalError` when no configuration within the joint limits reaches the pose.
+    Raises :class:`UnreachableGoalError` when no configuration within the joint limits reaching
+    the pose is connected to the initial one: from those the task's motion cannot be followed.
     """
-    return probe.solve_ik(offset_pose(probe.endpoint_pose(), start_offset), probe.initial_arm(),
-                          guesses=arm_ik_guesses(probe.station, probe.side))
+    return connected_arm_ik(probe.station, probe.side, offset_pose(probe.endpoint_pose(), start_offset),
+                            guesses=arm_ik_guesses(probe.station, probe.side))
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,10 @@ seed gives the same case):
     about each Euler angle (thesis 3.2.3, last paragraph);
 ``start30``
     the same with up to 30 deg for the Euler components that barely change in the demonstration
-    (ibid.).  From the shipped scenes' ``ready`` pose every start of both sets is within reach
-    (``tests/tasks/test_start_poses.py``); a start no IK reaches (another scene's initial pose)
+    (ibid.).  A start is executed from the configuration the arm reaches it in from the initial
+    one by a continuous motion; one it cannot reach that way (from the shipped scenes' ``ready``
+    pose: the tool tipped forward and outward by some 30 deg, e.g. roll -20 deg and pitch -26 deg
+    for the right arm, the wrist pushed into the shoulder; ``tests/tasks/test_start_poses.py``)
     is reported by execute as infeasible, not as a DMP failure.
 ``placement``
     cubes and target where the demonstration never put them (beyond the thesis), executed by

@@ -4,8 +4,12 @@ For each task on the default scene, the start-pose offsets of a grid over the se
 3.2.3: +-50 % of the cube size on each axis, +-5 deg on each Euler angle, +-30 deg on the angles
 that barely change in the demonstration): the 64 corners of the box plus seeded uniform samples
 inside it.  Each offset is checked with the start-pose IK
-that ``execute`` uses (:func:`drake_dmp.tasks.execution.start_configuration`); the result is the
-feasible fraction per task and set.  No simulation: the Euler ranges that decide 5 or 30 deg are
+that ``execute`` uses (:func:`drake_dmp.tasks.execution.start_configuration`: the pose reached
+from the initial configuration by a continuous motion); the result is the feasible fraction per
+task and set.  A start it misses is also solved from the IK's further guesses
+(:func:`drake_dmp.station.ik.arm_ik_guesses`): ``other_branch`` counts the starts only such a
+configuration reaches (the arm folded at its limits, from where the tasks' motions cannot be
+followed: the feasibility such a check reported before).  No simulation: the Euler ranges that decide 5 or 30 deg are
 the scripted operator's commanded signal's (the recorded demonstration follows it within the
 tremor, well below the 15 deg threshold's margin).
 
@@ -66,8 +70,9 @@ def offsets(half: np.ndarray, samples: int, seed: int = 0) -> np.ndarray:
 def feasibility(task: str, set_name: str, scenario, samples: int = 64, seed: int = 0) -> dict:
     """Feasible fraction of the grid's starts for ``task`` and ``set_name``, with the failing offsets."""
     from drake_dmp.errors import UnreachableGoalError
+    from drake_dmp.station.ik import arm_ik_guesses
     from drake_dmp.tasks.demonstrator import task_arm
-    from drake_dmp.tasks.execution import start_configuration
+    from drake_dmp.tasks.execution import offset_pose, start_configuration
     from drake_dmp.tasks.rig import build_rig
     from drake_dmp.tasks.scene import task_scene
 
@@ -83,11 +88,20 @@ def feasibility(task: str, set_name: str, scenario, samples: int = 64, seed: int
             ok[i] = True
         except UnreachableGoalError:
             pass
+    seconds = (time.perf_counter() - t0) / len(grid)
+    guesses = arm_ik_guesses(probe.station, probe.side)
+    other = 0
+    for off in grid[~ok]:
+        try:
+            probe.solve_ik(offset_pose(probe.endpoint_pose(), off), guesses=guesses)
+            other += 1
+        except UnreachableGoalError:
+            pass
     n_c = 64
-    return {"task": task, "set": set_name, "n": len(grid), "feasible": int(ok.sum()),
+    return {"task": task, "set": set_name, "n": len(grid), "feasible": int(ok.sum()), "other_branch": other,
             "fraction": float(ok.mean()), "corners_feasible": int(ok[:n_c].sum()), "corners": n_c,
             "half_widths": [round(float(v), 4) for v in half],
-            "seconds_per_start": (time.perf_counter() - t0) / len(grid),
+            "seconds_per_start": seconds,
             "failing": [[round(float(v), 4) for v in off] for off in grid[~ok]]}
 
 
@@ -101,11 +115,12 @@ def starts(tasks=TASKS, sets=SETS, samples: int = 64, seed: int = 0) -> dict:
 
 
 def table(rows) -> str:
-    head = ("| task | set | feasible | fraction | corners | ms / start |\n"
-            "|---|---|---|---|---|---|\n")
+    head = ("| task | set | feasible | fraction | corners | only another branch reaches | ms / start |\n"
+            "|---|---|---|---|---|---|---|\n")
     return head + "\n".join(
         f"| {r['task']} | {r['set']} | {r['feasible']}/{r['n']} | {100 * r['fraction']:.0f} % "
-        f"| {r['corners_feasible']}/{r['corners']} | {1000 * r['seconds_per_start']:.0f} |" for r in rows) + "\n"
+        f"| {r['corners_feasible']}/{r['corners']} | {r['other_branch']} "
+        f"| {1000 * r['seconds_per_start']:.0f} |" for r in rows) + "\n"
 
 
 def main(argv=None) -> int:
