@@ -132,28 +132,10 @@ def approach_arm_ik(station, side: str, X_WE: RigidTransform, q_seed: np.ndarray
     farther guesses can land in another branch (e.g. the shoulder raised past vertical and the
     elbow folded) from which the arm cannot follow the motion that starts there; this path stays
     in ``q_seed``'s branch (decisions: "A start is reached from the initial configuration").
-
-    Parameters
-    ----------
-    station
-        The station (its controller plant and initial configuration ``q0``).
-    side
-        ``"left"`` or ``"right"``.
-    X_WE
-        The endpoint pose in world.
-    q_seed
-        Baxter's full q where the motion starts (default: the initial configuration); the other
-        joints stay at its values.
-    steps
-        Local solves along the path.
-    position_tol, angle_tol
-        Tolerances [m] and [rad] of every pose on the path.
-
-    Returns
-    -------
-    numpy.ndarray
-        The 7 arm angles.  Raises :class:`UnreachableGoalError` when a pose on the path has no
-        configuration within the joint limits near the last one.
+    ``station``, ``side`` and ``X_WE`` as in :func:`solve_arm_ik`; ``q_seed`` is Baxter's full q
+    where the motion starts (default: the initial configuration; the other joints keep its
+    values); the tolerances hold at every pose on the path.  Raises :class:`UnreachableGoalError`
+    when a pose on the path has no configuration within the joint limits near the last one.
     """
     plant, baxter = station.controller_plant, station.controller_baxter
     q_seed = station.q0 if q_seed is None else np.asarray(q_seed, dtype=float)
