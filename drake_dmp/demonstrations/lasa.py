@@ -18,7 +18,6 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
-from scipy.io import loadmat
 
 from ..errors import DemonstrationError, field_error
 from .types import Demonstration
@@ -73,6 +72,8 @@ def load(shape: str) -> list[Demonstration]:
     if shape not in names:
         raise field_error(DemonstrationError, "shape", shape,
                           f"not a LASA handwriting shape; one of: {', '.join(names)}")
+    from scipy.io import loadmat  # on first use (decisions: start-up)
+
     demos = loadmat(data_dir() / f"{shape}.mat")["demos"][0]
     out = []
     for i, entry in enumerate(demos):

@@ -36,8 +36,6 @@ import functools
 import math
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.spatial.transform import Rotation
 
 from ..errors import ParameterError, field_error
 from . import dynamics, rotations, so3
@@ -131,6 +129,8 @@ def _etd(o, t, tau, state, integration, force):
         fine_forcing = None
     if z is None:
         raise _full_turn_error(o, r0, rg, "etd", n_sub)
+    from scipy.spatial.transform import Rotation  # on first use (decisions: start-up)
+
     return Rotation.from_rotvec(z[:, :3]).as_matrix() @ rg, z[:, 3:6]  # R = exp(-[gamma]x) R_g, e = -gamma
 
 
@@ -146,6 +146,8 @@ def _rk4(o, t, tau, state, integration, force):
                          o.kind == "matrix")[::n_sub]
     except _FullTurn:
         raise _full_turn_error(o, r0, rg, "rk4", n_sub) from None
+    from scipy.spatial.transform import Rotation  # on first use (decisions: start-up)
+
     return Rotation.from_rotvec(-gam[:, :3]).as_matrix() @ rg, gam[:, 3:]
 
 
@@ -422,6 +424,8 @@ def _rk(o, t, tau, state, integration, force):
         acc = dynamics.transformation_acceleration(err, w, f, tau, gains.alpha_y_dot, gains.alpha_y)
         return np.concatenate([head, acc])
 
+    from scipy.integrate import solve_ivp  # on first use (decisions: start-up)
+
     s0 = np.concatenate([q0 if quat else r0.reshape(-1), w0])
     sol = solve_ivp(rhs, (t[0], t[-1]), s0, method="DOP853", t_eval=t, rtol=1e-11, atol=1e-12)
     if quat:
@@ -453,6 +457,8 @@ def axes_rollout(o, t, tau, state, integration: Integration = DEFAULT_INTEGRATIO
         angles.append(y[:, 0])
         rates.append(v[:, 0])
     angles, rates = np.stack(angles, -1), np.stack(rates, -1)
+    from scipy.spatial.transform import Rotation  # on first use (decisions: start-up)
+
     return Rotation.from_euler("ZYX", angles).as_matrix(), omega_from_euler_rates(angles, rates)
 
 

@@ -24,7 +24,6 @@ demonstration's ``omega``.  The Drake Diagram builds it the same way: a Transfor
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from . import so3
 from .translation import DEFAULT_INTEGRATION, Integration, translation_rollout
@@ -49,6 +48,8 @@ def log_quaternion_rollout(o, t, tau, state, integration: Integration = DEFAULT_
 def log_motion(rg, y, v) -> tuple[np.ndarray, np.ndarray]:
     """``(R, omega)`` of log states ``y``, ``v = y'`` (``(T, 3)`` each) towards the goal ``rg``:
     ``R = exp([y]x) R_g``, ``omega = -J_r(gamma) gamma'`` with ``gamma = -y``."""
+    from scipy.spatial.transform import Rotation  # on first use (decisions: start-up)
+
     return Rotation.from_rotvec(y).as_matrix() @ rg, so3.omega_from_log_error_rate(-y, -v)
 
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..errors import DemonstrationError, field_error
 from .so3 import matrix_to_euler_zyx
@@ -26,6 +25,8 @@ def quat_to_matrix(q) -> np.ndarray:
         return np.array([[1.0 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y)],
                          [s * (x * y + w * z), 1.0 - s * (x * x + z * z), s * (y * z - w * x)],
                          [s * (x * z - w * y), s * (y * z + w * x), 1.0 - s * (x * x + y * y)]])
+    from scipy.spatial.transform import Rotation  # on first use (decisions: start-up)
+
     return Rotation.from_quat(q.reshape(-1, 4), scalar_first=True).as_matrix().reshape(q.shape[:-1] + (3, 3))
 
 
@@ -33,6 +34,8 @@ def matrix_to_quat(r) -> np.ndarray:
     """Rotation matrices ``(..., 3, 3)`` -> unit quaternions ``(w, x, y, z)`` with ``w >= 0``."""
     r = np.asarray(r, dtype=float)
     if r.shape != (3, 3):
+        from scipy.spatial.transform import Rotation  # on first use (decisions: start-up)
+
         q = Rotation.from_matrix(r.reshape(-1, 3, 3), assume_valid=True).as_quat(scalar_first=True)
         return np.where(q[:, :1] < 0, -q, q).reshape(r.shape[:-2] + (4,))
     (a, b, c), (d, e, f), (g, h, i) = r.tolist()  # Shepperd: the largest of 4w^2, 4x^2, ... first

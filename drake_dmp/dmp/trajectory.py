@@ -10,8 +10,6 @@ log and the learner's targets use one formula.
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import CubicSpline
-from scipy.spatial.transform import Rotation, Slerp
 
 from ..errors import ParameterError, field_error
 from . import derivatives, rotations
@@ -246,6 +244,8 @@ class PoseTrajectory:
             if a.ndim != 2 or a.shape[1] != 3:
                 raise field_error(cls._error, "angles", a.shape, "must be (T, 3)")
             cls._check_finite(a, "angles")
+            from scipy.spatial.transform import Rotation  # on first use (decisions: start-up)
+
             r = Rotation.from_euler("ZYX", a).as_matrix()
         return cls(t, positions, r, position_columns, name)
 
@@ -298,6 +298,9 @@ class PoseTrajectory:
         n = self.n_samples if n_samples is None else n_samples
         if int(n) != n or n < 3:
             raise field_error(ParameterError, "n_samples", n_samples, "must be an integer >= 3")
+        from scipy.interpolate import CubicSpline  # on first use (decisions: start-up)
+        from scipy.spatial.transform import Rotation, Slerp
+
         t_new = np.linspace(self._t[0], self._t[-1], int(n))
         p = None if self._positions is None else CubicSpline(self._t, self._positions, axis=0)(t_new)
         r = None

@@ -15,7 +15,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..errors import ParameterError, field_error
 from . import dynamics
@@ -272,6 +271,8 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
                                                                                          coupling, dt)
         y, v = z[:, 0] + g, z[:, 1]
     elif method == "rk":
+        from scipy.integrate import solve_ivp  # on first use (decisions: start-up)
+
         dim = p.dim
 
         def rhs(time, s):
