@@ -156,6 +156,16 @@ def test_fit_and_rollout_do_not_load_pydrake(fitted, tmp_path):
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip().splitlines()[-1] == "[]"
 
+
+def test_parser_does_not_load_scipy():
+    """The dmp layer imports scipy inside the functions that call it: building the parser (every
+    command's launch, ``--help``) loads neither scipy nor pydrake."""
+    script = ("import sys; from drake_dmp.cli import build_parser; build_parser(); "
+              "print(sorted({m.split('.')[0] for m in sys.modules} & {'scipy', 'pydrake', 'matplotlib'}))")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "[]"
+
 # --- bad input -------------------------------------------------------------------------------
 GOOD_ROWS = "0,0,0,0\n0.5,0.5,0.2,0.1\n1,1,0.3,0.4\n1.5,1.2,0.5,0.9\n"
 BAD_DEMOS = {

@@ -1,7 +1,8 @@
 """Rotation data at the package's boundary: conversions, checks, sequences and angle helpers.
 
 Quaternions are ``(w, x, y, z)`` here, as in Drake; scipy's ``Rotation`` (``(x, y, z, w)``) is
-called with ``scalar_first=True``.  Arrays go through scipy; one quaternion or matrix takes a
+called with ``scalar_first=True``.  Arrays go through scipy (imported by the first such call, as
+in the whole dmp layer: the cli starts without scipy); one quaternion or matrix takes a
 plain-float formula, because a rollout converts a few of them per movement and one scipy call
 costs about a hundred times more than the formula.
 """
