@@ -29,8 +29,10 @@ def tau_for(duration: float, horizon: float) -> float:
 
 
 def phase(t, tau: float, alpha_x: float):
-    """Closed-form phase ``x(t) = exp(-alpha_x t / tau)`` (eq. 2.5), vectorised over ``t``."""
-    return np.exp(-alpha_x * np.asarray(t, dtype=float) / tau)
+    """Closed-form phase ``x(t) = exp(-alpha_x t / tau)`` (eq. 2.5), vectorised over ``t`` (floats, or
+    symbolic expressions for the C++ systems of ``drake_dmp.systems.exact``)."""
+    t = np.asarray(t)
+    return np.exp(-alpha_x * (t if t.dtype == object else t.astype(float)) / tau)
 
 
 def phase_rate(x, tau: float, alpha_x: float):

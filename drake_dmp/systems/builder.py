@@ -134,7 +134,7 @@ class DmpDiagram(Diagram):
             b.ExportOutput(rot.angular_velocity_port, "dmp.angular_velocity")
         b.ExportOutput(pose.pose_port, "dmp.pose")
         b.ExportOutput(pose.spatial_velocity_port, "dmp.spatial_velocity")
-        b.ExportOutput(next(iter(self._canonical.values()))[0], "dmp.phase")
+        b.ExportOutput(next(iter(self._canonical.values()))["phase"], "dmp.phase")
         b.BuildInto(self)
         self.set_name(o.name)
         del self._b
@@ -158,39 +158,54 @@ class DmpDiagram(Diagram):
             self._b.ExportInput(port, name)
             self._inputs.add(name)
 
-    def _phase(self, alpha_x: float, step: bool = False):
-        """The phase output for ``alpha_x`` (one canonical system per distinct gain); ``step``: the
-        phases across the step ``(x_k, x_{k+1/2}, x_{k+1})`` of the exact step."""
+    def _phase(self, alpha_x: float, port: str = "phase"):
+        """A port of the canonical system for ``alpha_x`` (one per distinct gain): ``"phase"`` the
+        phase ``x``; in the exact step ``"step"`` the phases across the step ``(x_k, x_{k+1/2},
+        x_{k+1})`` and, with phase stopping, ``"middle"`` / ``"end"`` the forcing tables' inputs
+        (:func:`.exact.canonical_stopping`) and ``"later"`` ``(x_{k+1/2}, x_{k+1})``."""
         key = float(alpha_x)
         if key not in self._canonical:
             gain, size = self._phase_stop
             suffix = "" if not self._canonical else f"_{len(self._canonical)}"
+            name = f"canonical{suffix}"
             if self.step == "exact" and gain == 0.0 and not self._goal_input:  # the forcing tables read x
-                canonical = self._add(f"canonical{suffix}", exact.canonical_linear(self.tau, key, self.time_step))
-                self._canonical[key] = (canonical.get_output_port(), None)
-            elif self.step == "exact":  # C++: linear, or the symbolic stopped phase (no temporal scale)
-                if gain == 0.0:
-                    canonical = self._add(f"canonical{suffix}", exact.canonical_linear(
-                        self.tau, key, self.time_step, across_step=True))
-                else:
-                    ratios, canonical = exact.canonical_stopping(self.tau, key, gain, size, self.time_step)
-                    self._add(f"canonical{suffix}", canonical)
-                    self._add(f"canonical{suffix}.stopping", ratios)
-                    coupling = self._add(f"canonical{suffix}.coupling", OptionalInput(size))
-                    self._input("dmp.coupling", coupling.input_port)
-                    self._b.Connect(coupling.output_port, ratios.get_input_port())
-                    self._b.Connect(ratios.get_output_port(), canonical.get_input_port())
-                split = self._add(f"canonical{suffix}.phases", Demultiplexer([1, 3]))
+                canonical = self._add(name, exact.canonical_linear(self.tau, key, self.time_step))
+                self._canonical[key] = {"phase": canonical.get_output_port()}
+            elif self.step == "exact" and gain == 0.0:  # C++, linear: x and the phases across the step
+                canonical = self._add(name, exact.canonical_linear(self.tau, key, self.time_step, across_step=True))
+                split = self._add(f"{name}.phases", Demultiplexer([1, 3]))
                 self._b.Connect(canonical.get_output_port(), split.get_input_port())
-                self._canonical[key] = (split.get_output_port(0), split.get_output_port(1))
+                self._canonical[key] = {"phase": split.get_output_port(0), "step": split.get_output_port(1)}
+            elif self.step == "exact":  # C++, the symbolic stopped phase (no temporal scale)
+                rates, canonical = exact.canonical_stopping(self.tau, key, gain, size, self.time_step, self.duration,
+                                                            phases=self._goal_input)
+                self._add(name, canonical)
+                self._add(f"{name}.stopping", rates)
+                coupling = self._add(f"{name}.coupling", OptionalInput(size))
+                self._input("dmp.coupling", coupling.input_port)
+                self._b.Connect(coupling.output_port, rates.get_input_port())
+                self._b.Connect(rates.get_output_port(), canonical.get_input_port())
+                split = self._add(f"{name}.phases", Demultiplexer([1, 2, 2] + ([2] if self._goal_input else [])))
+                self._b.Connect(canonical.get_output_port(), split.get_input_port())
+                ports = dict(zip(("phase", "middle", "end", "later"),
+                                 map(split.get_output_port, range(split.num_output_ports()))))
+                self._canonical[key] = ports
             else:
-                canonical = self._add(f"canonical{suffix}", CanonicalSystem(
+                canonical = self._add(name, CanonicalSystem(
                     key, self.tau, alpha_e=gain, coupling_size=size, time_step=self.time_step))
                 if self.step != "exact":  # the exact step's matrices hold the built tau
                     self._input("dmp.temporal_scale", canonical.temporal_scale_port)
                 self._input("dmp.coupling", canonical.coupling_port)
-                self._canonical[key] = (canonical.phase_port, getattr(canonical, "phase_step_port", None))
-        return self._canonical[key][1 if step else 0]
+                self._canonical[key] = {"phase": canonical.phase_port,
+                                        "step": getattr(canonical, "phase_step_port", None)}
+        ports = self._canonical[key]
+        if port == "step" and port not in ports:  # the stopped phase's (x_k, x_{k+1/2}, x_{k+1}) for Python
+            index = list(self._canonical).index(key)
+            stack = self._add(f"canonical{f'_{index}' if index else ''}.step_phases", Multiplexer([1, 2]))
+            self._b.Connect(ports["phase"], stack.get_input_port(0))
+            self._b.Connect(ports["later"], stack.get_input_port(1))
+            ports["step"] = stack.get_output_port()
+        return ports[port]
 
     def _goal(self, exported: bool, ports, input_name: str) -> None:
         """Export ``ports`` as the goal input ``input_name``, or leave them unconnected: each system
@@ -231,92 +246,95 @@ class DmpDiagram(Diagram):
         C++ ``AffineSystem`` fed the forcing across each step by C++ tables of the phase (scaled by
         the goal input in C++ when the scaling is affine in it) or, for a rotodilation goal input, a
         ``ForcingTerm`` of the step's phases that appends the goal in use; the position part also
-        takes ``dmp.coupling_acceleration`` (zero while unconnected)."""
+        takes ``dmp.coupling_acceleration`` (zero while unconnected).  With phase stopping the
+        step's start forcing is the previous step's end forcing, held in the state of the
+        transformation system (no goal input) or, unscaled, by a hold before the goal's scaling."""
         y0, g, v0 = state
         dim = y0.size
         gains = dmp.gains
         coupled = prefix == "translation"
+        scaling = lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal)
+        terms = exact.affine_scaling(scaling, g) if goal_port else None
+        held = self._phase_stop[0] != 0.0 and not goal_port
+        start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling(g)) if held else None
         transformation = self._add(f"{prefix}.transformation", exact.transformation_affine(
-            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled))
-        forcing_size = dim * (len(STEP_FRACTIONS) + goal_port)
-        forcing_port = self._exact_forcing(prefix, dmp, y0, g, goal_port)
-        inputs = forcing_port
+            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled, start))
+        coupling = None
         if coupled:
             coupling = self._add(f"{prefix}.coupling", OptionalInput(dim))
             self._input("dmp.coupling_acceleration", coupling.input_port)
-            mux = self._add(f"{prefix}.inputs", Multiplexer([forcing_size, dim]))
-            self._b.Connect(forcing_port, mux.get_input_port(0))
-            self._b.Connect(coupling.output_port, mux.get_input_port(1))
+        inputs, rest = self._exact_forcing(prefix, dmp, y0, g, goal_port, terms, coupling)
+        if rest:  # the coupling (or, stopped, the tables' two outputs) into the transformation's input
+            mux = self._add(f"{prefix}.inputs", Multiplexer([port.size() for port in [inputs] + rest]))
+            for i, port in enumerate([inputs] + rest):
+                self._b.Connect(port, mux.get_input_port(i))
             inputs = mux.get_output_port()
         self._b.Connect(inputs, transformation.get_input_port())
         acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
             g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled))
-        stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([2 * dim, inputs.size()]))
+        size = transformation.get_output_port().size()
+        stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([size, inputs.size()]))
         self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
         self._b.Connect(inputs, stacked.get_input_port(1))
         self._b.Connect(stacked.get_output_port(), acceleration.get_input_port())
-        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim, dim]))
+        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim] * (size // dim)))
         self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
         return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
 
-    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool):
-        """The port of the forcing across each exact step (``(F_k, F_{k+1/2}, F_{k+1})``, then the
-        goal in use with ``goal_port``), and the part's goal ports in ``self._goal_ports``."""
+    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool, terms, coupling):
+        """``(port, rest)``: the forcing across each exact step (``(F_k, F_{k+1/2}, F_{k+1})`` or,
+        stopped without a goal input, ``(F_{k+1/2}, F_{k+1})``), then the goal in use with
+        ``goal_port``, then the coupling acceleration when ``coupling`` (an ``OptionalInput``) is
+        passed through; ``rest``: the ports still to be stacked after it.  The part's goal ports go
+        into ``self._goal_ports``."""
         dim = y0.size
         gains = dmp.gains
         scaling = lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal)
-        terms = exact.affine_scaling(scaling, g) if goal_port else None
         stopping = self._phase_stop[0] != 0.0
+        couplings = [] if coupling is None else [coupling.output_port]
+        self._goal_ports[prefix] = []
         if goal_port and terms is None:  # a goal the forcing is not affine in: Python, once per step
-            forcing = self._add(f"{prefix}.forcing", ForcingTerm(
+            forcing_term = self._add(f"{prefix}.forcing", ForcingTerm(
                 dmp.weights, dmp.basis.centers, dmp.basis.widths, scaling, g, phases=len(STEP_FRACTIONS),
                 with_goal=True))
-            self._b.Connect(self._phase(gains.alpha_x, step=True), forcing.phase_port)
-            forcing_port = forcing.forcing_port
-            self._goal_ports[prefix] = [forcing.goal_port]
-        else:  # C++ tables of the phase (unscaled with a goal input), then the goal's scaling
-            table_scaling = (np.eye(dim), np.zeros(dim)) if goal_port else scaling(g)
-            if stopping or goal_port:
-                phases = self._phase(gains.alpha_x, step=True)
-            if stopping:
-                forcing_port = self._lookups(f"{prefix}.forcing", dmp, table_scaling, phases)
-            else:
-                table = self._add(f"{prefix}.forcing", exact.forcing_table(
-                    dmp, table_scaling, self.tau, self.duration, self.time_step))
-                self._b.Connect(self._phase(gains.alpha_x), table.get_input_port())
-                forcing_port = table.get_output_port()
-            self._goal_ports[prefix] = []
-            if goal_port:
-                goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
-                product = self._add(f"{prefix}.goal_scaling", exact.goal_forcing(terms, dim))
-                stack = self._add(f"{prefix}.goal_scaling_inputs", Multiplexer([3 * dim, 3, dim]))
-                for i, port in enumerate((forcing_port, phases, goal.output_port)):
-                    self._b.Connect(port, stack.get_input_port(i))
-                self._b.Connect(stack.get_output_port(), product.get_input_port())
-                forcing_port = product.get_output_port()
-                self._goal_ports[prefix] = [goal.input_port]
-        return forcing_port
-
-    def _lookups(self, name: str, dmp, scaling, phases):
-        """The forcing at the step's three ``phases`` (a port): the middle and the end from C++
-        tables of the phase (:func:`.exact.phase_table`), the start held from the previous step's
-        end (:func:`.exact.step_hold`); returns the ``(F_k, F_{k+1/2}, F_{k+1})`` port."""
-        split = self._add(f"{name}.phases", Demultiplexer(3))
-        self._b.Connect(phases, split.get_input_port())
-        dim = dmp.weights.shape[1]
-        stack = self._add(name, Multiplexer([dim] * 3))
-        tables = exact.phase_table(dmp, scaling, self.tau, self.duration, self.time_step, copies=2)
-        for i, table in enumerate(tables, start=1):
-            self._add(f"{name}.table_{i}", table)
-            self._b.Connect(split.get_output_port(i), table.get_input_port())
-            self._b.Connect(table.get_output_port(), stack.get_input_port(i))
-        start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
-        hold = self._add(f"{name}.start", exact.step_hold(start, self.time_step))
-        self._b.Connect(tables[-1].get_output_port(), hold.get_input_port())
-        self._b.Connect(hold.get_output_port(), stack.get_input_port(0))
-        return stack.get_output_port()
+            self._b.Connect(self._phase(gains.alpha_x, "step"), forcing_term.phase_port)
+            self._goal_ports[prefix] = [forcing_term.goal_port]
+            return forcing_term.forcing_port, couplings
+        unscaled = (np.eye(dim), np.zeros(dim))
+        table_scaling = unscaled if goal_port else scaling(g)
+        if stopping:  # the step's middle and end from C++ tables of the stopped phase
+            tables = exact.phase_table(dmp, table_scaling, self.tau, self.duration, self.time_step, copies=2)
+            lookups = []
+            for where, table in zip(("middle", "end"), tables):
+                self._add(f"{prefix}.forcing.{where}", table)
+                self._b.Connect(self._phase(gains.alpha_x, where), table.get_input_port())
+                lookups.append(table.get_output_port())
+            if not goal_port:
+                return lookups[0], lookups[1:] + couplings
+            phases = [self._phase(gains.alpha_x, "phase"), self._phase(gains.alpha_x, "later")]
+        else:
+            table = self._add(f"{prefix}.forcing", exact.forcing_table(
+                dmp, table_scaling, self.tau, self.duration, self.time_step))
+            self._b.Connect(self._phase(gains.alpha_x), table.get_input_port())
+            if not goal_port:
+                return table.get_output_port(), couplings
+            lookups, phases = [table.get_output_port()], [self._phase(gains.alpha_x, "step")]
+        if stopping:  # the step's start: the previous step's end, unscaled (the goal may have moved)
+            start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths, *unscaled)
+            hold = self._add(f"{prefix}.forcing.start", exact.step_hold(start, self.time_step))
+            self._b.Connect(lookups[-1], hold.get_input_port())
+            lookups.insert(0, hold.get_output_port())
+        goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
+        self._goal_ports[prefix] = [goal.input_port]
+        product = self._add(f"{prefix}.goal_scaling", exact.goal_forcing(terms, dim, bool(couplings)))
+        ports = lookups + phases + [goal.output_port] + couplings
+        stack = self._add(f"{prefix}.goal_scaling_inputs", Multiplexer([port.size() for port in ports]))
+        for i, port in enumerate(ports):
+            self._b.Connect(port, stack.get_input_port(i))
+        self._b.Connect(stack.get_output_port(), product.get_input_port())
+        return product.get_output_port(), []
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
         r0, rg = orientation_ends(dmp, start, goal)

@@ -14,15 +14,16 @@ held over the step: ``dv/dt`` gains ``+ c`` and the step map ``+ Bc c_k``.
 The phase step is the closed form 2.5, ``x(t_k + s) = x_k exp(-alpha_x s / tau')``: without
 phase stopping a C++ discrete :class:`~pydrake.systems.primitives.LinearSystem`
 (:func:`canonical_linear`), with it a :class:`~pydrake.systems.primitives.SymbolicVectorSystem`
-(:func:`canonical_stopping`, the Python formulas on symbolic variables, evaluated in C++).  The
-forcing at the three phases of a step (:data:`STEP_FRACTIONS`) comes from C++
-:class:`~pydrake.systems.primitives.BarycentricMeshSystem` tables: without phase stopping the
-three values tabulated against ``x_k`` at the phases of the steps (:func:`forcing_table`, exact
-there); with it ``F(x)`` tabulated at every half step (:func:`phase_table`, exact while the phase
-is not stopped, linear in ``x`` between knots).  A goal input scales unscaled tables in C++
-(:func:`goal_forcing`) when the model's spatial scaling is affine in the goal
-(:func:`affine_scaling`); otherwise (rotodilation) :class:`.forcing.ForcingTerm` evaluates the
-forcing in Python once per step.
+(:func:`canonical_stopping`, the Python formulas on symbolic variables, evaluated in C++) whose
+state is the phase's equivalent time.  The forcing at the three phases of a step
+(:data:`STEP_FRACTIONS`) comes from C++ :class:`~pydrake.systems.primitives.BarycentricMeshSystem`
+tables: without phase stopping the three values tabulated against ``x_k`` at the phases of the
+steps (:func:`forcing_table`, exact there); with it ``F`` tabulated at every half step of the
+equivalent time (:func:`phase_table`, exact while the phase is not stopped, linear in that time
+between knots), read at the step's middle and end, the start held from the previous step's end.
+A goal input scales unscaled tables in C++ (:func:`goal_forcing`) when the model's spatial
+scaling is affine in the goal (:func:`affine_scaling`); otherwise (rotodilation)
+:class:`.forcing.ForcingTerm` evaluates the forcing in Python once per step.
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ import functools
 
 import numpy as np
 from pydrake.math import BarycentricMesh
-from pydrake.symbolic import Variable
+from pydrake.symbolic import Variable, floor
+from pydrake.symbolic import min as symbolic_min
 from pydrake.systems.primitives import AffineSystem, BarycentricMeshSystem, LinearSystem, SymbolicVectorSystem
 
 from ..dmp.dynamics import affine_coefficients, forcing
@@ -97,19 +99,30 @@ def transformation_matrices(start_size: int, goal, tau: float, alpha_y_dot: floa
 
 
 def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: float, alpha_y: float,
-                          dt: float, goal_input: bool, coupling_input: bool = False) -> AffineSystem:
+                          dt: float, goal_input: bool, coupling_input: bool = False, held_start=None) -> AffineSystem:
     """The exact-step transformation system of ``D`` axes as a discrete ``AffineSystem``.
 
     State ``(y, v)`` (2D, starting at ``(start, start_velocity)``); input the forcing at
     :data:`STEP_FRACTIONS` of the step (3D) followed, with ``goal_input``, by the goal (D; else
     ``goal`` is a constant) and, with ``coupling_input``, by the coupling acceleration (D
-    [m/s^2], held over the step); output the state ``(y, v)`` (2D, no direct feedthrough: the
-    acceleration is :func:`acceleration_affine`).
+    [m/s^2], held over the step); output the state (no direct feedthrough: the acceleration is
+    :func:`acceleration_affine`).  With ``held_start`` (D: the forcing at the phase 1) the step's
+    start forcing is no input but state, the previous step's end forcing: state and output
+    ``(y, v, F_k)``, input ``(F_{k+1/2}, F_{k+1}, ...)``.
     """
     dim = len(start)
     a, b, f0 = transformation_matrices(dim, goal, tau, alpha_y_dot, alpha_y, dt, goal_input, coupling_input)
-    system = AffineSystem(a, b, f0, np.eye(2 * dim), np.zeros((2 * dim, b.shape[1])), np.zeros(2 * dim), dt)
-    system.configure_default_state(np.concatenate([start, start_velocity]))
+    state = np.concatenate([start, start_velocity])
+    if held_start is not None:  # F_k from the state, which takes F_{k+1} from the input
+        take_end = np.zeros((dim, b.shape[1] - dim))
+        take_end[:, dim:2 * dim] = np.eye(dim)
+        a = np.block([[a, b[:, :dim]], [np.zeros((dim, 3 * dim))]])
+        b = np.vstack([b[:, dim:], take_end])
+        f0 = np.concatenate([f0, np.zeros(dim)])
+        state = np.concatenate([state, held_start])
+    size = state.size
+    system = AffineSystem(a, b, f0, np.eye(size), np.zeros((size, b.shape[1])), np.zeros(size), dt)
+    system.configure_default_state(state)
     return system
 
 
@@ -186,53 +199,82 @@ def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> Baryc
     return BarycentricMeshSystem(BarycentricMesh([set(knots.tolist())]), np.asfortranarray(values.T))
 
 
+def table_shape(duration: float, dt: float) -> tuple[int, int, int]:
+    """``(knots, c1, c2)`` of a stopped-phase table (:func:`phase_table`): the knots' count and the
+    two coprime periods (``c1 = c2 + 1``, ``c1 c2 >= knots``) its knot index is read modulo."""
+    knots = int(np.ceil(TAIL_SPAN * duration * KNOTS_PER_STEP / dt)) + 1
+    c2 = int(np.ceil(np.sqrt(knots)))
+    return knots, c2 + 1, c2
+
+
 def phase_table(dmp, scaling, tau: float, duration: float, dt: float, copies: int = 1) -> list:
-    """``copies`` C++ tables of the forcing ``F(x)`` of a phase ``x`` (input ``x``, output D),
-    tabulated at the unstopped phases of every :data:`KNOTS_PER_STEP`-th of a step up to
-    ``duration`` (exact at the step's start, middle and end while the phase is not stopped), at
-    :data:`TAIL_KNOTS` later times and at ``x = 0``, linear in ``x`` between.  For the stopped
-    phase (:func:`canonical_stopping`), read at each of the step's phases.  ``scaling``: the
-    part's ``(S, b)``; the values are :func:`drake_dmp.dmp.dynamics.forcing`."""
-    count = int(np.ceil(duration / dt)) + 2
-    times = np.arange(KNOTS_PER_STEP * count + 1) * (dt / KNOTS_PER_STEP)
-    knots = phase(np.concatenate([times, _tail(duration, times[-1])]), tau, dmp.gains.alpha_x)
-    rows = forcing(knots, dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
-    values = np.asfortranarray(np.vstack([np.zeros(rows.shape[1]), rows[::-1]]).T)  # ascending: x = 0 first
-    mesh = BarycentricMesh([set(np.append(knots, 0.0).tolist())])
+    """``copies`` C++ tables of the forcing ``F`` (D) at the phase of the equivalent time ``u h`` (``h = dt /``
+    :data:`KNOTS_PER_STEP`), input ``(u mod c1, u mod c2)`` (:func:`table_shape`), linear in ``u``
+    between the knots ``u = 0, 1, ...``: the lookup of :func:`canonical_stopping`'s stopped phase.
+
+    A point ``(j mod c1 + w, j mod c2 + w)`` lies on the diagonal of a mesh cell, which the mesh's
+    triangulation keeps: its value is ``(1 - w) F_j + w F_{j+1}``.  Two coordinates of ``~sqrt(K)``
+    knots each, not one of ``K``: a ``BarycentricMesh`` finds a coordinate's cell in time linear in
+    the knots below it.  The knots are the unstopped phases of every ``h``: exact at the step's
+    start, middle and end while the phase is not stopped.  Up to the steps of ``duration`` the
+    values are :func:`drake_dmp.dmp.dynamics.forcing` (``scaling``: the part's ``(S, b)``); after
+    them, out to :data:`TAIL_SPAN` durations, its values at :data:`TAIL_KNOTS` geometric times,
+    interpolated in time.
+    """
+    knots, c1, c2 = table_shape(duration, dt)
+    times = np.arange(knots) * (dt / KNOTS_PER_STEP)
+    exact_knots = KNOTS_PER_STEP * (int(np.ceil(duration / dt)) + 2) + 1
+    later = np.concatenate([times[exact_knots - 1:exact_knots], _tail(duration, times[exact_knots - 1])])
+    rows = forcing(phase(np.concatenate([times[:exact_knots - 1], later]), tau, dmp.gains.alpha_x), dmp.weights,
+                   dmp.basis.centers, dmp.basis.widths, *scaling)
+    tail = rows[exact_knots - 1:]
+    values = np.vstack([rows[:exact_knots], np.column_stack(
+        [np.interp(times[exact_knots:], later, tail[:, j]) for j in range(rows.shape[1])])])
+    # the mesh point (p, q), p fastest, holds the knot j with j = p (mod c1) and j = q (mod c2)
+    j = np.arange(c1 * c2)
+    index = np.empty((c1, c2), dtype=int)
+    index[j % c1, j % c2] = j
+    p, q = np.meshgrid(np.arange(c1 + 1), np.arange(c2 + 1))
+    at = np.minimum(index[p % c1, q % c2], knots - 1).reshape(-1)
+    mesh = BarycentricMesh([set(np.arange(c1 + 1.0).tolist()), set(np.arange(c2 + 1.0).tolist())])
+    values = np.asfortranarray(values[at].T)
     return [BarycentricMeshSystem(mesh, values) for _ in range(copies)]
 
 
-def step_hold(initial, dt: float) -> LinearSystem:
-    """A discrete hold: state and output the input of the previous step (``initial`` before the
-    first).  The forcing at a step's end is the forcing at the next step's start, so the stopped
-    phase's forcing needs two table lookups per step, not three."""
-    initial = np.asarray(initial, dtype=float)
-    size = initial.size
-    system = LinearSystem(np.zeros((size, size)), np.eye(size), np.eye(size), np.zeros((size, size)), dt)
-    system.configure_default_state(initial)
-    return system
+def canonical_stopping(tau: float, alpha_x: float, alpha_e: float, coupling_size: int, dt: float, duration: float,
+                       phases: bool = False):
+    """The canonical system with phase stopping, stepped exactly in C++: ``(rates, canonical)``.
 
-
-def canonical_stopping(tau: float, alpha_x: float, alpha_e: float, coupling_size: int, dt: float):
-    """The canonical system with phase stopping, stepped exactly in C++: ``(ratios, canonical)``.
-
-    ``ratios`` (stateless) maps the tracking error ``e`` (held over the step) to the phase ratios
-    ``x(t_k + s) / x_k = exp(-alpha_x s / tau')`` at :data:`STEP_FRACTIONS` of the step (2.5,
-    ``tau' =`` :func:`.canonical.stopped_tau`: the formulas of the Python ``CanonicalSystem`` on
-    symbolic variables); Drake caches them while ``e`` does not change.  ``canonical`` has state
-    ``x - 1`` (so that the default state 0 is the phase 1), input the ratios, output
-    ``(x, x_k, x_{k+1/2}, x_{k+1})``.
+    The phase is kept as its equivalent time ``t`` (``x = exp(-alpha_x t / tau)``, 2.5) counted in
+    knots of :func:`phase_table`: ``u = t / h``, ``h = dt /`` :data:`KNOTS_PER_STEP`.  Over ``s``
+    seconds the stopped phase ``x exp(-alpha_x s / tau')`` advances ``t`` by ``s tau / tau'``
+    (``tau' =`` :func:`.canonical.stopped_tau`, the Python ``CanonicalSystem``'s formula on
+    symbolic variables).  ``rates`` (stateless) maps the tracking error ``e`` (held over the step)
+    to the advances of ``u`` at the step's middle and end; Drake caches them while ``e`` does not
+    change.  ``canonical`` has state ``u`` (0: the phase 1), input the advances, and output the
+    phase ``x_k``, then for the step's middle and end the table input ``(u mod c1, u mod c2)`` of
+    ``u`` clamped to the last knot (:func:`table_shape`), then, with ``phases``, ``(x_{k+1/2},
+    x_{k+1})``.
     """
+    knots, c1, c2 = table_shape(duration, dt)
     e = np.array([Variable(f"e{i}") for i in range(int(coupling_size))])
-    steps = dt * np.asarray(STEP_FRACTIONS)
+    h = dt / KNOTS_PER_STEP
     with _symbolic():
-        ratios = SymbolicVectorSystem(input=e, output=phase(steps, stopped_tau(tau, alpha_e, e), alpha_x))
-        s = Variable("x_minus_1")
-        r = np.array([Variable(f"r{i}") for i in range(len(STEP_FRACTIONS))])
-        x = 1.0 + s
-        canonical = SymbolicVectorSystem(state=[s], input=r, dynamics=[x * r[-1] - 1.0],
-                                         output=np.concatenate([[x], x * r]), time_period=dt)
-    return ratios, canonical
+        advances = dt / h * np.asarray(STEP_FRACTIONS[1:]) * (tau / stopped_tau(tau, alpha_e, e))
+        rates = SymbolicVectorSystem(input=e, output=advances)
+        u = Variable("u")
+        advance = [Variable("advance_middle"), Variable("advance_end")]
+        out = [u]
+        for step in advance:
+            knot = symbolic_min(u + step, knots - 1.0)
+            out += [knot - c1 * floor(knot / c1), knot - c2 * floor(knot / c2)]
+        out += [u + step for step in advance] if phases else []
+        out = np.array(out, dtype=object)
+        at = np.array([0] + list(range(5, out.size)))
+        out[at] = phase(h * out[at], tau, alpha_x)
+        canonical = SymbolicVectorSystem(state=[u], input=advance, dynamics=[u + advance[-1]], output=out,
+                                         time_period=dt)
+    return rates, canonical
 
 
 def affine_scaling(scaling, goal) -> tuple[np.ndarray, np.ndarray] | None:
@@ -255,20 +297,33 @@ def affine_scaling(scaling, goal) -> tuple[np.ndarray, np.ndarray] | None:
     return s, b
 
 
-def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int) -> SymbolicVectorSystem:
+def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int, coupling: bool = False) -> SymbolicVectorSystem:
     """The forcing across the step for a goal input, in C++: input the unscaled forcing
-    ``x phi(x)`` at the step's three phases (3D), the phases (3) and the goal ``g`` (D); output
-    ``F_i = S(g) (x_i phi(x_i)) + x_i b(g)`` (3D, 2.4 with the affine ``(S, b)`` of
-    :func:`affine_scaling`) followed by ``g``."""
+    ``x phi(x)`` at the step's three phases (3D), the phases (3), the goal ``g`` (D) and, with
+    ``coupling``, the coupling acceleration ``c`` (D); output ``F_i = S(g) (x_i phi(x_i)) + x_i
+    b(g)`` (3D, 2.4 with the affine ``(S, b)`` of :func:`affine_scaling`) followed by ``g`` (and
+    ``c``: passed through, so that no multiplexer is needed before the transformation system)."""
     f = np.array([Variable(f"f{i}") for i in range(3 * dim)]).reshape(3, dim)
     x = np.array([Variable(f"x{i}") for i in range(3)])
     g = np.array([Variable(f"g{j}") for j in range(dim)])
+    c = np.array([Variable(f"c{j}") for j in range(dim if coupling else 0)])
     s_g, b_g = (np.asarray(t).astype(object) for t in terms)
     with _symbolic():
         scale = s_g[0] + sum(g[j] * s_g[1 + j] for j in range(dim))
         offset = b_g[0] + sum(g[j] * b_g[1 + j] for j in range(dim))
         out = [scale @ f[i] + x[i] * offset for i in range(3)]
-        return SymbolicVectorSystem(input=np.concatenate([f.reshape(-1), x, g]), output=np.concatenate(out + [g]))
+        return SymbolicVectorSystem(input=np.concatenate([f.reshape(-1), x, g, c]), output=np.concatenate(out + [g, c]))
+
+
+def step_hold(initial, dt: float) -> LinearSystem:
+    """A discrete hold: state and output the input of the previous step (``initial`` before the
+    first).  The forcing at a step's end is the forcing at the next step's start, so the stopped
+    phase's forcing needs two table lookups per step, not three."""
+    initial = np.asarray(initial, dtype=float)
+    size = initial.size
+    system = LinearSystem(np.zeros((size, size)), np.eye(size), np.eye(size), np.zeros((size, size)), dt)
+    system.configure_default_state(initial)
+    return system
 
 
 def _symbolic():

@@ -174,21 +174,27 @@ def test_cpp_goal_forcing_is_the_forcing_formula(fitted):
 
 
 def test_cpp_stopped_phase_is_the_canonical_systems(fitted):
-    """The C++ stopped phase steps as the Python CanonicalSystem's closed form (one formula)."""
+    """The C++ stopped phase steps as the Python CanonicalSystem's closed form (one formula), and
+    its table inputs are the knot coordinate of the step's middle and end, modulo the periods."""
     tau, alpha_x, alpha_e, dt, e = 0.3, 1.0, 50.0, 0.01, np.array([0.1, -0.05, 0.02])
-    ratios, canonical = exact.canonical_stopping(tau, alpha_x, alpha_e, 3, dt)
+    rates, canonical = exact.canonical_stopping(tau, alpha_x, alpha_e, 3, dt, 1.0, phases=True)
     python = CanonicalSystem(alpha_x, tau, alpha_e=alpha_e, coupling_size=3, time_step=dt)
     context = python.CreateDefaultContext()
     python.coupling_port.FixValue(context, e)
     context.SetDiscreteState(0, [0.4])
-    r_context = ratios.CreateDefaultContext()
-    ratios.get_input_port().FixValue(r_context, e)
-    r = ratios.get_output_port().Eval(r_context)
+    r_context = rates.CreateDefaultContext()
+    rates.get_input_port().FixValue(r_context, e)
+    advances = rates.get_output_port().Eval(r_context)
     c_context = canonical.CreateDefaultContext()
-    canonical.get_input_port().FixValue(c_context, r)
-    c_context.SetDiscreteState(0, [0.4 - 1.0])
-    assert np.allclose(canonical.get_output_port().Eval(c_context)[1:], python.phase_step_port.Eval(context), rtol=1e-14)
-    assert canonical.CreateDefaultContext().get_discrete_state_vector().GetAtIndex(0) == 0.0  # x = 1
+    canonical.get_input_port().FixValue(c_context, advances)
+    u = -np.log(0.4) * tau / alpha_x / (dt / exact.KNOTS_PER_STEP)
+    c_context.SetDiscreteState(0, [u])
+    out = canonical.get_output_port().Eval(c_context)
+    assert np.allclose(out[[0, 5, 6]], python.phase_step_port.Eval(context), rtol=1e-13)
+    _, c1, c2 = exact.table_shape(1.0, dt)
+    for i, advance in enumerate(advances):
+        assert np.allclose(out[1 + 2 * i:3 + 2 * i], np.mod(u + advance, [c1, c2]), rtol=1e-12)
+    assert canonical.CreateDefaultContext().get_discrete_state_vector().GetAtIndex(0) == 0.0  # u = 0: x = 1
 
 
 def test_exact_step_stopped_phase_table_error(pose_demo):
