@@ -219,17 +219,20 @@ def phase_table(dmp, scaling, tau: float, duration: float, dt: float, copies: in
     start, middle and end while the phase is not stopped.  Up to the steps of ``duration`` the
     values are :func:`drake_dmp.dmp.dynamics.forcing` (``scaling``: the part's ``(S, b)``); after
     them, out to :data:`TAIL_SPAN` durations, its values at :data:`TAIL_KNOTS` geometric times,
-    interpolated in time.
+    interpolated linearly in the phase (as the table of :func:`forcing_table` is there).
     """
     knots, c1, c2 = table_shape(duration, dt)
+    alpha_x = dmp.gains.alpha_x
     times = np.arange(knots) * (dt / KNOTS_PER_STEP)
     exact_knots = KNOTS_PER_STEP * (int(np.ceil(duration / dt)) + 2) + 1
-    later = np.concatenate([times[exact_knots - 1:exact_knots], _tail(duration, times[exact_knots - 1])])
-    rows = forcing(phase(np.concatenate([times[:exact_knots - 1], later]), tau, dmp.gains.alpha_x), dmp.weights,
+    later = phase(np.concatenate([times[exact_knots - 1:exact_knots], _tail(duration, times[exact_knots - 1])]),
+                  tau, alpha_x)[::-1]  # ascending phases
+    rows = forcing(np.concatenate([phase(times[:exact_knots - 1], tau, alpha_x), later[::-1]]), dmp.weights,
                    dmp.basis.centers, dmp.basis.widths, *scaling)
-    tail = rows[exact_knots - 1:]
+    tail = rows[exact_knots - 1:][::-1]
+    x = phase(times[exact_knots:], tau, alpha_x)
     values = np.vstack([rows[:exact_knots], np.column_stack(
-        [np.interp(times[exact_knots:], later, tail[:, j]) for j in range(rows.shape[1])])])
+        [np.interp(x, later, tail[:, j]) for j in range(rows.shape[1])])])
     # the mesh point (p, q), p fastest, holds the knot j with j = p (mod c1) and j = q (mod c2)
     j = np.arange(c1 * c2)
     index = np.empty((c1, c2), dtype=int)
