@@ -89,7 +89,9 @@ class DmpDiagram(Diagram):
     """A learned DMP as a Diagram; see the module doc for its ports.
 
     Attributes kept for :func:`~drake_dmp.systems.simulate.simulate_dmp` and users: ``model``,
-    ``duration``, ``tau``, ``time_step``, ``position_columns``, ``systems`` (name -> subsystem).
+    ``duration``, ``tau``, ``time_step``, ``position_columns``, ``systems`` (name -> subsystem),
+    ``step_ports`` (exact step: a linear part's name -> its exported ``dmp.<part>.step`` output,
+    see :meth:`step_motion`).
     """
 
     def __init__(self, model, options: DmpDiagramOptions | None = None):
@@ -106,9 +108,10 @@ class DmpDiagram(Diagram):
         self.step = _step_mode(o)
         self.position_columns = () if model.translation is None else tuple(model.translation.columns)
         self.systems: dict[str, object] = {}
+        self.step_ports: dict[str, str] = {}
         self._b = DiagramBuilder()
         self._inputs: set[str] = set()
-        self._canonical: dict[float, tuple] = {}  # alpha_x -> (phase port, port of the step's phases)
+        self._canonical: dict[float, dict] = {}  # alpha_x -> {"phase": port, ...} (see _phase)
         self._phase_stop = (float(o.phase_stop_gain), int(o.coupling_size))
         self._goal_input = bool(o.goal_port)
         self._goal_ports: dict[str, list] = {}
@@ -138,6 +141,16 @@ class DmpDiagram(Diagram):
         b.BuildInto(self)
         self.set_name(o.name)
         del self._b
+
+    def step_motion(self, part: str, samples: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(y, v, a)`` of the linear ``part`` from samples ``(T, m)`` of its ``dmp.<part>.step``
+        output: the transformation system's state and input, the input of its acceleration system
+        (``y``, ``v`` are its first columns, ``a`` that system's ``D`` and ``y0`` applied to all).
+        Sampling this one output costs less than the position, velocity and acceleration outputs
+        (their demultiplexer and the acceleration system are not evaluated)."""
+        acceleration = self.systems[f"{part}.acceleration"]
+        dim = acceleration.y0().size
+        return samples[:, :dim], samples[:, dim:2 * dim], samples @ acceleration.D().T + acceleration.y0()
 
     # --- wiring helpers -----------------------------------------------------------------------
     def _add(self, name: str, system):
@@ -279,6 +292,8 @@ class DmpDiagram(Diagram):
         self._b.Connect(stacked.get_output_port(), acceleration.get_input_port())
         outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim] * (size // dim)))
         self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
+        self.step_ports[prefix] = f"dmp.{prefix}.step"
+        self._b.ExportOutput(stacked.get_output_port(), self.step_ports[prefix])
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
         return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
@@ -321,6 +336,7 @@ class DmpDiagram(Diagram):
             if not goal_port:
                 return table.get_output_port(), couplings
             lookups, phases = [table.get_output_port()], [self._phase(gains.alpha_x, "step")]
+        phases = phases if exact.offsets(terms) else []
         if stopping:  # the step's start: the previous step's end, unscaled (the goal may have moved)
             start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths, *unscaled)
             hold = self._add(f"{prefix}.forcing.start", exact.step_hold(start, self.time_step))
@@ -328,13 +344,17 @@ class DmpDiagram(Diagram):
             lookups.insert(0, hold.get_output_port())
         goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
         self._goal_ports[prefix] = [goal.input_port]
-        product = self._add(f"{prefix}.goal_scaling", exact.goal_forcing(terms, dim, bool(couplings)))
+        matrix, product = exact.goal_forcing(terms, dim, bool(couplings))
+        self._add(f"{prefix}.goal_scaling", product)
+        self._add(f"{prefix}.goal_scaling.matrix", matrix)
+        self._b.Connect(goal.output_port, matrix.get_input_port())
+        self._b.Connect(matrix.get_output_port(), product.get_input_port_A())
         ports = lookups + phases + [goal.output_port] + couplings
         stack = self._add(f"{prefix}.goal_scaling_inputs", Multiplexer([port.size() for port in ports]))
         for i, port in enumerate(ports):
             self._b.Connect(port, stack.get_input_port(i))
-        self._b.Connect(stack.get_output_port(), product.get_input_port())
-        return product.get_output_port(), []
+        self._b.Connect(stack.get_output_port(), product.get_input_port_w_in())
+        return product.get_output_port_w_out(), []
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
         r0, rg = orientation_ends(dmp, start, goal)

@@ -21,8 +21,9 @@ tables: without phase stopping the three values tabulated against ``x_k`` at the
 steps (:func:`forcing_table`, exact there); with it ``F`` tabulated at every half step of the
 equivalent time (:func:`phase_table`, exact while the phase is not stopped, linear in that time
 between knots), read at the step's middle and end, the start held from the previous step's end.
-A goal input scales unscaled tables in C++ (:func:`goal_forcing`) when the model's spatial
-scaling is affine in the goal (:func:`affine_scaling`); otherwise (rotodilation)
+A goal input scales unscaled tables in C++ (:func:`goal_forcing`: a matrix affine in the goal
+times the tables' outputs) when the model's spatial scaling is affine in the goal
+(:func:`affine_scaling`); otherwise (rotodilation)
 :class:`.forcing.ForcingTerm` evaluates the forcing in Python once per step.
 """
 
@@ -34,7 +35,9 @@ import numpy as np
 from pydrake.math import BarycentricMesh
 from pydrake.symbolic import Variable, floor
 from pydrake.symbolic import min as symbolic_min
-from pydrake.systems.primitives import AffineSystem, BarycentricMeshSystem, LinearSystem, SymbolicVectorSystem
+from pydrake.common import RandomDistribution
+from pydrake.systems.primitives import (AffineSystem, BarycentricMeshSystem, LinearSystem, LinearTransformDensity,
+                                        SymbolicVectorSystem)
 
 from ..dmp.dynamics import affine_coefficients, forcing
 from ..dmp.phase import phase
@@ -300,22 +303,39 @@ def affine_scaling(scaling, goal) -> tuple[np.ndarray, np.ndarray] | None:
     return s, b
 
 
-def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int, coupling: bool = False) -> SymbolicVectorSystem:
-    """The forcing across the step for a goal input, in C++: input the unscaled forcing
-    ``x phi(x)`` at the step's three phases (3D), the phases (3), the goal ``g`` (D) and, with
-    ``coupling``, the coupling acceleration ``c`` (D); output ``F_i = S(g) (x_i phi(x_i)) + x_i
-    b(g)`` (3D, 2.4 with the affine ``(S, b)`` of :func:`affine_scaling`) followed by ``g`` (and
-    ``c``: passed through, so that no multiplexer is needed before the transformation system)."""
-    f = np.array([Variable(f"f{i}") for i in range(3 * dim)]).reshape(3, dim)
-    x = np.array([Variable(f"x{i}") for i in range(3)])
-    g = np.array([Variable(f"g{j}") for j in range(dim)])
-    c = np.array([Variable(f"c{j}") for j in range(dim if coupling else 0)])
-    s_g, b_g = (np.asarray(t).astype(object) for t in terms)
-    with _symbolic():
-        scale = s_g[0] + sum(g[j] * s_g[1 + j] for j in range(dim))
-        offset = b_g[0] + sum(g[j] * b_g[1 + j] for j in range(dim))
-        out = [scale @ f[i] + x[i] * offset for i in range(3)]
-        return SymbolicVectorSystem(input=np.concatenate([f.reshape(-1), x, g, c]), output=np.concatenate(out + [g, c]))
+def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int, coupling: bool = False):
+    """The forcing across the step for a goal input, in C++: ``(matrix, product)``.
+
+    ``product`` (a ``LinearTransformDensity``, used for its product ``w_out = A w_in`` only) takes
+    ``w_in``: the unscaled forcing ``x phi(x)`` at the step's three phases (3D), the phases (3;
+    only when ``b`` is not zero, :func:`offsets`), the goal ``g`` (D) and, with ``coupling``, the
+    coupling acceleration ``c`` (D); it outputs ``F_i = S(g) (x_i phi(x_i)) + x_i b(g)`` (3D, 2.4
+    with the affine ``(S, b)`` of :func:`affine_scaling`) followed by ``g`` (and ``c``, passed
+    through so that no multiplexer is needed before the transformation system).  ``matrix`` (a
+    stateless ``AffineSystem``, input ``g``) gives its ``A(g)``, column-major; Drake caches it
+    while the goal does not change.
+    """
+    s_g, b_g = (np.asarray(t, dtype=float) for t in terms)
+    phases = 3 if offsets(terms) else 0
+    passed = dim * (2 if coupling else 1)
+    rows, cols = 3 * dim + passed, 3 * dim + phases + passed
+    blocks = np.zeros((dim + 1, rows, cols))  # A(g) = blocks[0] + sum_j g_j blocks[1 + j]
+    for i in range(3):
+        blocks[:, i * dim:(i + 1) * dim, i * dim:(i + 1) * dim] = s_g
+        if phases:
+            blocks[:, i * dim:(i + 1) * dim, 3 * dim + i] = b_g
+    blocks[0, 3 * dim:, 3 * dim + phases:] = np.eye(passed)
+    vectors = blocks.transpose(0, 2, 1).reshape(dim + 1, -1)  # column-major A(g)
+    matrix = AffineSystem(np.zeros((0, 0)), np.zeros((0, dim)), np.zeros(0), np.zeros((rows * cols, 0)),
+                          vectors[1:].T, vectors[0], 0.0)
+    product = LinearTransformDensity(RandomDistribution.kGaussian, cols, rows)
+    return matrix, product
+
+
+def offsets(terms: tuple[np.ndarray, np.ndarray]) -> bool:
+    """Whether the affine scaling ``terms`` (:func:`affine_scaling`) has an offset ``b(g)``, whose
+    forcing term ``x b(g)`` needs the phases (``goal_shift``; ``per_axis`` has none)."""
+    return bool(np.any(np.asarray(terms[1]) != 0.0))
 
 
 def step_hold(initial, dt: float) -> LinearSystem:

@@ -193,12 +193,18 @@ def _simulate_given(diagram, duration, samples, integrator: str, accuracy: float
 
 
 def _output_names(diagram) -> list[str]:
-    """The outputs a Trajectory is made of; a ``log_quaternion`` orientation as its log state, mapped
-    to ``(R, omega)`` once after the run (the combiner's formulas)."""
+    """The outputs a Trajectory is made of: in the exact step a linear part's ``dmp.<part>.step``
+    (its motion mapped after the run, :meth:`.builder.DmpDiagram.step_motion`); a ``log_quaternion``
+    orientation as its log state, mapped to ``(R, omega)`` once after the run (the combiner's
+    formulas)."""
+    steps = diagram.step_ports
     names = ["dmp.phase"]
     if diagram.position_columns:
-        names += ["dmp.position", "dmp.velocity", "dmp.acceleration"]
-    if diagram.model.orientation is not None and diagram.HasOutputPort("dmp.orientation_log"):
+        names += [steps["translation"]] if "translation" in steps else ["dmp.position", "dmp.velocity",
+                                                                         "dmp.acceleration"]
+    if diagram.model.orientation is not None and "orientation.log" in steps:
+        names += [steps["orientation.log"]]
+    elif diagram.model.orientation is not None and diagram.HasOutputPort("dmp.orientation_log"):
         names += ["dmp.orientation_log", "dmp.orientation_log_rate"]
     elif diagram.model.orientation is not None:
         names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
@@ -208,11 +214,18 @@ def _output_names(diagram) -> list[str]:
 def _trajectory(diagram, t, logs):
     """The model's ``Trajectory`` of the sampled outputs ``logs``."""
     model = diagram.model
+    steps = diagram.step_ports
     traj = Trajectory(t=np.asarray(t), position_columns=diagram.position_columns)
-    if diagram.position_columns:
+    if "translation" in steps:
+        traj.positions, traj.velocities, traj.accelerations = diagram.step_motion(
+            "translation", logs[steps["translation"]])
+    elif diagram.position_columns:
         traj.positions, traj.velocities, traj.accelerations = (
             logs["dmp.position"], logs["dmp.velocity"], logs["dmp.acceleration"])
-    if "dmp.orientation_log" in logs:
+    if "orientation.log" in steps:
+        log_y, log_v, _ = diagram.step_motion("orientation.log", logs[steps["orientation.log"]])
+        traj.orientations, traj.angular_velocities = diagram.systems["orientation.combiner"].motion(log_y, log_v)
+    elif "dmp.orientation_log" in logs:
         traj.orientations, traj.angular_velocities = diagram.systems["orientation.combiner"].motion(
             logs["dmp.orientation_log"], logs["dmp.orientation_log_rate"])
     elif model.orientation is not None:

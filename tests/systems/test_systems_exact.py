@@ -53,8 +53,9 @@ def test_exact_step_matches_the_numpy_rollout(fitted, kind, variant):
     assert np.allclose(traj.phase, np.exp(-alpha_x * traj.t / (options["duration"] / model.phase_horizon)), rtol=1e-12)
 
 
-def test_exact_step_of_a_translation_only_model(pose_demo):
-    model = drake_dmp.fit(Demonstration(pose_demo.t, pose_demo.positions), n_basis=100)
+@pytest.mark.parametrize("scaling", ["per_axis", "goal_shift"])  # goal_shift: the goal scaling reads the phases
+def test_exact_step_of_a_translation_only_model(pose_demo, scaling):
+    model = drake_dmp.fit(Demonstration(pose_demo.t, pose_demo.positions), n_basis=100, scaling=scaling)
     options = movement(model)
     for variant in VARIANTS.values():
         traj = simulate_dmp(model, integrator="exact", **options, **variant)
@@ -153,24 +154,31 @@ def test_affine_scaling_is_the_models_scaling(pose_demo):
             assert np.allclose(terms[1][0] + goal @ terms[1][1:], b, atol=1e-12)
 
 
-def test_cpp_goal_forcing_is_the_forcing_formula(fitted):
-    """The symbolic product of the goal input equals dynamics.forcing at the step's phases."""
+@pytest.mark.parametrize("scaling", ["per_axis", "goal_shift"])
+def test_cpp_goal_forcing_is_the_forcing_formula(pose_demo, scaling):
+    """The C++ product of the goal input's matrix equals dynamics.forcing at the step's phases (the
+    phases are an input only where the scaling has an offset: goal_shift)."""
 
-    dmp = fitted("axes").translation
+    dmp = drake_dmp.fit(Demonstration(pose_demo.t, pose_demo.positions), n_basis=30, scaling=scaling).translation
 
     def terms_of(goal):
         return dmp.scaling_terms(dmp.start, goal)
 
-    system = exact.goal_forcing(exact.affine_scaling(terms_of, dmp.goal), 3)
-    context = system.CreateDefaultContext()
+    terms = exact.affine_scaling(terms_of, dmp.goal)
+    assert exact.offsets(terms) == (scaling == "goal_shift")
+    matrix, product = exact.goal_forcing(terms, 3, coupling=True)
     x = np.array([0.7, 0.65, 0.6])
-    goal = dmp.goal + [0.1, -0.2, 0.05]
+    goal, coupling = dmp.goal + [0.1, -0.2, 0.05], np.array([1.0, 2.0, 3.0])
     unscaled = forcing(x, dmp.weights, dmp.basis.centers, dmp.basis.widths, np.eye(3), np.zeros(3))
-    system.get_input_port().FixValue(context, np.concatenate([unscaled.reshape(-1), x, goal]))
-    out = system.get_output_port().Eval(context)
+    phases = x if exact.offsets(terms) else []
+    m_context, context = matrix.CreateDefaultContext(), product.CreateDefaultContext()
+    matrix.get_input_port().FixValue(m_context, goal)
+    product.get_input_port_A().FixValue(context, matrix.get_output_port().Eval(m_context))
+    product.get_input_port_w_in().FixValue(context, np.concatenate([unscaled.reshape(-1), phases, goal, coupling]))
+    out = product.get_output_port_w_out().Eval(context)
     ref = forcing(x, dmp.weights, dmp.basis.centers, dmp.basis.widths, *terms_of(goal))
     assert np.allclose(out[:9], ref.reshape(-1), rtol=1e-12, atol=1e-9)
-    assert np.array_equal(out[9:], goal)
+    assert np.array_equal(out[9:], np.concatenate([goal, coupling]))
 
 
 def test_cpp_stopped_phase_is_the_canonical_systems(fitted):
