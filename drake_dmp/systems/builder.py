@@ -260,23 +260,26 @@ class DmpDiagram(Diagram):
         the goal input in C++ when the scaling is affine in it) or, for a rotodilation goal input, a
         ``ForcingTerm`` of the step's phases that appends the goal in use; the position part also
         takes ``dmp.coupling_acceleration`` (zero while unconnected).  With phase stopping the
-        step's start forcing is the previous step's end forcing, held in the state of the
-        transformation system (no goal input) or, unscaled, by a hold before the goal's scaling."""
+        step's start forcing is the previous step's end forcing, held in the transformation
+        system's state (unscaled when a goal input scales it)."""
         y0, g, v0 = state
         dim = y0.size
         gains = dmp.gains
         coupled = prefix == "translation"
         scaling = lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal)
         terms = exact.affine_scaling(scaling, g) if goal_port else None
-        held = self._phase_stop[0] != 0.0 and not goal_port
-        start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling(g)) if held else None
+        held = self._phase_stop[0] != 0.0 and (terms is not None or not goal_port)
+        scaled = held and goal_port  # the held start unscaled, the goal's scaling fed the state
+        start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths,
+                        *((np.eye(dim), np.zeros(dim)) if scaled else scaling(g))) if held else None
         transformation = self._add(f"{prefix}.transformation", exact.transformation_affine(
-            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled, start))
+            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled, start, scaled))
         coupling = None
         if coupled:
             coupling = self._add(f"{prefix}.coupling", OptionalInput(dim))
             self._input("dmp.coupling_acceleration", coupling.input_port)
-        inputs, rest = self._exact_forcing(prefix, dmp, y0, g, goal_port, terms, coupling)
+        inputs, rest = self._exact_forcing(prefix, dmp, y0, g, goal_port, terms, coupling,
+                                           transformation.get_output_port() if scaled else None)
         if rest:  # the coupling (or, stopped, the tables' two outputs) into the transformation's input
             mux = self._add(f"{prefix}.inputs", Multiplexer([port.size() for port in [inputs] + rest]))
             for i, port in enumerate([inputs] + rest):
@@ -284,26 +287,32 @@ class DmpDiagram(Diagram):
             inputs = mux.get_output_port()
         self._b.Connect(inputs, transformation.get_input_port())
         acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
-            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled))
+            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled, dim if scaled else 0))
         size = transformation.get_output_port().size()
-        stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([size, inputs.size()]))
-        self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
-        self._b.Connect(inputs, stacked.get_input_port(1))
-        self._b.Connect(stacked.get_output_port(), acceleration.get_input_port())
+        if scaled:  # the goal's scaling passes the state through: its output is the acceleration's input
+            step = inputs
+        else:
+            stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([size, inputs.size()]))
+            self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
+            self._b.Connect(inputs, stacked.get_input_port(1))
+            step = stacked.get_output_port()
+        self._b.Connect(step, acceleration.get_input_port())
         outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim] * (size // dim)))
         self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
         self.step_ports[prefix] = f"dmp.{prefix}.step"
-        self._b.ExportOutput(stacked.get_output_port(), self.step_ports[prefix])
+        self._b.ExportOutput(step, self.step_ports[prefix])
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
         return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
 
-    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool, terms, coupling):
+    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool, terms, coupling, state=None):
         """``(port, rest)``: the forcing across each exact step (``(F_k, F_{k+1/2}, F_{k+1})`` or,
         stopped without a goal input, ``(F_{k+1/2}, F_{k+1})``), then the goal in use with
         ``goal_port``, then the coupling acceleration when ``coupling`` (an ``OptionalInput``) is
-        passed through; ``rest``: the ports still to be stacked after it.  The part's goal ports go
-        into ``self._goal_ports``."""
+        passed through; ``rest``: the ports still to be stacked after it.  Stopped with a goal
+        input, ``state`` is the transformation system's output ``(y, v, f_k)`` and the port the
+        input of :func:`.exact.goal_forcing` with ``held=True``.  The part's goal ports go into
+        ``self._goal_ports``."""
         dim = y0.size
         gains = dmp.gains
         scaling = lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal)
@@ -337,14 +346,11 @@ class DmpDiagram(Diagram):
                 return table.get_output_port(), couplings
             lookups, phases = [table.get_output_port()], [self._phase(gains.alpha_x, "step")]
         phases = phases if exact.offsets(terms) else []
-        if stopping:  # the step's start: the previous step's end, unscaled (the goal may have moved)
-            start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths, *unscaled)
-            hold = self._add(f"{prefix}.forcing.start", exact.step_hold(start, self.time_step))
-            self._b.Connect(lookups[-1], hold.get_input_port())
-            lookups.insert(0, hold.get_output_port())
+        if stopping:  # the step's start: the previous step's end, unscaled, from the state
+            lookups.insert(0, state)
         goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
         self._goal_ports[prefix] = [goal.input_port]
-        matrix, product = exact.goal_forcing(terms, dim, bool(couplings))
+        matrix, product = exact.goal_forcing(terms, dim, bool(couplings), held=stopping)
         self._add(f"{prefix}.goal_scaling", product)
         self._add(f"{prefix}.goal_scaling.matrix", matrix)
         self._b.Connect(goal.output_port, matrix.get_input_port())

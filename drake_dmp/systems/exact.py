@@ -102,25 +102,36 @@ def transformation_matrices(start_size: int, goal, tau: float, alpha_y_dot: floa
 
 
 def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: float, alpha_y: float,
-                          dt: float, goal_input: bool, coupling_input: bool = False, held_start=None) -> AffineSystem:
+                          dt: float, goal_input: bool, coupling_input: bool = False, held_start=None,
+                          scaled: bool = False) -> AffineSystem:
     """The exact-step transformation system of ``D`` axes as a discrete ``AffineSystem``.
 
     State ``(y, v)`` (2D, starting at ``(start, start_velocity)``); input the forcing at
     :data:`STEP_FRACTIONS` of the step (3D) followed, with ``goal_input``, by the goal (D; else
     ``goal`` is a constant) and, with ``coupling_input``, by the coupling acceleration (D
     [m/s^2], held over the step); output the state (no direct feedthrough: the acceleration is
-    :func:`acceleration_affine`).  With ``held_start`` (D: the forcing at the phase 1) the step's
-    start forcing is no input but state, the previous step's end forcing: state and output
-    ``(y, v, F_k)``, input ``(F_{k+1/2}, F_{k+1}, ...)``.
+    :func:`acceleration_affine`).
+
+    With ``held_start`` (D: the forcing at the phase 1) the step's start forcing is the previous
+    step's end forcing, kept in the state: state and output ``(y, v, F_k)``, input
+    ``(F_{k+1/2}, F_{k+1}, ...)``.  With ``scaled`` too, the kept start forcing is the unscaled one
+    (``held_start`` unscaled) and the input is the output of :func:`goal_forcing` with
+    ``held=True``: ``(y, v, F_k, F_{k+1/2}, F_{k+1}, g, c, f_{k+1})``.
     """
     dim = len(start)
     a, b, f0 = transformation_matrices(dim, goal, tau, alpha_y_dot, alpha_y, dt, goal_input, coupling_input)
     state = np.concatenate([start, start_velocity])
-    if held_start is not None:  # F_k from the state, which takes F_{k+1} from the input
+    if held_start is not None and scaled:  # (y, v) and f_{k+1} of the input: no effect / the next f_k
+        inputs = b.shape[1] + 3 * dim
+        b = np.vstack([np.hstack([np.zeros((2 * dim, 2 * dim)), b, np.zeros((2 * dim, dim))]),
+                       np.eye(dim, inputs, inputs - dim)])
+        a = np.block([[a, np.zeros((2 * dim, dim))], [np.zeros((dim, 3 * dim))]])
+    elif held_start is not None:  # F_k from the state, which takes F_{k+1} from the input
         take_end = np.zeros((dim, b.shape[1] - dim))
         take_end[:, dim:2 * dim] = np.eye(dim)
         a = np.block([[a, b[:, :dim]], [np.zeros((dim, 3 * dim))]])
         b = np.vstack([b[:, dim:], take_end])
+    if held_start is not None:
         f0 = np.concatenate([f0, np.zeros(dim)])
         state = np.concatenate([state, held_start])
     size = state.size
@@ -130,26 +141,27 @@ def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: 
 
 
 def acceleration_matrices(goal, tau: float, alpha_y_dot: float, alpha_y: float, goal_input: bool,
-                          coupling_input: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """``(D_a, a0)`` of :func:`acceleration_affine`: ``a = D_a (y, v, u) + a0`` (2.3 + the coupling)."""
+                          coupling_input: bool = False, ignored: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """``(D_a, a0)`` of :func:`acceleration_affine`: ``a = D_a (y, v, u) + a0`` (2.3 + the coupling);
+    ``ignored``: entries after ``u`` that ``a`` does not depend on."""
     goal = np.asarray(goal, dtype=float)
     dim = goal.size
     eye = np.eye(dim)
     k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
     blocks = [-k * eye, -d * eye, u * eye, 0 * eye, 0 * eye]
-    blocks += ([k * eye] if goal_input else []) + ([eye] if coupling_input else [])
+    blocks += ([k * eye] if goal_input else []) + ([eye] if coupling_input else []) + [np.zeros((dim, ignored))]
     return np.hstack(blocks), (np.zeros(dim) if goal_input else k * goal)
 
 
 def acceleration_affine(goal, tau: float, alpha_y_dot: float, alpha_y: float, goal_input: bool,
-                        coupling_input: bool = False) -> AffineSystem:
+                        coupling_input: bool = False, ignored: int = 0) -> AffineSystem:
     """The acceleration 2.3 (+ the coupling) at the step's start, a stateless ``AffineSystem``.
 
     Input ``(y, v)`` (2D) followed by the input of :func:`transformation_affine` (the forcing
-    across the step, then the goal and the coupling acceleration as it has them); output ``a``
-    (D) at ``y, v``, the goal and ``F_k``.
+    across the step, then the goal and the coupling acceleration as it has them, then
+    ``ignored`` entries); output ``a`` (D) at ``y, v``, the goal and ``F_k``.
     """
-    dd, y0 = acceleration_matrices(goal, tau, alpha_y_dot, alpha_y, goal_input, coupling_input)
+    dd, y0 = acceleration_matrices(goal, tau, alpha_y_dot, alpha_y, goal_input, coupling_input, ignored)
     return AffineSystem(np.zeros((0, 0)), np.zeros((0, dd.shape[1])), np.zeros(0), np.zeros((y0.size, 0)), dd, y0, 0.0)
 
 
@@ -303,28 +315,40 @@ def affine_scaling(scaling, goal) -> tuple[np.ndarray, np.ndarray] | None:
     return s, b
 
 
-def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int, coupling: bool = False):
+def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int, coupling: bool = False, held: bool = False):
     """The forcing across the step for a goal input, in C++: ``(matrix, product)``.
 
     ``product`` (a ``LinearTransformDensity``, used for its product ``w_out = A w_in`` only) takes
-    ``w_in``: the unscaled forcing ``x phi(x)`` at the step's three phases (3D), the phases (3;
-    only when ``b`` is not zero, :func:`offsets`), the goal ``g`` (D) and, with ``coupling``, the
-    coupling acceleration ``c`` (D); it outputs ``F_i = S(g) (x_i phi(x_i)) + x_i b(g)`` (3D, 2.4
-    with the affine ``(S, b)`` of :func:`affine_scaling`) followed by ``g`` (and ``c``, passed
-    through so that no multiplexer is needed before the transformation system).  ``matrix`` (a
-    stateless ``AffineSystem``, input ``g``) gives its ``A(g)``, column-major; Drake caches it
-    while the goal does not change.
+    ``w_in``: the unscaled forcing ``f_i = x_i phi(x_i)`` at the step's three phases (3D), the
+    phases (3; only when ``b`` is not zero, :func:`offsets`), the goal ``g`` (D) and, with
+    ``coupling``, the coupling acceleration ``c`` (D).  It outputs ``F_i = S(g) f_i + x_i b(g)``
+    (3D, 2.4 with the affine ``(S, b)`` of :func:`affine_scaling`) followed by ``g`` (and ``c``,
+    passed through so that no multiplexer is needed before the transformation system).
+    ``matrix`` (a stateless ``AffineSystem``, input ``g``) gives ``A(g)``, column-major; Drake
+    caches it while the goal does not change.
+
+    With ``held`` the start's ``f_k`` comes from the state of :func:`transformation_affine` with
+    ``scaled=True``: ``w_in`` starts with that system's output ``(y, v, f_k)`` and goes on with
+    ``f_{k+1/2}, f_{k+1}``; ``w_out`` is ``(y, v, F_k, F_{k+1/2}, F_{k+1}, g, c, f_{k+1})``, the
+    input of that system and of the acceleration.
     """
     s_g, b_g = (np.asarray(t, dtype=float) for t in terms)
     phases = 3 if offsets(terms) else 0
     passed = dim * (2 if coupling else 1)
-    rows, cols = 3 * dim + passed, 3 * dim + phases + passed
+    state = 2 * dim if held else 0
+    f_cols = state + dim * np.arange(3)  # the first column of each f_i in w_in
+    p_col = state + 3 * dim + phases     # the first of the passed (g, c)
+    rows, cols = state + 3 * dim + passed + (dim if held else 0), p_col + passed
     blocks = np.zeros((dim + 1, rows, cols))  # A(g) = blocks[0] + sum_j g_j blocks[1 + j]
+    blocks[0, :state, :state] = np.eye(state)
     for i in range(3):
-        blocks[:, i * dim:(i + 1) * dim, i * dim:(i + 1) * dim] = s_g
+        r = state + i * dim
+        blocks[:, r:r + dim, f_cols[i]:f_cols[i] + dim] = s_g
         if phases:
-            blocks[:, i * dim:(i + 1) * dim, 3 * dim + i] = b_g
-    blocks[0, 3 * dim:, 3 * dim + phases:] = np.eye(passed)
+            blocks[:, r:r + dim, state + 3 * dim + i] = b_g
+    blocks[0, state + 3 * dim:state + 3 * dim + passed, p_col:] = np.eye(passed)
+    if held:
+        blocks[0, rows - dim:, f_cols[2]:f_cols[2] + dim] = np.eye(dim)
     vectors = blocks.transpose(0, 2, 1).reshape(dim + 1, -1)  # column-major A(g)
     matrix = AffineSystem(np.zeros((0, 0)), np.zeros((0, dim)), np.zeros(0), np.zeros((rows * cols, 0)),
                           vectors[1:].T, vectors[0], 0.0)
@@ -336,17 +360,6 @@ def offsets(terms: tuple[np.ndarray, np.ndarray]) -> bool:
     """Whether the affine scaling ``terms`` (:func:`affine_scaling`) has an offset ``b(g)``, whose
     forcing term ``x b(g)`` needs the phases (``goal_shift``; ``per_axis`` has none)."""
     return bool(np.any(np.asarray(terms[1]) != 0.0))
-
-
-def step_hold(initial, dt: float) -> LinearSystem:
-    """A discrete hold: state and output the input of the previous step (``initial`` before the
-    first).  The forcing at a step's end is the forcing at the next step's start, so the stopped
-    phase's forcing needs two table lookups per step, not three."""
-    initial = np.asarray(initial, dtype=float)
-    size = initial.size
-    system = LinearSystem(np.zeros((size, size)), np.eye(size), np.eye(size), np.zeros((size, size)), dt)
-    system.configure_default_state(initial)
-    return system
 
 
 def _symbolic():
