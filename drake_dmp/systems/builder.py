@@ -278,40 +278,32 @@ class DmpDiagram(Diagram):
         if coupled:
             coupling = self._add(f"{prefix}.coupling", OptionalInput(dim))
             self._input("dmp.coupling_acceleration", coupling.input_port)
-        inputs, rest = self._exact_forcing(prefix, dmp, y0, g, goal_port, terms, coupling,
-                                           transformation.get_output_port() if scaled else None)
-        if rest:  # the coupling (or, stopped, the tables' two outputs) into the transformation's input
-            mux = self._add(f"{prefix}.inputs", Multiplexer([port.size() for port in [inputs] + rest]))
-            for i, port in enumerate([inputs] + rest):
+        state_port = transformation.get_output_port()
+        inputs, rest = self._exact_forcing(prefix, dmp, y0, g, goal_port, terms, coupling, state_port)
+        if rest:  # the state, the forcing and the coupling stacked: the transformation's input
+            mux = self._add(f"{prefix}.inputs", Multiplexer([port.size() for port in rest]))
+            for i, port in enumerate(rest):
                 self._b.Connect(port, mux.get_input_port(i))
             inputs = mux.get_output_port()
         self._b.Connect(inputs, transformation.get_input_port())
         acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
             g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled, dim if scaled else 0))
-        size = transformation.get_output_port().size()
-        if scaled:  # the goal's scaling passes the state through: its output is the acceleration's input
-            step = inputs
-        else:
-            stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([size, inputs.size()]))
-            self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
-            self._b.Connect(inputs, stacked.get_input_port(1))
-            step = stacked.get_output_port()
-        self._b.Connect(step, acceleration.get_input_port())
+        self._b.Connect(inputs, acceleration.get_input_port())
+        size = state_port.size()
         outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim] * (size // dim)))
         self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
         self.step_ports[prefix] = f"dmp.{prefix}.step"
-        self._b.ExportOutput(step, self.step_ports[prefix])
+        self._b.ExportOutput(inputs, self.step_ports[prefix])
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
         return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
 
-    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool, terms, coupling, state=None):
-        """``(port, rest)``: the forcing across each exact step (``(F_k, F_{k+1/2}, F_{k+1})`` or,
-        stopped without a goal input, ``(F_{k+1/2}, F_{k+1})``), then the goal in use with
-        ``goal_port``, then the coupling acceleration when ``coupling`` (an ``OptionalInput``) is
-        passed through; ``rest``: the ports still to be stacked after it.  Stopped with a goal
-        input, ``state`` is the transformation system's output ``(y, v, f_k)`` and the port the
-        input of :func:`.exact.goal_forcing` with ``held=True``.  The part's goal ports go into
+    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool, terms, coupling, state):
+        """``(port, [])``: the input of the transformation system and of the acceleration
+        (:func:`.exact.transformation_affine`: its ``state`` port, the forcing across the step, the
+        goal in use with ``goal_port``, the coupling acceleration of ``coupling``, an
+        ``OptionalInput``), when the goal's product (:func:`.exact.goal_forcing`) stacks it; else
+        ``(None, ports)``, the ports to stack.  The part's goal ports go into
         ``self._goal_ports``."""
         dim = y0.size
         gains = dmp.gains
@@ -325,29 +317,27 @@ class DmpDiagram(Diagram):
                 with_goal=True))
             self._b.Connect(self._phase(gains.alpha_x, "step"), forcing_term.phase_port)
             self._goal_ports[prefix] = [forcing_term.goal_port]
-            return forcing_term.forcing_port, couplings
+            return None, [state, forcing_term.forcing_port] + couplings
         unscaled = (np.eye(dim), np.zeros(dim))
         table_scaling = unscaled if goal_port else scaling(g)
-        if stopping:  # the step's middle and end from C++ tables of the stopped phase
+        if stopping:  # the step's middle and end from C++ tables of the stopped phase, its start held
             tables = exact.phase_table(dmp, table_scaling, self.tau, self.duration, self.time_step, copies=2)
-            lookups = []
+            lookups = [state]
             for where, table in zip(("middle", "end"), tables):
                 self._add(f"{prefix}.forcing.{where}", table)
                 self._b.Connect(self._phase(gains.alpha_x, where), table.get_input_port())
                 lookups.append(table.get_output_port())
             if not goal_port:
-                return lookups[0], lookups[1:] + couplings
+                return None, lookups + couplings
             phases = [self._phase(gains.alpha_x, "phase"), self._phase(gains.alpha_x, "later")]
         else:
             table = self._add(f"{prefix}.forcing", exact.forcing_table(
                 dmp, table_scaling, self.tau, self.duration, self.time_step))
             self._b.Connect(self._phase(gains.alpha_x), table.get_input_port())
             if not goal_port:
-                return table.get_output_port(), couplings
-            lookups, phases = [table.get_output_port()], [self._phase(gains.alpha_x, "step")]
+                return None, [state, table.get_output_port()] + couplings
+            lookups, phases = [state, table.get_output_port()], [self._phase(gains.alpha_x, "step")]
         phases = phases if exact.offsets(terms) else []
-        if stopping:  # the step's start: the previous step's end, unscaled, from the state
-            lookups.insert(0, state)
         goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
         self._goal_ports[prefix] = [goal.input_port]
         matrix, product = exact.goal_forcing(terms, dim, bool(couplings), held=stopping)

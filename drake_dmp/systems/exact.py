@@ -106,32 +106,26 @@ def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: 
                           scaled: bool = False) -> AffineSystem:
     """The exact-step transformation system of ``D`` axes as a discrete ``AffineSystem``.
 
-    State ``(y, v)`` (2D, starting at ``(start, start_velocity)``); input the forcing at
-    :data:`STEP_FRACTIONS` of the step (3D) followed, with ``goal_input``, by the goal (D; else
-    ``goal`` is a constant) and, with ``coupling_input``, by the coupling acceleration (D
-    [m/s^2], held over the step); output the state (no direct feedthrough: the acceleration is
-    :func:`acceleration_affine`).
+    State ``(y, v)`` (2D, starting at ``(start, start_velocity)``) and output the state (no direct
+    feedthrough).  Input ``(y, v, F_k, F_{k+1/2}, F_{k+1})``: its own state (which it ignores) and
+    the forcing at :data:`STEP_FRACTIONS` of the step, followed, with ``goal_input``, by the goal
+    (D; else ``goal`` is a constant) and, with ``coupling_input``, by the coupling acceleration
+    (D [m/s^2], held over the step).  That input is also the acceleration's
+    (:func:`acceleration_affine`): one multiplexer (or :func:`goal_forcing`) stacks it for both.
 
-    With ``held_start`` (D: the forcing at the phase 1) the step's start forcing is the previous
-    step's end forcing, kept in the state: state and output ``(y, v, F_k)``, input
-    ``(F_{k+1/2}, F_{k+1}, ...)``.  With ``scaled`` too, the kept start forcing is the unscaled one
-    (``held_start`` unscaled) and the input is the output of :func:`goal_forcing` with
-    ``held=True``: ``(y, v, F_k, F_{k+1/2}, F_{k+1}, g, c, f_{k+1})``.
+    With ``held_start`` (D: the forcing at the phase 1) the state is ``(y, v, F_k)``: the step's
+    start forcing kept from the previous step's end, which the input passes back.  With ``scaled``
+    the kept forcing is the unscaled one (``held_start`` unscaled) and the input, the output of
+    :func:`goal_forcing` with ``held=True``, ends with the unscaled ``f_{k+1}``.
     """
     dim = len(start)
     a, b, f0 = transformation_matrices(dim, goal, tau, alpha_y_dot, alpha_y, dt, goal_input, coupling_input)
     state = np.concatenate([start, start_velocity])
-    if held_start is not None and scaled:  # (y, v) and f_{k+1} of the input: no effect / the next f_k
-        inputs = b.shape[1] + 3 * dim
-        b = np.vstack([np.hstack([np.zeros((2 * dim, 2 * dim)), b, np.zeros((2 * dim, dim))]),
-                       np.eye(dim, inputs, inputs - dim)])
+    b = np.hstack([np.zeros((2 * dim, 2 * dim)), b, np.zeros((2 * dim, dim if scaled else 0))])
+    if held_start is not None:  # the next F_k: this step's end (unscaled: the input's last entries)
+        end = b.shape[1] - dim if scaled else 4 * dim
         a = np.block([[a, np.zeros((2 * dim, dim))], [np.zeros((dim, 3 * dim))]])
-    elif held_start is not None:  # F_k from the state, which takes F_{k+1} from the input
-        take_end = np.zeros((dim, b.shape[1] - dim))
-        take_end[:, dim:2 * dim] = np.eye(dim)
-        a = np.block([[a, b[:, :dim]], [np.zeros((dim, 3 * dim))]])
-        b = np.vstack([b[:, dim:], take_end])
-    if held_start is not None:
+        b = np.vstack([b, np.eye(dim, b.shape[1], end)])
         f0 = np.concatenate([f0, np.zeros(dim)])
         state = np.concatenate([state, held_start])
     size = state.size
@@ -157,9 +151,9 @@ def acceleration_affine(goal, tau: float, alpha_y_dot: float, alpha_y: float, go
                         coupling_input: bool = False, ignored: int = 0) -> AffineSystem:
     """The acceleration 2.3 (+ the coupling) at the step's start, a stateless ``AffineSystem``.
 
-    Input ``(y, v)`` (2D) followed by the input of :func:`transformation_affine` (the forcing
-    across the step, then the goal and the coupling acceleration as it has them, then
-    ``ignored`` entries); output ``a`` (D) at ``y, v``, the goal and ``F_k``.
+    Input that of :func:`transformation_affine`: ``(y, v)`` (2D), the forcing across the step, then
+    the goal and the coupling acceleration as it has them, then ``ignored`` entries; output ``a``
+    (D) at ``y, v``, the goal and ``F_k``.
     """
     dd, y0 = acceleration_matrices(goal, tau, alpha_y_dot, alpha_y, goal_input, coupling_input, ignored)
     return AffineSystem(np.zeros((0, 0)), np.zeros((0, dd.shape[1])), np.zeros(0), np.zeros((y0.size, 0)), dd, y0, 0.0)
@@ -319,34 +313,31 @@ def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int, coupling: bool 
     """The forcing across the step for a goal input, in C++: ``(matrix, product)``.
 
     ``product`` (a ``LinearTransformDensity``, used for its product ``w_out = A w_in`` only) takes
-    ``w_in``: the unscaled forcing ``f_i = x_i phi(x_i)`` at the step's three phases (3D), the
-    phases (3; only when ``b`` is not zero, :func:`offsets`), the goal ``g`` (D) and, with
-    ``coupling``, the coupling acceleration ``c`` (D).  It outputs ``F_i = S(g) f_i + x_i b(g)``
-    (3D, 2.4 with the affine ``(S, b)`` of :func:`affine_scaling`) followed by ``g`` (and ``c``,
-    passed through so that no multiplexer is needed before the transformation system).
-    ``matrix`` (a stateless ``AffineSystem``, input ``g``) gives ``A(g)``, column-major; Drake
-    caches it while the goal does not change.
+    ``w_in``: the transformation system's state ``(y, v)``, the unscaled forcing ``f_i = x_i
+    phi(x_i)`` at the step's three phases (3D), the phases (3; only when ``b`` is not zero,
+    :func:`offsets`), the goal ``g`` (D) and, with ``coupling``, the coupling acceleration ``c``
+    (D).  It outputs ``(y, v)``, ``F_i = S(g) f_i + x_i b(g)`` (3D, 2.4 with the affine ``(S, b)``
+    of :func:`affine_scaling`), ``g`` (and ``c``): the input of :func:`transformation_affine` and
+    of the acceleration.  ``matrix`` (a stateless ``AffineSystem``, input ``g``) gives ``A(g)``,
+    column-major; Drake caches it while the goal does not change.
 
-    With ``held`` the start's ``f_k`` comes from the state of :func:`transformation_affine` with
-    ``scaled=True``: ``w_in`` starts with that system's output ``(y, v, f_k)`` and goes on with
-    ``f_{k+1/2}, f_{k+1}``; ``w_out`` is ``(y, v, F_k, F_{k+1/2}, F_{k+1}, g, c, f_{k+1})``, the
-    input of that system and of the acceleration.
+    With ``held`` the state is that of :func:`transformation_affine` with ``scaled=True``,
+    ``(y, v, f_k)``, followed by ``f_{k+1/2}, f_{k+1}``; ``w_out`` ends with ``f_{k+1}``.
     """
     s_g, b_g = (np.asarray(t, dtype=float) for t in terms)
     phases = 3 if offsets(terms) else 0
     passed = dim * (2 if coupling else 1)
-    state = 2 * dim if held else 0
-    f_cols = state + dim * np.arange(3)  # the first column of each f_i in w_in
-    p_col = state + 3 * dim + phases     # the first of the passed (g, c)
-    rows, cols = state + 3 * dim + passed + (dim if held else 0), p_col + passed
+    f_cols = 2 * dim + dim * np.arange(3)  # the first column of each f_i in w_in
+    p_col = 5 * dim + phases               # the first of the passed (g, c)
+    rows, cols = 5 * dim + passed + (dim if held else 0), p_col + passed
     blocks = np.zeros((dim + 1, rows, cols))  # A(g) = blocks[0] + sum_j g_j blocks[1 + j]
-    blocks[0, :state, :state] = np.eye(state)
+    blocks[0, :2 * dim, :2 * dim] = np.eye(2 * dim)
     for i in range(3):
-        r = state + i * dim
+        r = 2 * dim + i * dim
         blocks[:, r:r + dim, f_cols[i]:f_cols[i] + dim] = s_g
         if phases:
-            blocks[:, r:r + dim, state + 3 * dim + i] = b_g
-    blocks[0, state + 3 * dim:state + 3 * dim + passed, p_col:] = np.eye(passed)
+            blocks[:, r:r + dim, 5 * dim + i] = b_g
+    blocks[0, 5 * dim:5 * dim + passed, p_col:] = np.eye(passed)
     if held:
         blocks[0, rows - dim:, f_cols[2]:f_cols[2] + dim] = np.eye(dim)
     vectors = blocks.transpose(0, 2, 1).reshape(dim + 1, -1)  # column-major A(g)

@@ -174,11 +174,13 @@ def test_cpp_goal_forcing_is_the_forcing_formula(pose_demo, scaling):
     m_context, context = matrix.CreateDefaultContext(), product.CreateDefaultContext()
     matrix.get_input_port().FixValue(m_context, goal)
     product.get_input_port_A().FixValue(context, matrix.get_output_port().Eval(m_context))
-    product.get_input_port_w_in().FixValue(context, np.concatenate([unscaled.reshape(-1), phases, goal, coupling]))
+    state = np.arange(6.0)  # (y, v) of the transformation system, passed through
+    product.get_input_port_w_in().FixValue(context, np.concatenate([state, unscaled.reshape(-1), phases, goal,
+                                                                    coupling]))
     out = product.get_output_port_w_out().Eval(context)
     ref = forcing(x, dmp.weights, dmp.basis.centers, dmp.basis.widths, *terms_of(goal))
-    assert np.allclose(out[:9], ref.reshape(-1), rtol=1e-12, atol=1e-9)
-    assert np.array_equal(out[9:], np.concatenate([goal, coupling]))
+    assert np.allclose(out[6:15], ref.reshape(-1), rtol=1e-12, atol=1e-9)
+    assert np.array_equal(out[:6], state) and np.array_equal(out[15:], np.concatenate([goal, coupling]))
 
 
 def test_cpp_stopped_phase_is_the_canonical_systems(fitted):
