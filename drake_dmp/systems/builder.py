@@ -40,7 +40,7 @@ import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Demultiplexer, Multiplexer
+from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, Multiplexer
 
 from ..dmp import so3
 from ..dmp.dynamics import forcing
@@ -82,6 +82,7 @@ class DmpDiagramOptions:
     phase_stop_gain: float = 0.0           # alpha_e of phase stopping (0: off)
     coupling_size: int = 3                 # size of the dmp.coupling input
     fixed_position: tuple = (0.0, 0.0, 0.0)  # pose position of the columns the model lacks
+    log_period: float | None = None        # log sampled_outputs() into log_sink every this many s
     name: str = "dmp"
 
 
@@ -91,7 +92,8 @@ class DmpDiagram(Diagram):
     Attributes kept for :func:`~drake_dmp.systems.simulate.simulate_dmp` and users: ``model``,
     ``duration``, ``tau``, ``time_step``, ``position_columns``, ``systems`` (name -> subsystem),
     ``step_ports`` (exact step: a linear part's name -> its exported ``dmp.<part>.step`` output,
-    see :meth:`step_motion`).
+    see :meth:`step_motion`), ``log_sink`` / ``log_sizes`` (with ``log_period``: the
+    ``VectorLogSink`` of :meth:`sampled_outputs` and their sizes; else ``None`` / empty).
     """
 
     def __init__(self, model, options: DmpDiagramOptions | None = None):
@@ -110,6 +112,7 @@ class DmpDiagram(Diagram):
         self.systems: dict[str, object] = {}
         self.step_ports: dict[str, str] = {}
         self._b = DiagramBuilder()
+        self._exports: dict[str, object] = {}
         self._inputs: set[str] = set()
         self._canonical: dict[float, dict] = {}  # alpha_x -> {"phase": port, ...} (see _phase)
         self._phase_stop = (float(o.phase_stop_gain), int(o.coupling_size))
@@ -123,21 +126,31 @@ class DmpDiagram(Diagram):
                 "translation", model.translation, o.start, o.goal, o.start_velocity, o.goal_port)
             b.Connect(position, pose.position_port)
             b.Connect(velocity, pose.velocity_port)
-            b.ExportOutput(position, "dmp.position")
-            b.ExportOutput(velocity, "dmp.velocity")
-            b.ExportOutput(acceleration, "dmp.acceleration")
+            self._export(position, "dmp.position")
+            self._export(velocity, "dmp.velocity")
+            self._export(acceleration, "dmp.acceleration")
         if model.orientation is not None:
             rot = self._add_orientation(model.orientation, o.start_orientation, o.goal_orientation,
                                         o.start_angular_velocity, o.goal_port)
             b.Connect(rot.orientation_port, pose.orientation_port)
             b.Connect(rot.angular_velocity_port, pose.angular_velocity_port)
-            b.ExportOutput(rot.orientation_port, "dmp.quaternion")
-            b.ExportOutput(rot.rotation_matrix_port, "dmp.rotation_matrix")
-            b.ExportOutput(rot.euler_zyx_port, "dmp.euler_zyx")
-            b.ExportOutput(rot.angular_velocity_port, "dmp.angular_velocity")
-        b.ExportOutput(pose.pose_port, "dmp.pose")
-        b.ExportOutput(pose.spatial_velocity_port, "dmp.spatial_velocity")
-        b.ExportOutput(next(iter(self._canonical.values()))["phase"], "dmp.phase")
+            self._export(rot.orientation_port, "dmp.quaternion")
+            self._export(rot.rotation_matrix_port, "dmp.rotation_matrix")
+            self._export(rot.euler_zyx_port, "dmp.euler_zyx")
+            self._export(rot.angular_velocity_port, "dmp.angular_velocity")
+        self._export(pose.pose_port, "dmp.pose")
+        self._export(pose.spatial_velocity_port, "dmp.spatial_velocity")
+        self._export(next(iter(self._canonical.values()))["phase"], "dmp.phase")
+        self.log_sink, self.log_sizes = None, {}
+        if o.log_period is not None:  # the sampled outputs into one sink (one publish per sample)
+            ports = [self._exports[name] for name in self.sampled_outputs()]
+            self.log_sizes = {name: port.size() for name, port in zip(self.sampled_outputs(), ports)}
+            mux = self._add("log_outputs", Multiplexer(list(self.log_sizes.values())))
+            for i, port in enumerate(ports):
+                b.Connect(port, mux.get_input_port(i))
+            self.log_sink = LogVectorOutput(mux.get_output_port(), b, o.log_period)
+            self.log_sink.set_name("log[" + ", ".join(self.log_sizes) + "]")
+        del self._exports
         b.BuildInto(self)
         self.set_name(o.name)
         del self._b
@@ -152,7 +165,30 @@ class DmpDiagram(Diagram):
         dim = acceleration.y0().size
         return samples[:, :dim], samples[:, dim:2 * dim], samples @ acceleration.D().T + acceleration.y0()
 
+    def sampled_outputs(self) -> list[str]:
+        """The outputs :func:`~drake_dmp.systems.simulate.simulate_dmp` samples into a
+        ``Trajectory``: in the exact step a linear part's ``dmp.<part>.step`` (mapped after the run,
+        :meth:`step_motion`); a ``log_quaternion`` orientation as its log state, mapped to ``(R,
+        omega)`` after the run (the combiner's formulas)."""
+        steps, orientation = self.step_ports, self.model.orientation is not None
+        names = ["dmp.phase"]
+        if self.position_columns:
+            names += [steps["translation"]] if "translation" in steps else ["dmp.position", "dmp.velocity",
+                                                                             "dmp.acceleration"]
+        if orientation and "orientation.log" in steps:
+            names += [steps["orientation.log"]]
+        elif orientation and self.model.orientation.kind == "log_quaternion":
+            names += ["dmp.orientation_log", "dmp.orientation_log_rate"]
+        elif orientation:
+            names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
+        return names
+
     # --- wiring helpers -----------------------------------------------------------------------
+    def _export(self, port, name: str) -> None:
+        """Export the output ``port`` as ``name`` (kept by name until built, for ``log_period``)."""
+        self._b.ExportOutput(port, name)
+        self._exports[name] = port
+
     def _add(self, name: str, system):
         system.set_name(name)
         self._b.AddSystem(system)
@@ -293,7 +329,7 @@ class DmpDiagram(Diagram):
         outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim] * (size // dim)))
         self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
         self.step_ports[prefix] = f"dmp.{prefix}.step"
-        self._b.ExportOutput(inputs, self.step_ports[prefix])
+        self._export(inputs, self.step_ports[prefix])
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
         return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
@@ -390,8 +426,8 @@ class DmpDiagram(Diagram):
         combiner = self._add("orientation.combiner", LogQuaternionCombiner(rg))
         self._b.Connect(position, combiner.log_port)
         self._b.Connect(velocity, combiner.log_rate_port)
-        self._b.ExportOutput(position, "dmp.orientation_log")
-        self._b.ExportOutput(velocity, "dmp.orientation_log_rate")
+        self._export(position, "dmp.orientation_log")
+        self._export(velocity, "dmp.orientation_log_rate")
         return combiner
 
     def _add_axes(self, dmp, r0, rg, start_angular_velocity, goal_port):

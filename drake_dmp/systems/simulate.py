@@ -37,8 +37,6 @@ import time
 
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
 from ..dmp.dynamics import check_thesis_samples
 from ..dmp.model import Trajectory
@@ -126,13 +124,13 @@ def clear_cache() -> None:
 
 
 def _logged_run(model, duration: float, samples: int, integrator: str, settings: tuple, build_options: dict):
-    """``model``'s Diagram built for ``integrator`` inside a root that logs its outputs, and its Simulator."""
-    diagram, model, duration, samples = _diagram(model, duration, samples, integrator, build_options)
-    names = _output_names(diagram)
-    root, sink, sizes = _logged_root(diagram, names, duration / (samples - 1))
-    simulator = Simulator(root)
+    """``model``'s Diagram built for ``integrator`` with a log sink of its sampled outputs inside
+    (not in a root Diagram around it: one level less for the Simulator to step), and its Simulator."""
+    options = {**build_options, "log_period": duration / (samples - 1)}
+    diagram, model, duration, samples = _diagram(model, duration, samples, integrator, options)
+    simulator = Simulator(diagram)
     _configure(simulator, integrator, *settings)
-    return _LoggedRun(diagram, integrator, duration, samples, simulator, sink, sizes)
+    return _LoggedRun(diagram, integrator, duration, samples, simulator, diagram.log_sink, diagram.log_sizes)
 
 
 @dc.dataclass
@@ -180,7 +178,7 @@ def _simulate_given(diagram, duration, samples, integrator: str, accuracy: float
     """A caller's DmpDiagram, sampled by stepping so that it stays free to be wired into a station
     afterwards (a Diagram can belong to one parent only)."""
     diagram, _, duration, samples = _diagram(diagram, duration, samples, integrator, {})
-    names = _output_names(diagram)
+    names = diagram.sampled_outputs()
     simulator = Simulator(diagram)
     _configure(simulator, integrator, accuracy, max_step_size)
     start = time.perf_counter()
@@ -190,25 +188,6 @@ def _simulate_given(diagram, duration, samples, integrator: str, accuracy: float
     _stats(simulator, stats, wall)
     log.info("simulated %s for %.3g s (%s) in %.3g s", diagram.get_name(), duration, integrator, wall)
     return _trajectory(diagram, t, logs)
-
-
-def _output_names(diagram) -> list[str]:
-    """The outputs a Trajectory is made of: in the exact step a linear part's ``dmp.<part>.step``
-    (its motion mapped after the run, :meth:`.builder.DmpDiagram.step_motion`); a ``log_quaternion``
-    orientation as its log state, mapped to ``(R, omega)`` once after the run (the combiner's
-    formulas)."""
-    steps = diagram.step_ports
-    names = ["dmp.phase"]
-    if diagram.position_columns:
-        names += [steps["translation"]] if "translation" in steps else ["dmp.position", "dmp.velocity",
-                                                                         "dmp.acceleration"]
-    if diagram.model.orientation is not None and "orientation.log" in steps:
-        names += [steps["orientation.log"]]
-    elif diagram.model.orientation is not None and diagram.HasOutputPort("dmp.orientation_log"):
-        names += ["dmp.orientation_log", "dmp.orientation_log_rate"]
-    elif diagram.model.orientation is not None:
-        names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
-    return names
 
 
 def _trajectory(diagram, t, logs):
@@ -279,24 +258,6 @@ def _check_thesis_samples(model, duration: float, samples: int) -> None:
     for part in parts:
         if part is not None:
             check_thesis_samples(duration, samples, tau, part.gains.alpha_y_dot, part.gains.alpha_y)
-
-
-def _logged_root(diagram, names, dt):
-    """``(root, sink, sizes)``: ``diagram`` inside a root Diagram whose outputs ``names`` are
-    multiplexed into one ``VectorLogSink`` (one publish per sample, not one per output)."""
-    builder = DiagramBuilder()
-    builder.AddSystem(diagram)
-    ports = [diagram.GetOutputPort(n) for n in names]
-    sizes = {n: port.size() for n, port in zip(names, ports)}
-    mux = builder.AddSystem(Multiplexer(list(sizes.values())))
-    mux.set_name("log_outputs")
-    for i, port in enumerate(ports):
-        builder.Connect(port, mux.get_input_port(i))
-    sink = LogVectorOutput(mux.get_output_port(), builder, dt)
-    sink.set_name("log[" + ", ".join(names) + "]")
-    root = builder.Build()
-    root.set_name("simulate_dmp")
-    return root, sink, sizes
 
 
 def _sample_by_stepping(simulator, diagram, names, duration, samples):
