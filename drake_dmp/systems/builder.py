@@ -143,7 +143,9 @@ class DmpDiagram(Diagram):
         self._export(next(iter(self._canonical.values()))["phase"], "dmp.phase")
         self.log_sink, self.log_sizes = None, {}
         if o.log_period is not None:  # the sampled outputs into one sink (one publish per sample)
-            ports = [self._exports[name] for name in self.sampled_outputs()]
+            # the phase from its canonical system's own output (first entry), not the demultiplexer's
+            phase = next(iter(self._canonical.values())).get("source", self._exports["dmp.phase"])
+            ports = [phase if name == "dmp.phase" else self._exports[name] for name in self.sampled_outputs()]
             self.log_sizes = {name: port.size() for name, port in zip(self.sampled_outputs(), ports)}
             mux = self._add("log_outputs", Multiplexer(list(self.log_sizes.values())))
             for i, port in enumerate(ports):
@@ -211,7 +213,8 @@ class DmpDiagram(Diagram):
         """A port of the canonical system for ``alpha_x`` (one per distinct gain): ``"phase"`` the
         phase ``x``; in the exact step ``"step"`` the phases across the step ``(x_k, x_{k+1/2},
         x_{k+1})`` and, with phase stopping, ``"middle"`` / ``"end"`` the forcing tables' inputs
-        (:func:`.exact.canonical_stopping`) and ``"later"`` ``(x_{k+1/2}, x_{k+1})``."""
+        (:func:`.exact.canonical_stopping`) and ``"later"`` ``(x_{k+1/2}, x_{k+1})``; ``"source"``
+        the canonical system's own output where it is split (``x`` its first entry)."""
         key = float(alpha_x)
         if key not in self._canonical:
             gain, size = self._phase_stop
@@ -224,7 +227,8 @@ class DmpDiagram(Diagram):
                 canonical = self._add(name, exact.canonical_linear(self.tau, key, self.time_step, across_step=True))
                 split = self._add(f"{name}.phases", Demultiplexer([1, 3]))
                 self._b.Connect(canonical.get_output_port(), split.get_input_port())
-                self._canonical[key] = {"phase": split.get_output_port(0), "step": split.get_output_port(1)}
+                self._canonical[key] = {"phase": split.get_output_port(0), "step": split.get_output_port(1),
+                                        "source": canonical.get_output_port()}
             elif self.step == "exact":  # C++, the symbolic stopped phase (no temporal scale)
                 rates, canonical = exact.canonical_stopping(self.tau, key, gain, size, self.time_step, self.duration,
                                                             phases=self._goal_input)
@@ -238,7 +242,7 @@ class DmpDiagram(Diagram):
                 self._b.Connect(canonical.get_output_port(), split.get_input_port())
                 ports = dict(zip(("phase", "middle", "end", "later"),
                                  map(split.get_output_port, range(split.num_output_ports()))))
-                self._canonical[key] = ports
+                self._canonical[key] = {**ports, "source": canonical.get_output_port()}
             else:
                 canonical = self._add(name, CanonicalSystem(
                     key, self.tau, alpha_e=gain, coupling_size=size, time_step=self.time_step))
