@@ -212,9 +212,9 @@ class DmpDiagram(Diagram):
     def _phase(self, alpha_x: float, port: str = "phase"):
         """A port of the canonical system for ``alpha_x`` (one per distinct gain): ``"phase"`` the
         phase ``x``; in the exact step ``"step"`` the phases across the step ``(x_k, x_{k+1/2},
-        x_{k+1})`` and, with phase stopping, ``"middle"`` / ``"end"`` the forcing tables' inputs
-        (:func:`.exact.canonical_stopping`) and ``"later"`` ``(x_{k+1/2}, x_{k+1})``; ``"source"``
-        the canonical system's own output where it is split (``x`` its first entry)."""
+        x_{k+1})`` and, with phase stopping, ``"later"`` ``(x_{k+1/2}, x_{k+1})``; ``"source"``
+        the canonical system's own output where it is split (``x`` its first entry; with phase
+        stopping also the forcing tables' input, :func:`.exact.canonical_stopping`)."""
         key = float(alpha_x)
         if key not in self._canonical:
             gain, size = self._phase_stop
@@ -238,9 +238,9 @@ class DmpDiagram(Diagram):
                 self._input("dmp.coupling", coupling.input_port)
                 self._b.Connect(coupling.output_port, rates.get_input_port())
                 self._b.Connect(rates.get_output_port(), canonical.get_input_port())
-                split = self._add(f"{name}.phases", Demultiplexer([1, 2, 2] + ([2] if self._goal_input else [])))
+                split = self._add(f"{name}.phases", Demultiplexer([1, 4] + ([2] if self._goal_input else [])))
                 self._b.Connect(canonical.get_output_port(), split.get_input_port())
-                ports = dict(zip(("phase", "middle", "end", "later"),
+                ports = dict(zip(("phase", "tables", "later"),
                                  map(split.get_output_port, range(split.num_output_ports()))))
                 self._canonical[key] = {**ports, "source": canonical.get_output_port()}
             else:
@@ -361,11 +361,13 @@ class DmpDiagram(Diagram):
         unscaled = (np.eye(dim), np.zeros(dim))
         table_scaling = unscaled if goal_port else scaling(g)
         if stopping:  # the step's middle and end from C++ tables of the stopped phase, its start held
-            tables = exact.phase_table(dmp, table_scaling, self.tau, self.duration, self.time_step, copies=2)
+            source = self._phase(gains.alpha_x, "source")
+            tables = exact.phase_table(dmp, table_scaling, self.tau, self.duration, self.time_step, source.size(),
+                                       exact.STOPPED_TABLE_INPUTS)
             lookups = [state]
             for where, table in zip(("middle", "end"), tables):
                 self._add(f"{prefix}.forcing.{where}", table)
-                self._b.Connect(self._phase(gains.alpha_x, where), table.get_input_port())
+                self._b.Connect(source, table.get_input_port())
                 lookups.append(table.get_output_port())
             if not goal_port:
                 return None, lookups + couplings

@@ -48,6 +48,8 @@ from .common import STEP_FRACTIONS
 #: (C++ lookups slow down with the knot count: the table has one knot per step only where the
 #: samples are).
 TAIL_KNOTS, TAIL_SPAN = 40, 6.0
+#: Where :func:`canonical_stopping`'s output holds the table inputs of the step's middle and end.
+STOPPED_TABLE_INPUTS = (1, 3)
 #: Knots per step of the table of the stopped phase (:func:`phase_table`): its linear
 #: interpolation between them is the only error phase stopping adds to the exact step.
 KNOTS_PER_STEP = 2
@@ -216,8 +218,8 @@ def table_shape(duration: float, dt: float) -> tuple[int, int, int]:
     return knots, c2 + 1, c2
 
 
-def phase_table(dmp, scaling, tau: float, duration: float, dt: float, copies: int = 1) -> list:
-    """``copies`` C++ tables of the forcing ``F`` (D) at the phase of the equivalent time ``u h`` (``h = dt /``
+def phase_table(dmp, scaling, tau: float, duration: float, dt: float, size: int = 2, reads=(0,)) -> list:
+    """C++ tables of the forcing ``F`` (D) at the phase of the equivalent time ``u h`` (``h = dt /``
     :data:`KNOTS_PER_STEP`), input ``(u mod c1, u mod c2)`` (:func:`table_shape`), linear in ``u``
     between the knots ``u = 0, 1, ...``: the lookup of :func:`canonical_stopping`'s stopped phase.
 
@@ -229,6 +231,11 @@ def phase_table(dmp, scaling, tau: float, duration: float, dt: float, copies: in
     values are :func:`drake_dmp.dmp.dynamics.forcing` (``scaling``: the part's ``(S, b)``); after
     them, out to :data:`TAIL_SPAN` durations, its values at :data:`TAIL_KNOTS` geometric times,
     interpolated linearly in the phase (as the table of :func:`forcing_table` is there).
+
+    One table per entry of ``reads``, each with an input of ``size`` entries and reading the
+    coordinates at ``read, read + 1`` (:data:`STOPPED_TABLE_INPUTS` of :func:`canonical_stopping`'s
+    output): the other entries are mesh dimensions of a single knot, which the interpolation
+    ignores, so the tables take the canonical system's output without a demultiplexer.
     """
     knots, c1, c2 = table_shape(duration, dt)
     alpha_x = dmp.gains.alpha_x
@@ -248,9 +255,13 @@ def phase_table(dmp, scaling, tau: float, duration: float, dt: float, copies: in
     index[j % c1, j % c2] = j
     p, q = np.meshgrid(np.arange(c1 + 1), np.arange(c2 + 1))
     at = np.minimum(index[p % c1, q % c2], knots - 1).reshape(-1)
-    mesh = BarycentricMesh([set(np.arange(c1 + 1.0).tolist()), set(np.arange(c2 + 1.0).tolist())])
     values = np.asfortranarray(values[at].T)
-    return [BarycentricMeshSystem(mesh, values) for _ in range(copies)]
+    tables = []
+    for read in reads:
+        grid = [{0.0}] * size
+        grid[read:read + 2] = [set(np.arange(c1 + 1.0).tolist()), set(np.arange(c2 + 1.0).tolist())]
+        tables.append(BarycentricMeshSystem(BarycentricMesh(grid), values))
+    return tables
 
 
 def canonical_stopping(tau: float, alpha_x: float, alpha_e: float, coupling_size: int, dt: float, duration: float,
