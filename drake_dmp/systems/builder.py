@@ -26,7 +26,9 @@ ports (dotted names):
 With ``step="exact"`` (and a ``time_step``) the linear parts are C++ systems (:mod:`.exact`):
 there is no ``dmp.temporal_scale`` input (tau is the built one), ``dmp.coupling`` exists only with
 phase stopping on, ``dmp.coupling_acceleration`` is held over each step, and the matrix /
-quaternion orientations are refused.
+quaternion orientations are refused.  Each linear part also exports ``dmp.<part>.step``
+(``dmp.translation.step``, ``dmp.orientation.log.step`` ...): its transformation system's input,
+which starts with the state ``(y, v)``; :meth:`DmpDiagram.step_motion` maps its samples.
 
 :func:`drake_dmp.systems.simulate.simulate_dmp` runs such a Diagram in Drake's ``Simulator``.
 """

@@ -32,10 +32,10 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+from pydrake.common import RandomDistribution
 from pydrake.math import BarycentricMesh
 from pydrake.symbolic import Variable, floor
 from pydrake.symbolic import min as symbolic_min
-from pydrake.common import RandomDistribution
 from pydrake.systems.primitives import (AffineSystem, BarycentricMeshSystem, LinearSystem, LinearTransformDensity,
                                         SymbolicVectorSystem)
 
