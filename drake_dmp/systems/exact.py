@@ -36,8 +36,13 @@ from pydrake.common import RandomDistribution
 from pydrake.math import BarycentricMesh
 from pydrake.symbolic import Variable, floor
 from pydrake.symbolic import min as symbolic_min
-from pydrake.systems.primitives import (AffineSystem, BarycentricMeshSystem, LinearSystem, LinearTransformDensity,
-                                        SymbolicVectorSystem)
+from pydrake.systems.primitives import (
+    AffineSystem,
+    BarycentricMeshSystem,
+    LinearSystem,
+    LinearTransformDensity,
+    SymbolicVectorSystem,
+)
 
 from ..dmp.dynamics import affine_coefficients, forcing
 from ..dmp.phase import phase
