@@ -26,7 +26,9 @@ ports (dotted names):
 With ``step="exact"`` (and a ``time_step``) the linear parts are C++ systems (:mod:`.exact`):
 there is no ``dmp.temporal_scale`` input (tau is the built one), ``dmp.coupling`` exists only with
 phase stopping on, ``dmp.coupling_acceleration`` is held over each step, and the matrix /
-quaternion orientations are refused.
+quaternion orientations are refused.  Each linear part also exports ``dmp.<part>.step``
+(``dmp.translation.step``, ``dmp.orientation.log.step`` ...): its transformation system's input,
+which starts with the state ``(y, v)``; :meth:`DmpDiagram.step_motion` maps its samples.
 
 :func:`drake_dmp.systems.simulate.simulate_dmp` runs such a Diagram in Drake's ``Simulator``.
 """
@@ -40,7 +42,7 @@ import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Demultiplexer, Multiplexer
+from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, Multiplexer
 
 from ..dmp import so3
 from ..dmp.dynamics import forcing
@@ -82,6 +84,7 @@ class DmpDiagramOptions:
     phase_stop_gain: float = 0.0           # alpha_e of phase stopping (0: off)
     coupling_size: int = 3                 # size of the dmp.coupling input
     fixed_position: tuple = (0.0, 0.0, 0.0)  # pose position of the columns the model lacks
+    log_period: float | None = None        # log sampled_outputs() into log_sink every this many s
     name: str = "dmp"
 
 
@@ -89,7 +92,10 @@ class DmpDiagram(Diagram):
     """A learned DMP as a Diagram; see the module doc for its ports.
 
     Attributes kept for :func:`~drake_dmp.systems.simulate.simulate_dmp` and users: ``model``,
-    ``duration``, ``tau``, ``time_step``, ``position_columns``, ``systems`` (name -> subsystem).
+    ``duration``, ``tau``, ``time_step``, ``position_columns``, ``systems`` (name -> subsystem),
+    ``step_ports`` (exact step: a linear part's name -> its exported ``dmp.<part>.step`` output,
+    see :meth:`step_motion`), ``log_sink`` / ``log_sizes`` (with ``log_period``: the
+    ``VectorLogSink`` of :meth:`sampled_outputs` and their sizes; else ``None`` / empty).
     """
 
     def __init__(self, model, options: DmpDiagramOptions | None = None):
@@ -106,9 +112,11 @@ class DmpDiagram(Diagram):
         self.step = _step_mode(o)
         self.position_columns = () if model.translation is None else tuple(model.translation.columns)
         self.systems: dict[str, object] = {}
+        self.step_ports: dict[str, str] = {}
         self._b = DiagramBuilder()
+        self._exports: dict[str, object] = {}
         self._inputs: set[str] = set()
-        self._canonical: dict[float, tuple] = {}  # alpha_x -> (phase port, port of the step's phases)
+        self._canonical: dict[float, dict] = {}  # alpha_x -> {"phase": port, ...} (see _phase)
         self._phase_stop = (float(o.phase_stop_gain), int(o.coupling_size))
         self._goal_input = bool(o.goal_port)
         self._goal_ports: dict[str, list] = {}
@@ -120,26 +128,71 @@ class DmpDiagram(Diagram):
                 "translation", model.translation, o.start, o.goal, o.start_velocity, o.goal_port)
             b.Connect(position, pose.position_port)
             b.Connect(velocity, pose.velocity_port)
-            b.ExportOutput(position, "dmp.position")
-            b.ExportOutput(velocity, "dmp.velocity")
-            b.ExportOutput(acceleration, "dmp.acceleration")
+            self._export(position, "dmp.position")
+            self._export(velocity, "dmp.velocity")
+            self._export(acceleration, "dmp.acceleration")
         if model.orientation is not None:
             rot = self._add_orientation(model.orientation, o.start_orientation, o.goal_orientation,
                                         o.start_angular_velocity, o.goal_port)
             b.Connect(rot.orientation_port, pose.orientation_port)
             b.Connect(rot.angular_velocity_port, pose.angular_velocity_port)
-            b.ExportOutput(rot.orientation_port, "dmp.quaternion")
-            b.ExportOutput(rot.rotation_matrix_port, "dmp.rotation_matrix")
-            b.ExportOutput(rot.euler_zyx_port, "dmp.euler_zyx")
-            b.ExportOutput(rot.angular_velocity_port, "dmp.angular_velocity")
-        b.ExportOutput(pose.pose_port, "dmp.pose")
-        b.ExportOutput(pose.spatial_velocity_port, "dmp.spatial_velocity")
-        b.ExportOutput(next(iter(self._canonical.values()))[0], "dmp.phase")
+            self._export(rot.orientation_port, "dmp.quaternion")
+            self._export(rot.rotation_matrix_port, "dmp.rotation_matrix")
+            self._export(rot.euler_zyx_port, "dmp.euler_zyx")
+            self._export(rot.angular_velocity_port, "dmp.angular_velocity")
+        self._export(pose.pose_port, "dmp.pose")
+        self._export(pose.spatial_velocity_port, "dmp.spatial_velocity")
+        self._export(next(iter(self._canonical.values()))["phase"], "dmp.phase")
+        self.log_sink, self.log_sizes = None, {}
+        if o.log_period is not None:  # the sampled outputs into one sink (one publish per sample)
+            # the phase from its canonical system's own output (first entry), not the demultiplexer's
+            phase = next(iter(self._canonical.values())).get("source", self._exports["dmp.phase"])
+            ports = [phase if name == "dmp.phase" else self._exports[name] for name in self.sampled_outputs()]
+            self.log_sizes = {name: port.size() for name, port in zip(self.sampled_outputs(), ports)}
+            mux = self._add("log_outputs", Multiplexer(list(self.log_sizes.values())))
+            for i, port in enumerate(ports):
+                b.Connect(port, mux.get_input_port(i))
+            self.log_sink = LogVectorOutput(mux.get_output_port(), b, o.log_period)
+            self.log_sink.set_name("log[" + ", ".join(self.log_sizes) + "]")
+        del self._exports
         b.BuildInto(self)
         self.set_name(o.name)
         del self._b
 
+    def step_motion(self, part: str, samples: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(y, v, a)`` of the linear ``part`` from samples ``(T, m)`` of its ``dmp.<part>.step``
+        output: the transformation system's state and input, the input of its acceleration system
+        (``y``, ``v`` are its first columns, ``a`` that system's ``D`` and ``y0`` applied to all).
+        Sampling this one output costs less than the position, velocity and acceleration outputs
+        (their demultiplexer and the acceleration system are not evaluated)."""
+        acceleration = self.systems[f"{part}.acceleration"]
+        dim = acceleration.y0().size
+        return samples[:, :dim], samples[:, dim:2 * dim], samples @ acceleration.D().T + acceleration.y0()
+
+    def sampled_outputs(self) -> list[str]:
+        """The outputs :func:`~drake_dmp.systems.simulate.simulate_dmp` samples into a
+        ``Trajectory``: in the exact step a linear part's ``dmp.<part>.step`` (mapped after the run,
+        :meth:`step_motion`); a ``log_quaternion`` orientation as its log state, mapped to ``(R,
+        omega)`` after the run (the combiner's formulas)."""
+        steps, orientation = self.step_ports, self.model.orientation is not None
+        names = ["dmp.phase"]
+        if self.position_columns:
+            names += [steps["translation"]] if "translation" in steps else ["dmp.position", "dmp.velocity",
+                                                                             "dmp.acceleration"]
+        if orientation and "orientation.log" in steps:
+            names += [steps["orientation.log"]]
+        elif orientation and self.model.orientation.kind == "log_quaternion":
+            names += ["dmp.orientation_log", "dmp.orientation_log_rate"]
+        elif orientation:
+            names += ["dmp.rotation_matrix", "dmp.angular_velocity"]
+        return names
+
     # --- wiring helpers -----------------------------------------------------------------------
+    def _export(self, port, name: str) -> None:
+        """Export the output ``port`` as ``name`` (kept by name until built, for ``log_period``)."""
+        self._b.ExportOutput(port, name)
+        self._exports[name] = port
+
     def _add(self, name: str, system):
         system.set_name(name)
         self._b.AddSystem(system)
@@ -158,39 +211,56 @@ class DmpDiagram(Diagram):
             self._b.ExportInput(port, name)
             self._inputs.add(name)
 
-    def _phase(self, alpha_x: float, step: bool = False):
-        """The phase output for ``alpha_x`` (one canonical system per distinct gain); ``step``: the
-        phases across the step ``(x_k, x_{k+1/2}, x_{k+1})`` of the exact step."""
+    def _phase(self, alpha_x: float, port: str = "phase"):
+        """A port of the canonical system for ``alpha_x`` (one per distinct gain): ``"phase"`` the
+        phase ``x``; in the exact step ``"step"`` the phases across the step ``(x_k, x_{k+1/2},
+        x_{k+1})`` and, with phase stopping, ``"later"`` ``(x_{k+1/2}, x_{k+1})``; ``"source"``
+        the canonical system's own output where it is split (``x`` its first entry; with phase
+        stopping also the forcing tables' input, :func:`.exact.canonical_stopping`)."""
         key = float(alpha_x)
         if key not in self._canonical:
             gain, size = self._phase_stop
             suffix = "" if not self._canonical else f"_{len(self._canonical)}"
+            name = f"canonical{suffix}"
             if self.step == "exact" and gain == 0.0 and not self._goal_input:  # the forcing tables read x
-                canonical = self._add(f"canonical{suffix}", exact.canonical_linear(self.tau, key, self.time_step))
-                self._canonical[key] = (canonical.get_output_port(), None)
-            elif self.step == "exact":  # C++: linear, or the symbolic stopped phase (no temporal scale)
-                if gain == 0.0:
-                    canonical = self._add(f"canonical{suffix}", exact.canonical_linear(
-                        self.tau, key, self.time_step, across_step=True))
-                else:
-                    ratios, canonical = exact.canonical_stopping(self.tau, key, gain, size, self.time_step)
-                    self._add(f"canonical{suffix}", canonical)
-                    self._add(f"canonical{suffix}.stopping", ratios)
-                    coupling = self._add(f"canonical{suffix}.coupling", OptionalInput(size))
-                    self._input("dmp.coupling", coupling.input_port)
-                    self._b.Connect(coupling.output_port, ratios.get_input_port())
-                    self._b.Connect(ratios.get_output_port(), canonical.get_input_port())
-                split = self._add(f"canonical{suffix}.phases", Demultiplexer([1, 3]))
+                canonical = self._add(name, exact.canonical_linear(self.tau, key, self.time_step))
+                self._canonical[key] = {"phase": canonical.get_output_port()}
+            elif self.step == "exact" and gain == 0.0:  # C++, linear: x and the phases across the step
+                canonical = self._add(name, exact.canonical_linear(self.tau, key, self.time_step, across_step=True))
+                split = self._add(f"{name}.phases", Demultiplexer([1, 3]))
                 self._b.Connect(canonical.get_output_port(), split.get_input_port())
-                self._canonical[key] = (split.get_output_port(0), split.get_output_port(1))
+                self._canonical[key] = {"phase": split.get_output_port(0), "step": split.get_output_port(1),
+                                        "source": canonical.get_output_port()}
+            elif self.step == "exact":  # C++, the symbolic stopped phase (no temporal scale)
+                rates, canonical = exact.canonical_stopping(self.tau, key, gain, size, self.time_step, self.duration,
+                                                            phases=self._goal_input)
+                self._add(name, canonical)
+                self._add(f"{name}.stopping", rates)
+                coupling = self._add(f"{name}.coupling", OptionalInput(size))
+                self._input("dmp.coupling", coupling.input_port)
+                self._b.Connect(coupling.output_port, rates.get_input_port())
+                self._b.Connect(rates.get_output_port(), canonical.get_input_port())
+                split = self._add(f"{name}.phases", Demultiplexer([1, 4] + ([2] if self._goal_input else [])))
+                self._b.Connect(canonical.get_output_port(), split.get_input_port())
+                ports = dict(zip(("phase", "tables", "later"),
+                                 map(split.get_output_port, range(split.num_output_ports()))))
+                self._canonical[key] = {**ports, "source": canonical.get_output_port()}
             else:
-                canonical = self._add(f"canonical{suffix}", CanonicalSystem(
+                canonical = self._add(name, CanonicalSystem(
                     key, self.tau, alpha_e=gain, coupling_size=size, time_step=self.time_step))
                 if self.step != "exact":  # the exact step's matrices hold the built tau
                     self._input("dmp.temporal_scale", canonical.temporal_scale_port)
                 self._input("dmp.coupling", canonical.coupling_port)
-                self._canonical[key] = (canonical.phase_port, getattr(canonical, "phase_step_port", None))
-        return self._canonical[key][1 if step else 0]
+                self._canonical[key] = {"phase": canonical.phase_port,
+                                        "step": getattr(canonical, "phase_step_port", None)}
+        ports = self._canonical[key]
+        if port == "step" and port not in ports:  # the stopped phase's (x_k, x_{k+1/2}, x_{k+1}) for Python
+            index = list(self._canonical).index(key)
+            stack = self._add(f"canonical{f'_{index}' if index else ''}.step_phases", Multiplexer([1, 2]))
+            self._b.Connect(ports["phase"], stack.get_input_port(0))
+            self._b.Connect(ports["later"], stack.get_input_port(1))
+            ports["step"] = stack.get_output_port()
+        return ports[port]
 
     def _goal(self, exported: bool, ports, input_name: str) -> None:
         """Export ``ports`` as the goal input ``input_name``, or leave them unconnected: each system
@@ -231,92 +301,100 @@ class DmpDiagram(Diagram):
         C++ ``AffineSystem`` fed the forcing across each step by C++ tables of the phase (scaled by
         the goal input in C++ when the scaling is affine in it) or, for a rotodilation goal input, a
         ``ForcingTerm`` of the step's phases that appends the goal in use; the position part also
-        takes ``dmp.coupling_acceleration`` (zero while unconnected)."""
+        takes ``dmp.coupling_acceleration`` (zero while unconnected).  With phase stopping the
+        step's start forcing is the previous step's end forcing, held in the transformation
+        system's state (unscaled when a goal input scales it)."""
         y0, g, v0 = state
         dim = y0.size
         gains = dmp.gains
         coupled = prefix == "translation"
+        scaling = lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal)
+        terms = exact.affine_scaling(scaling, g) if goal_port else None
+        held = self._phase_stop[0] != 0.0 and (terms is not None or not goal_port)
+        scaled = held and goal_port  # the held start unscaled, the goal's scaling fed the state
+        start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths,
+                        *((np.eye(dim), np.zeros(dim)) if scaled else scaling(g))) if held else None
         transformation = self._add(f"{prefix}.transformation", exact.transformation_affine(
-            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled))
-        forcing_size = dim * (len(STEP_FRACTIONS) + goal_port)
-        forcing_port = self._exact_forcing(prefix, dmp, y0, g, goal_port)
-        inputs = forcing_port
+            y0, v0, g, self.tau, gains.alpha_y_dot, gains.alpha_y, self.time_step, goal_port, coupled, start, scaled))
+        coupling = None
         if coupled:
             coupling = self._add(f"{prefix}.coupling", OptionalInput(dim))
             self._input("dmp.coupling_acceleration", coupling.input_port)
-            mux = self._add(f"{prefix}.inputs", Multiplexer([forcing_size, dim]))
-            self._b.Connect(forcing_port, mux.get_input_port(0))
-            self._b.Connect(coupling.output_port, mux.get_input_port(1))
+        state_port = transformation.get_output_port()
+        inputs, rest = self._exact_forcing(prefix, dmp, y0, g, goal_port, terms, coupling, state_port)
+        if rest:  # the state, the forcing and the coupling stacked: the transformation's input
+            mux = self._add(f"{prefix}.inputs", Multiplexer([port.size() for port in rest]))
+            for i, port in enumerate(rest):
+                self._b.Connect(port, mux.get_input_port(i))
             inputs = mux.get_output_port()
         self._b.Connect(inputs, transformation.get_input_port())
         acceleration = self._add(f"{prefix}.acceleration", exact.acceleration_affine(
-            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled))
-        stacked = self._add(f"{prefix}.acceleration_inputs", Multiplexer([2 * dim, inputs.size()]))
-        self._b.Connect(transformation.get_output_port(), stacked.get_input_port(0))
-        self._b.Connect(inputs, stacked.get_input_port(1))
-        self._b.Connect(stacked.get_output_port(), acceleration.get_input_port())
-        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim, dim]))
+            g, self.tau, gains.alpha_y_dot, gains.alpha_y, goal_port, coupled, dim if scaled else 0))
+        self._b.Connect(inputs, acceleration.get_input_port())
+        size = state_port.size()
+        outputs = self._add(f"{prefix}.outputs", Demultiplexer([dim] * (size // dim)))
         self._b.Connect(transformation.get_output_port(), outputs.get_input_port())
+        self.step_ports[prefix] = f"dmp.{prefix}.step"
+        self._export(inputs, self.step_ports[prefix])
         if wire_goal:
             self._goal(goal_port, self._goal_ports[prefix], "dmp.goal")
         return outputs.get_output_port(0), outputs.get_output_port(1), acceleration.get_output_port()
 
-    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool):
-        """The port of the forcing across each exact step (``(F_k, F_{k+1/2}, F_{k+1})``, then the
-        goal in use with ``goal_port``), and the part's goal ports in ``self._goal_ports``."""
+    def _exact_forcing(self, prefix: str, dmp, y0, g, goal_port: bool, terms, coupling, state):
+        """``(port, [])``: the input of the transformation system and of the acceleration
+        (:func:`.exact.transformation_affine`: its ``state`` port, the forcing across the step, the
+        goal in use with ``goal_port``, the coupling acceleration of ``coupling``, an
+        ``OptionalInput``), when the goal's product (:func:`.exact.goal_forcing`) stacks it; else
+        ``(None, ports)``, the ports to stack.  The part's goal ports go into
+        ``self._goal_ports``."""
         dim = y0.size
         gains = dmp.gains
         scaling = lambda new_goal, y0=y0: dmp.scaling_terms(y0, new_goal)
-        terms = exact.affine_scaling(scaling, g) if goal_port else None
         stopping = self._phase_stop[0] != 0.0
+        couplings = [] if coupling is None else [coupling.output_port]
+        self._goal_ports[prefix] = []
         if goal_port and terms is None:  # a goal the forcing is not affine in: Python, once per step
-            forcing = self._add(f"{prefix}.forcing", ForcingTerm(
+            forcing_term = self._add(f"{prefix}.forcing", ForcingTerm(
                 dmp.weights, dmp.basis.centers, dmp.basis.widths, scaling, g, phases=len(STEP_FRACTIONS),
                 with_goal=True))
-            self._b.Connect(self._phase(gains.alpha_x, step=True), forcing.phase_port)
-            forcing_port = forcing.forcing_port
-            self._goal_ports[prefix] = [forcing.goal_port]
-        else:  # C++ tables of the phase (unscaled with a goal input), then the goal's scaling
-            table_scaling = (np.eye(dim), np.zeros(dim)) if goal_port else scaling(g)
-            if stopping or goal_port:
-                phases = self._phase(gains.alpha_x, step=True)
-            if stopping:
-                forcing_port = self._lookups(f"{prefix}.forcing", dmp, table_scaling, phases)
-            else:
-                table = self._add(f"{prefix}.forcing", exact.forcing_table(
-                    dmp, table_scaling, self.tau, self.duration, self.time_step))
-                self._b.Connect(self._phase(gains.alpha_x), table.get_input_port())
-                forcing_port = table.get_output_port()
-            self._goal_ports[prefix] = []
-            if goal_port:
-                goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
-                product = self._add(f"{prefix}.goal_scaling", exact.goal_forcing(terms, dim))
-                stack = self._add(f"{prefix}.goal_scaling_inputs", Multiplexer([3 * dim, 3, dim]))
-                for i, port in enumerate((forcing_port, phases, goal.output_port)):
-                    self._b.Connect(port, stack.get_input_port(i))
-                self._b.Connect(stack.get_output_port(), product.get_input_port())
-                forcing_port = product.get_output_port()
-                self._goal_ports[prefix] = [goal.input_port]
-        return forcing_port
-
-    def _lookups(self, name: str, dmp, scaling, phases):
-        """The forcing at the step's three ``phases`` (a port): the middle and the end from C++
-        tables of the phase (:func:`.exact.phase_table`), the start held from the previous step's
-        end (:func:`.exact.step_hold`); returns the ``(F_k, F_{k+1/2}, F_{k+1})`` port."""
-        split = self._add(f"{name}.phases", Demultiplexer(3))
-        self._b.Connect(phases, split.get_input_port())
-        dim = dmp.weights.shape[1]
-        stack = self._add(name, Multiplexer([dim] * 3))
-        tables = exact.phase_table(dmp, scaling, self.tau, self.duration, self.time_step, copies=2)
-        for i, table in enumerate(tables, start=1):
-            self._add(f"{name}.table_{i}", table)
-            self._b.Connect(split.get_output_port(i), table.get_input_port())
-            self._b.Connect(table.get_output_port(), stack.get_input_port(i))
-        start = forcing(1.0, dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
-        hold = self._add(f"{name}.start", exact.step_hold(start, self.time_step))
-        self._b.Connect(tables[-1].get_output_port(), hold.get_input_port())
-        self._b.Connect(hold.get_output_port(), stack.get_input_port(0))
-        return stack.get_output_port()
+            self._b.Connect(self._phase(gains.alpha_x, "step"), forcing_term.phase_port)
+            self._goal_ports[prefix] = [forcing_term.goal_port]
+            return None, [state, forcing_term.forcing_port] + couplings
+        unscaled = (np.eye(dim), np.zeros(dim))
+        table_scaling = unscaled if goal_port else scaling(g)
+        if stopping:  # the step's middle and end from C++ tables of the stopped phase, its start held
+            source = self._phase(gains.alpha_x, "source")
+            tables = exact.phase_table(dmp, table_scaling, self.tau, self.duration, self.time_step, source.size(),
+                                       exact.STOPPED_TABLE_INPUTS)
+            lookups = [state]
+            for where, table in zip(("middle", "end"), tables):
+                self._add(f"{prefix}.forcing.{where}", table)
+                self._b.Connect(source, table.get_input_port())
+                lookups.append(table.get_output_port())
+            if not goal_port:
+                return None, lookups + couplings
+            phases = [self._phase(gains.alpha_x, "phase"), self._phase(gains.alpha_x, "later")]
+        else:
+            table = self._add(f"{prefix}.forcing", exact.forcing_table(
+                dmp, table_scaling, self.tau, self.duration, self.time_step))
+            self._b.Connect(self._phase(gains.alpha_x), table.get_input_port())
+            if not goal_port:
+                return None, [state, table.get_output_port()] + couplings
+            lookups, phases = [state, table.get_output_port()], [self._phase(gains.alpha_x, "step")]
+        phases = phases if exact.offsets(terms) else []
+        goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
+        self._goal_ports[prefix] = [goal.input_port]
+        matrix, product = exact.goal_forcing(terms, dim, bool(couplings), held=stopping)
+        self._add(f"{prefix}.goal_scaling", product)
+        self._add(f"{prefix}.goal_scaling.matrix", matrix)
+        self._b.Connect(goal.output_port, matrix.get_input_port())
+        self._b.Connect(matrix.get_output_port(), product.get_input_port_A())
+        ports = lookups + phases + [goal.output_port] + couplings
+        stack = self._add(f"{prefix}.goal_scaling_inputs", Multiplexer([port.size() for port in ports]))
+        for i, port in enumerate(ports):
+            self._b.Connect(port, stack.get_input_port(i))
+        self._b.Connect(stack.get_output_port(), product.get_input_port_w_in())
+        return product.get_output_port_w_out(), []
 
     def _add_orientation(self, dmp, start, goal, start_angular_velocity, goal_port):
         r0, rg = orientation_ends(dmp, start, goal)
@@ -356,8 +434,8 @@ class DmpDiagram(Diagram):
         combiner = self._add("orientation.combiner", LogQuaternionCombiner(rg))
         self._b.Connect(position, combiner.log_port)
         self._b.Connect(velocity, combiner.log_rate_port)
-        self._b.ExportOutput(position, "dmp.orientation_log")
-        self._b.ExportOutput(velocity, "dmp.orientation_log_rate")
+        self._export(position, "dmp.orientation_log")
+        self._export(velocity, "dmp.orientation_log_rate")
         return combiner
 
     def _add_axes(self, dmp, r0, rg, start_angular_velocity, goal_port):

@@ -14,15 +14,17 @@ held over the step: ``dv/dt`` gains ``+ c`` and the step map ``+ Bc c_k``.
 The phase step is the closed form 2.5, ``x(t_k + s) = x_k exp(-alpha_x s / tau')``: without
 phase stopping a C++ discrete :class:`~pydrake.systems.primitives.LinearSystem`
 (:func:`canonical_linear`), with it a :class:`~pydrake.systems.primitives.SymbolicVectorSystem`
-(:func:`canonical_stopping`, the Python formulas on symbolic variables, evaluated in C++).  The
-forcing at the three phases of a step (:data:`STEP_FRACTIONS`) comes from C++
-:class:`~pydrake.systems.primitives.BarycentricMeshSystem` tables: without phase stopping the
-three values tabulated against ``x_k`` at the phases of the steps (:func:`forcing_table`, exact
-there); with it ``F(x)`` tabulated at every half step (:func:`phase_table`, exact while the phase
-is not stopped, linear in ``x`` between knots).  A goal input scales unscaled tables in C++
-(:func:`goal_forcing`) when the model's spatial scaling is affine in the goal
-(:func:`affine_scaling`); otherwise (rotodilation) :class:`.forcing.ForcingTerm` evaluates the
-forcing in Python once per step.
+(:func:`canonical_stopping`, the Python formulas on symbolic variables, evaluated in C++) whose
+state is the phase's equivalent time.  The forcing at the three phases of a step
+(:data:`STEP_FRACTIONS`) comes from C++ :class:`~pydrake.systems.primitives.BarycentricMeshSystem`
+tables: without phase stopping the three values tabulated against ``x_k`` at the phases of the
+steps (:func:`forcing_table`, exact there); with it ``F`` tabulated at every half step of the
+equivalent time (:func:`phase_table`, exact while the phase is not stopped, linear in that time
+between knots), read at the step's middle and end, the start held from the previous step's end.
+A goal input scales unscaled tables in C++ (:func:`goal_forcing`: a matrix affine in the goal
+times the tables' outputs) when the model's spatial scaling is affine in the goal
+(:func:`affine_scaling`); otherwise (rotodilation)
+:class:`.forcing.ForcingTerm` evaluates the forcing in Python once per step.
 """
 
 from __future__ import annotations
@@ -30,9 +32,17 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+from pydrake.common import RandomDistribution
 from pydrake.math import BarycentricMesh
-from pydrake.symbolic import Variable
-from pydrake.systems.primitives import AffineSystem, BarycentricMeshSystem, LinearSystem, SymbolicVectorSystem
+from pydrake.symbolic import Variable, floor
+from pydrake.symbolic import min as symbolic_min
+from pydrake.systems.primitives import (
+    AffineSystem,
+    BarycentricMeshSystem,
+    LinearSystem,
+    LinearTransformDensity,
+    SymbolicVectorSystem,
+)
 
 from ..dmp.dynamics import affine_coefficients, forcing
 from ..dmp.phase import phase
@@ -43,6 +53,8 @@ from .common import STEP_FRACTIONS
 #: (C++ lookups slow down with the knot count: the table has one knot per step only where the
 #: samples are).
 TAIL_KNOTS, TAIL_SPAN = 40, 6.0
+#: Where :func:`canonical_stopping`'s output holds the table inputs of the step's middle and end.
+STOPPED_TABLE_INPUTS = (1, 3)
 #: Knots per step of the table of the stopped phase (:func:`phase_table`): its linear
 #: interpolation between them is the only error phase stopping adds to the exact step.
 KNOTS_PER_STEP = 2
@@ -97,43 +109,60 @@ def transformation_matrices(start_size: int, goal, tau: float, alpha_y_dot: floa
 
 
 def transformation_affine(start, start_velocity, goal, tau: float, alpha_y_dot: float, alpha_y: float,
-                          dt: float, goal_input: bool, coupling_input: bool = False) -> AffineSystem:
+                          dt: float, goal_input: bool, coupling_input: bool = False, held_start=None,
+                          scaled: bool = False) -> AffineSystem:
     """The exact-step transformation system of ``D`` axes as a discrete ``AffineSystem``.
 
-    State ``(y, v)`` (2D, starting at ``(start, start_velocity)``); input the forcing at
-    :data:`STEP_FRACTIONS` of the step (3D) followed, with ``goal_input``, by the goal (D; else
-    ``goal`` is a constant) and, with ``coupling_input``, by the coupling acceleration (D
-    [m/s^2], held over the step); output the state ``(y, v)`` (2D, no direct feedthrough: the
-    acceleration is :func:`acceleration_affine`).
+    State ``(y, v)`` (2D, starting at ``(start, start_velocity)``) and output the state (no direct
+    feedthrough).  Input ``(y, v, F_k, F_{k+1/2}, F_{k+1})``: its own state (which it ignores) and
+    the forcing at :data:`STEP_FRACTIONS` of the step, followed, with ``goal_input``, by the goal
+    (D; else ``goal`` is a constant) and, with ``coupling_input``, by the coupling acceleration
+    (D [m/s^2], held over the step).  That input is also the acceleration's
+    (:func:`acceleration_affine`): one multiplexer (or :func:`goal_forcing`) stacks it for both.
+
+    With ``held_start`` (D: the forcing at the phase 1) the state is ``(y, v, F_k)``: the step's
+    start forcing kept from the previous step's end, which the input passes back.  With ``scaled``
+    the kept forcing is the unscaled one (``held_start`` unscaled) and the input, the output of
+    :func:`goal_forcing` with ``held=True``, ends with the unscaled ``f_{k+1}``.
     """
     dim = len(start)
     a, b, f0 = transformation_matrices(dim, goal, tau, alpha_y_dot, alpha_y, dt, goal_input, coupling_input)
-    system = AffineSystem(a, b, f0, np.eye(2 * dim), np.zeros((2 * dim, b.shape[1])), np.zeros(2 * dim), dt)
-    system.configure_default_state(np.concatenate([start, start_velocity]))
+    state = np.concatenate([start, start_velocity])
+    b = np.hstack([np.zeros((2 * dim, 2 * dim)), b, np.zeros((2 * dim, dim if scaled else 0))])
+    if held_start is not None:  # the next F_k: this step's end (unscaled: the input's last entries)
+        end = b.shape[1] - dim if scaled else 4 * dim
+        a = np.block([[a, np.zeros((2 * dim, dim))], [np.zeros((dim, 3 * dim))]])
+        b = np.vstack([b, np.eye(dim, b.shape[1], end)])
+        f0 = np.concatenate([f0, np.zeros(dim)])
+        state = np.concatenate([state, held_start])
+    size = state.size
+    system = AffineSystem(a, b, f0, np.eye(size), np.zeros((size, b.shape[1])), np.zeros(size), dt)
+    system.configure_default_state(state)
     return system
 
 
 def acceleration_matrices(goal, tau: float, alpha_y_dot: float, alpha_y: float, goal_input: bool,
-                          coupling_input: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """``(D_a, a0)`` of :func:`acceleration_affine`: ``a = D_a (y, v, u) + a0`` (2.3 + the coupling)."""
+                          coupling_input: bool = False, ignored: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """``(D_a, a0)`` of :func:`acceleration_affine`: ``a = D_a (y, v, u) + a0`` (2.3 + the coupling);
+    ``ignored``: entries after ``u`` that ``a`` does not depend on."""
     goal = np.asarray(goal, dtype=float)
     dim = goal.size
     eye = np.eye(dim)
     k, d, u = affine_coefficients(tau, alpha_y_dot, alpha_y)
     blocks = [-k * eye, -d * eye, u * eye, 0 * eye, 0 * eye]
-    blocks += ([k * eye] if goal_input else []) + ([eye] if coupling_input else [])
+    blocks += ([k * eye] if goal_input else []) + ([eye] if coupling_input else []) + [np.zeros((dim, ignored))]
     return np.hstack(blocks), (np.zeros(dim) if goal_input else k * goal)
 
 
 def acceleration_affine(goal, tau: float, alpha_y_dot: float, alpha_y: float, goal_input: bool,
-                        coupling_input: bool = False) -> AffineSystem:
+                        coupling_input: bool = False, ignored: int = 0) -> AffineSystem:
     """The acceleration 2.3 (+ the coupling) at the step's start, a stateless ``AffineSystem``.
 
-    Input ``(y, v)`` (2D) followed by the input of :func:`transformation_affine` (the forcing
-    across the step, then the goal and the coupling acceleration as it has them); output ``a``
+    Input that of :func:`transformation_affine`: ``(y, v)`` (2D), the forcing across the step, then
+    the goal and the coupling acceleration as it has them, then ``ignored`` entries; output ``a``
     (D) at ``y, v``, the goal and ``F_k``.
     """
-    dd, y0 = acceleration_matrices(goal, tau, alpha_y_dot, alpha_y, goal_input, coupling_input)
+    dd, y0 = acceleration_matrices(goal, tau, alpha_y_dot, alpha_y, goal_input, coupling_input, ignored)
     return AffineSystem(np.zeros((0, 0)), np.zeros((0, dd.shape[1])), np.zeros(0), np.zeros((y0.size, 0)), dd, y0, 0.0)
 
 
@@ -186,53 +215,94 @@ def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> Baryc
     return BarycentricMeshSystem(BarycentricMesh([set(knots.tolist())]), np.asfortranarray(values.T))
 
 
-def phase_table(dmp, scaling, tau: float, duration: float, dt: float, copies: int = 1) -> list:
-    """``copies`` C++ tables of the forcing ``F(x)`` of a phase ``x`` (input ``x``, output D),
-    tabulated at the unstopped phases of every :data:`KNOTS_PER_STEP`-th of a step up to
-    ``duration`` (exact at the step's start, middle and end while the phase is not stopped), at
-    :data:`TAIL_KNOTS` later times and at ``x = 0``, linear in ``x`` between.  For the stopped
-    phase (:func:`canonical_stopping`), read at each of the step's phases.  ``scaling``: the
-    part's ``(S, b)``; the values are :func:`drake_dmp.dmp.dynamics.forcing`."""
-    count = int(np.ceil(duration / dt)) + 2
-    times = np.arange(KNOTS_PER_STEP * count + 1) * (dt / KNOTS_PER_STEP)
-    knots = phase(np.concatenate([times, _tail(duration, times[-1])]), tau, dmp.gains.alpha_x)
-    rows = forcing(knots, dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
-    values = np.asfortranarray(np.vstack([np.zeros(rows.shape[1]), rows[::-1]]).T)  # ascending: x = 0 first
-    mesh = BarycentricMesh([set(np.append(knots, 0.0).tolist())])
-    return [BarycentricMeshSystem(mesh, values) for _ in range(copies)]
+def table_shape(duration: float, dt: float) -> tuple[int, int, int]:
+    """``(knots, c1, c2)`` of a stopped-phase table (:func:`phase_table`): the knots' count and the
+    two coprime periods (``c1 = c2 + 1``, ``c1 c2 >= knots``) its knot index is read modulo."""
+    knots = int(np.ceil(TAIL_SPAN * duration * KNOTS_PER_STEP / dt)) + 1
+    c2 = int(np.ceil(np.sqrt(knots)))
+    return knots, c2 + 1, c2
 
 
-def step_hold(initial, dt: float) -> LinearSystem:
-    """A discrete hold: state and output the input of the previous step (``initial`` before the
-    first).  The forcing at a step's end is the forcing at the next step's start, so the stopped
-    phase's forcing needs two table lookups per step, not three."""
-    initial = np.asarray(initial, dtype=float)
-    size = initial.size
-    system = LinearSystem(np.zeros((size, size)), np.eye(size), np.eye(size), np.zeros((size, size)), dt)
-    system.configure_default_state(initial)
-    return system
+def phase_table(dmp, scaling, tau: float, duration: float, dt: float, size: int = 2, reads=(0,)) -> list:
+    """C++ tables of the forcing ``F`` (D) at the phase of the equivalent time ``u h`` (``h = dt /``
+    :data:`KNOTS_PER_STEP`), input ``(u mod c1, u mod c2)`` (:func:`table_shape`), linear in ``u``
+    between the knots ``u = 0, 1, ...``: the lookup of :func:`canonical_stopping`'s stopped phase.
 
+    A point ``(j mod c1 + w, j mod c2 + w)`` lies on the diagonal of a mesh cell, which the mesh's
+    triangulation keeps: its value is ``(1 - w) F_j + w F_{j+1}``.  Two coordinates of ``~sqrt(K)``
+    knots each, not one of ``K``: a ``BarycentricMesh`` finds a coordinate's cell in time linear in
+    the knots below it.  The knots are the unstopped phases of every ``h``: exact at the step's
+    start, middle and end while the phase is not stopped.  Up to the steps of ``duration`` the
+    values are :func:`drake_dmp.dmp.dynamics.forcing` (``scaling``: the part's ``(S, b)``); after
+    them, out to :data:`TAIL_SPAN` durations, its values at :data:`TAIL_KNOTS` geometric times,
+    interpolated linearly in the phase (as the table of :func:`forcing_table` is there).
 
-def canonical_stopping(tau: float, alpha_x: float, alpha_e: float, coupling_size: int, dt: float):
-    """The canonical system with phase stopping, stepped exactly in C++: ``(ratios, canonical)``.
-
-    ``ratios`` (stateless) maps the tracking error ``e`` (held over the step) to the phase ratios
-    ``x(t_k + s) / x_k = exp(-alpha_x s / tau')`` at :data:`STEP_FRACTIONS` of the step (2.5,
-    ``tau' =`` :func:`.canonical.stopped_tau`: the formulas of the Python ``CanonicalSystem`` on
-    symbolic variables); Drake caches them while ``e`` does not change.  ``canonical`` has state
-    ``x - 1`` (so that the default state 0 is the phase 1), input the ratios, output
-    ``(x, x_k, x_{k+1/2}, x_{k+1})``.
+    One table per entry of ``reads``, each with an input of ``size`` entries and reading the
+    coordinates at ``read, read + 1`` (:data:`STOPPED_TABLE_INPUTS` of :func:`canonical_stopping`'s
+    output): the other entries are mesh dimensions of a single knot, which the interpolation
+    ignores, so the tables take the canonical system's output without a demultiplexer.
     """
+    knots, c1, c2 = table_shape(duration, dt)
+    alpha_x = dmp.gains.alpha_x
+    times = np.arange(knots) * (dt / KNOTS_PER_STEP)
+    exact_knots = KNOTS_PER_STEP * (int(np.ceil(duration / dt)) + 2) + 1
+    later = phase(np.concatenate([times[exact_knots - 1:exact_knots], _tail(duration, times[exact_knots - 1])]),
+                  tau, alpha_x)[::-1]  # ascending phases
+    rows = forcing(np.concatenate([phase(times[:exact_knots - 1], tau, alpha_x), later[::-1]]), dmp.weights,
+                   dmp.basis.centers, dmp.basis.widths, *scaling)
+    tail = rows[exact_knots - 1:][::-1]
+    x = phase(times[exact_knots:], tau, alpha_x)
+    values = np.vstack([rows[:exact_knots], np.column_stack(
+        [np.interp(x, later, tail[:, j]) for j in range(rows.shape[1])])])
+    # the mesh point (p, q), p fastest, holds the knot j with j = p (mod c1) and j = q (mod c2)
+    j = np.arange(c1 * c2)
+    index = np.empty((c1, c2), dtype=int)
+    index[j % c1, j % c2] = j
+    p, q = np.meshgrid(np.arange(c1 + 1), np.arange(c2 + 1))
+    at = np.minimum(index[p % c1, q % c2], knots - 1).reshape(-1)
+    values = np.asfortranarray(values[at].T)
+    tables = []
+    for read in reads:
+        grid = [{0.0}] * size
+        grid[read:read + 2] = [set(np.arange(c1 + 1.0).tolist()), set(np.arange(c2 + 1.0).tolist())]
+        tables.append(BarycentricMeshSystem(BarycentricMesh(grid), values))
+    return tables
+
+
+def canonical_stopping(tau: float, alpha_x: float, alpha_e: float, coupling_size: int, dt: float, duration: float,
+                       phases: bool = False):
+    """The canonical system with phase stopping, stepped exactly in C++: ``(rates, canonical)``.
+
+    The phase is kept as its equivalent time ``t`` (``x = exp(-alpha_x t / tau)``, 2.5) counted in
+    knots of :func:`phase_table`: ``u = t / h``, ``h = dt /`` :data:`KNOTS_PER_STEP`.  Over ``s``
+    seconds the stopped phase ``x exp(-alpha_x s / tau')`` advances ``t`` by ``s tau / tau'``
+    (``tau' =`` :func:`.canonical.stopped_tau`, the Python ``CanonicalSystem``'s formula on
+    symbolic variables).  ``rates`` (stateless) maps the tracking error ``e`` (held over the step)
+    to the advances of ``u`` at the step's middle and end; Drake caches them while ``e`` does not
+    change.  ``canonical`` has state ``u`` (0: the phase 1), input the advances, and output the
+    phase ``x_k``, then for the step's middle and end the table input ``(u mod c1, u mod c2)`` of
+    ``u`` clamped to the last knot (:func:`table_shape`), then, with ``phases``, ``(x_{k+1/2},
+    x_{k+1})``.
+    """
+    knots, c1, c2 = table_shape(duration, dt)
     e = np.array([Variable(f"e{i}") for i in range(int(coupling_size))])
-    steps = dt * np.asarray(STEP_FRACTIONS)
+    h = dt / KNOTS_PER_STEP
     with _symbolic():
-        ratios = SymbolicVectorSystem(input=e, output=phase(steps, stopped_tau(tau, alpha_e, e), alpha_x))
-        s = Variable("x_minus_1")
-        r = np.array([Variable(f"r{i}") for i in range(len(STEP_FRACTIONS))])
-        x = 1.0 + s
-        canonical = SymbolicVectorSystem(state=[s], input=r, dynamics=[x * r[-1] - 1.0],
-                                         output=np.concatenate([[x], x * r]), time_period=dt)
-    return ratios, canonical
+        advances = dt / h * np.asarray(STEP_FRACTIONS[1:]) * (tau / stopped_tau(tau, alpha_e, e))
+        rates = SymbolicVectorSystem(input=e, output=advances)
+        u = Variable("u")
+        advance = [Variable("advance_middle"), Variable("advance_end")]
+        out = [u]
+        for step in advance:
+            knot = symbolic_min(u + step, knots - 1.0)
+            out += [knot - c1 * floor(knot / c1), knot - c2 * floor(knot / c2)]
+        out += [u + step for step in advance] if phases else []
+        out = np.array(out, dtype=object)
+        at = np.array([0] + list(range(5, out.size)))
+        out[at] = phase(h * out[at], tau, alpha_x)
+        canonical = SymbolicVectorSystem(state=[u], input=advance, dynamics=[u + advance[-1]], output=out,
+                                         time_period=dt)
+    return rates, canonical
 
 
 def affine_scaling(scaling, goal) -> tuple[np.ndarray, np.ndarray] | None:
@@ -255,20 +325,48 @@ def affine_scaling(scaling, goal) -> tuple[np.ndarray, np.ndarray] | None:
     return s, b
 
 
-def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int) -> SymbolicVectorSystem:
-    """The forcing across the step for a goal input, in C++: input the unscaled forcing
-    ``x phi(x)`` at the step's three phases (3D), the phases (3) and the goal ``g`` (D); output
-    ``F_i = S(g) (x_i phi(x_i)) + x_i b(g)`` (3D, 2.4 with the affine ``(S, b)`` of
-    :func:`affine_scaling`) followed by ``g``."""
-    f = np.array([Variable(f"f{i}") for i in range(3 * dim)]).reshape(3, dim)
-    x = np.array([Variable(f"x{i}") for i in range(3)])
-    g = np.array([Variable(f"g{j}") for j in range(dim)])
-    s_g, b_g = (np.asarray(t).astype(object) for t in terms)
-    with _symbolic():
-        scale = s_g[0] + sum(g[j] * s_g[1 + j] for j in range(dim))
-        offset = b_g[0] + sum(g[j] * b_g[1 + j] for j in range(dim))
-        out = [scale @ f[i] + x[i] * offset for i in range(3)]
-        return SymbolicVectorSystem(input=np.concatenate([f.reshape(-1), x, g]), output=np.concatenate(out + [g]))
+def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int, coupling: bool = False, held: bool = False):
+    """The forcing across the step for a goal input, in C++: ``(matrix, product)``.
+
+    ``product`` (a ``LinearTransformDensity``, used for its product ``w_out = A w_in`` only) takes
+    ``w_in``: the transformation system's state ``(y, v)``, the unscaled forcing ``f_i = x_i
+    phi(x_i)`` at the step's three phases (3D), the phases (3; only when ``b`` is not zero,
+    :func:`offsets`), the goal ``g`` (D) and, with ``coupling``, the coupling acceleration ``c``
+    (D).  It outputs ``(y, v)``, ``F_i = S(g) f_i + x_i b(g)`` (3D, 2.4 with the affine ``(S, b)``
+    of :func:`affine_scaling`), ``g`` (and ``c``): the input of :func:`transformation_affine` and
+    of the acceleration.  ``matrix`` (a stateless ``AffineSystem``, input ``g``) gives ``A(g)``,
+    column-major; Drake caches it while the goal does not change.
+
+    With ``held`` the state is that of :func:`transformation_affine` with ``scaled=True``,
+    ``(y, v, f_k)``, followed by ``f_{k+1/2}, f_{k+1}``; ``w_out`` ends with ``f_{k+1}``.
+    """
+    s_g, b_g = (np.asarray(t, dtype=float) for t in terms)
+    phases = 3 if offsets(terms) else 0
+    passed = dim * (2 if coupling else 1)
+    f_cols = 2 * dim + dim * np.arange(3)  # the first column of each f_i in w_in
+    p_col = 5 * dim + phases               # the first of the passed (g, c)
+    rows, cols = 5 * dim + passed + (dim if held else 0), p_col + passed
+    blocks = np.zeros((dim + 1, rows, cols))  # A(g) = blocks[0] + sum_j g_j blocks[1 + j]
+    blocks[0, :2 * dim, :2 * dim] = np.eye(2 * dim)
+    for i in range(3):
+        r = 2 * dim + i * dim
+        blocks[:, r:r + dim, f_cols[i]:f_cols[i] + dim] = s_g
+        if phases:
+            blocks[:, r:r + dim, 5 * dim + i] = b_g
+    blocks[0, 5 * dim:5 * dim + passed, p_col:] = np.eye(passed)
+    if held:
+        blocks[0, rows - dim:, f_cols[2]:f_cols[2] + dim] = np.eye(dim)
+    vectors = blocks.transpose(0, 2, 1).reshape(dim + 1, -1)  # column-major A(g)
+    matrix = AffineSystem(np.zeros((0, 0)), np.zeros((0, dim)), np.zeros(0), np.zeros((rows * cols, 0)),
+                          vectors[1:].T, vectors[0], 0.0)
+    product = LinearTransformDensity(RandomDistribution.kGaussian, cols, rows)
+    return matrix, product
+
+
+def offsets(terms: tuple[np.ndarray, np.ndarray]) -> bool:
+    """Whether the affine scaling ``terms`` (:func:`affine_scaling`) has an offset ``b(g)``, whose
+    forcing term ``x b(g)`` needs the phases (``goal_shift``; ``per_axis`` has none)."""
+    return bool(np.any(np.asarray(terms[1]) != 0.0))
 
 
 def _symbolic():
