@@ -56,6 +56,26 @@ def _linear_coefficients(tau, gains) -> tuple[float, float, float]:
 _affine = functools.lru_cache(maxsize=64)(dynamics.affine_coefficients)  # pure: probed once per gains
 
 
+def thesis_map(p, tau: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(phi, gain)`` of :class:`.primitives.TranslationDmp` ``p``'s thesis step of ``dt``:
+    ``z_{k+1} = phi z_k + gain (u_k + c_k)`` per axis, ``z = (y - g, v)``, ``u_k`` the forcing's
+    acceleration at ``t_k`` (:func:`forcing_drive`), ``c_k`` a coupling acceleration."""
+    kk, dd, _ = _linear_coefficients(tau, p.gains)
+    return _thesis_map(kk, dd, dt)
+
+
+def forcing_at(p, t, tau: float, terms) -> np.ndarray:
+    """The forcing ``F`` ``(T, D)`` of ``p`` at times ``t`` (the phase's closed form 2.5), with the
+    scaling ``terms = (S, b)``."""
+    return dynamics.forcing(phase(np.asarray(t, dtype=float), tau, p.gains.alpha_x), p.weights, p.basis.centers,
+                            p.basis.widths, *terms)
+
+
+def forcing_drive(p, t, tau: float, terms) -> np.ndarray:
+    """``u F(t)`` ``(T, D)``: the forcing's acceleration in ``dv/dt`` at times ``t`` (:func:`forcing_at`)."""
+    return _linear_coefficients(tau, p.gains)[2] * forcing_at(p, t, tau, terms)
+
+
 def _thesis_map(kk: float, dd: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """:func:`.dynamics.thesis_step` (2.12/2.13) as ``z_{k+1} = phi z_k + gain u_k`` on ``z = (y - g, v)``.
 
@@ -236,13 +256,12 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
     :class:`.coupling.SphereCoupling` whose acceleration is added to ``dv/dt`` (held over each
     (sub)step in "exact" and "thesis", as the Drake systems' coupling input).
     """
-    (y0, g, v0), (S, b) = state, terms
+    y0, g, v0 = state
     method, substeps, fine_forcing = integration.method or "exact", integration.substeps, integration.fine_forcing
     gains = p.gains
-    c, h = p.basis.centers, p.basis.widths
 
     def force(times):
-        return dynamics.forcing(phase(times, tau, gains.alpha_x), p.weights, c, h, S, b)
+        return forcing_at(p, times, tau, terms)
 
     z0 = np.stack([y0 - g, v0])
     kk, dd, uu = _linear_coefficients(tau, gains)
@@ -265,7 +284,7 @@ def translation_rollout(p, t, tau, state, terms, integration: Integration = DEFA
         # v_i = v + dt a(y, v, F),  y_i = y + dt v_i
         dt = t[1] - t[0]
         dynamics.check_thesis_samples(t[-1] - t[0], len(t), tau, gains.alpha_y_dot, gains.alpha_y)
-        u = uu * force(t)
+        u = forcing_drive(p, t, tau, terms)
         phi, gain = _thesis_map(kk, dd, dt)
         drive = gain[None, :, None] * u[:-1, None, :]
         z = linear_recursion(phi, z0, drive) if coupling is None else coupled_recursion(phi, gain, z0, drive, g,
