@@ -7,6 +7,9 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
 from scipy.spatial.transform import Rotation
 
 from drake_dmp.demonstrations.thesis import thesis_demo
@@ -17,6 +20,7 @@ from drake_dmp.tasks.execution import (
     CONTROL_SUBSTEPS,
     MAX_STEP_RATIO,
     command_dmp,
+    coupled_position_dmp,
     dmp_step,
     learn,
     playback_dmp,
@@ -102,3 +106,37 @@ def test_no_playback_for_a_continuous_dmp(scenario):
     model = learn(_demo(10.0), "reach")
     X0 = RigidTransform(RotationMatrix(model.orientation.start), model.translation.start)
     assert playback_dmp(model, X0, model.translation.goal, model.orientation.goal, scenario, 4.0, None) is None
+
+
+def test_coupled_position_dmp_is_the_thesis_diagram_under_a_coupling(scenario):
+    """The C++ position DMP with a played-back orientation gives the thesis-step Diagram's poses
+    while a coupling acceleration drives it (here a sampled signal of a few m/s^2)."""
+    model = learn(_demo(10.0), "reach")
+    X0 = RigidTransform(RotationMatrix(Rotation.from_rotvec([0.05, -0.1, 0.08]).as_matrix() @ model.orientation.start),
+                        model.translation.start + [0.02, -0.03, 0.01])
+    goal, R_goal = model.translation.goal + [0.03, 0.02, -0.01], model.orientation.goal
+    end = model.duration + 1.0
+    period = scenario.control.diff_ik_period
+    runs = {}
+    for name, dmp in (("diagram", command_dmp(model, X0, goal, R_goal, scenario)),
+                      ("coupled", coupled_position_dmp(model, X0, goal, R_goal, scenario, end))):
+        builder = DiagramBuilder()
+        builder.AddSystem(dmp)
+        times = np.linspace(0.0, end, 40)
+        signal = builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(
+            times, 2.0 * np.sin(np.outer([1.0, 2.0, 3.0], times)))))
+        builder.Connect(signal.get_output_port(), dmp.GetInputPort("dmp.coupling_acceleration"))
+        velocity = LogVectorOutput(dmp.GetOutputPort("dmp.velocity"), builder, period)
+        diagram = builder.Build()
+        simulator = Simulator(diagram)
+        poses = []
+        for k in range(1, round(end / period)):
+            simulator.AdvanceTo(k * period)
+            poses.append(dmp.GetOutputPort("dmp.pose").Eval(
+                diagram.GetSubsystemContext(dmp, simulator.get_context())).GetAsMatrix34())
+        runs[name] = np.array(poses), velocity.FindLog(simulator.get_context()).data()
+    (X_a, v_a), (X_b, v_b) = runs["diagram"], runs["coupled"]
+    assert np.ptp(X_a[:, :, 3], axis=0).min() > 0.01  # it moves
+    np.testing.assert_allclose(X_b, X_a, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(v_b, v_a, rtol=0, atol=1e-10)
+    assert coupled_position_dmp(model, X0, goal, R_goal, scenario, end, None) is None  # continuous: the Diagram
