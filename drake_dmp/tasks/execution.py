@@ -40,7 +40,7 @@ from ..station.scenario import (
 from ..station.scene import OBSTACLE_PREFIX
 from ..station.workspace import reach_margin
 from ..systems.builder import build_dmp_diagram
-from ..systems.playback import DmpPlayback, fixed_step_rollout, playable
+from ..systems.playback import CoupledPositionDmp, DmpPlayback, fixed_step_rollout, playable
 from . import success
 from .control import PoseSource
 from .demonstrator import open_gripper, task_arm, task_tool
@@ -255,8 +255,10 @@ class ExecutionOptions:
     the sequenced segments), e.g. to draw them; ``playback``: a DMP nothing is coupled to (no
     phase stopping, obstacle coupling or moving goal) in the discrete mode runs as its own
     fixed-step rollout (:class:`~drake_dmp.systems.playback.DmpPlayback`, the same poses) instead
-    of as a Diagram beside the plant; ``whole_dmp``: a push task from a perturbed start runs the
-    thesis's one whole-demonstration DMP instead of the sequenced segment DMPs (see
+    of as a Diagram beside the plant, and one whose only feedback is the obstacle coupling as
+    :class:`~drake_dmp.systems.playback.CoupledPositionDmp` (its position in C++, the same
+    poses); ``whole_dmp``: a push task from a perturbed start runs the thesis's one
+    whole-demonstration DMP instead of the sequenced segment DMPs (see
     :func:`runs_sequenced`).
     """
 
@@ -473,16 +475,31 @@ def playback_dmp(model, X0: RigidTransform, goal, R_goal, scenario, end_time: fl
                                           end_time), dt)
 
 
+def coupled_position_dmp(model, X0: RigidTransform, goal, R_goal, scenario, end_time: float,
+                         dmp_time_step=DMP_TIME_STEP) -> CoupledPositionDmp | None:
+    """The closed-loop :func:`command_dmp` of a run whose only feedback is the obstacle coupling
+    (no phase stopping, fixed goal), in C++ but for its coupling input
+    (:class:`~drake_dmp.systems.playback.CoupledPositionDmp`, the same poses), tabulated up to
+    ``end_time`` [s]; None when it would run continuously (:func:`dmp_step`) or the model is not
+    a full pose."""
+    dt = dmp_step(model, scenario, dmp_time_step)
+    if dt is None or not playable(model):
+        return None
+    return CoupledPositionDmp(model, X0.translation(), goal, X0.rotation().matrix(), R_goal, dt, end_time)
+
+
 def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, mode: str):
     """The pose source of the run, its gripper schedule and the motion's duration; ``mode`` is
     ``"sequenced"`` (the segment DMPs), ``"open loop"`` or ``"closed loop"`` (the whole DMP)."""
     side = setup.side
     gripper = open_gripper(probe, side) if task == "reach" else None
     if mode != "sequenced":
-        command = None
+        command, end = None, _run_time(model.duration, opts)
         if mode == "open loop" and opts.playback:
-            command = playback_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario,
-                                   _run_time(model.duration, opts), opts.dmp_time_step)
+            command = playback_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, end, opts.dmp_time_step)
+        elif opts.playback and not opts.coupling and not _follows_cube(task, setup, opts):
+            command = coupled_position_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, end,
+                                           opts.dmp_time_step)
         if command is None:
             command = command_dmp(model, X0, setup.goal, setup.R_goal, setup.run_scenario, opts.coupling,
                                   opts.dmp_time_step, goal_port=_follows_cube(task, setup, opts))
