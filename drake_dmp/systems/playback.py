@@ -135,8 +135,9 @@ class CoupledPositionDmp(Diagram):
 
     Ports: outputs ``dmp.pose``, ``dmp.position``, ``dmp.velocity``; input
     ``dmp.coupling_acceleration`` (3 [m/s^2], held over each step; unconnected: zero).
-    ``time_step`` is the step; the forcing and orientation are tabulated up to ``end_time`` [s]
-    (the last values held after it).
+    ``time_step`` is the step; the forcing and orientation are tabulated up to ``end_time`` [s]:
+    the orientation's last sample holds after it, the forcing table ends there (a run beyond it
+    raises from its ``DiscreteTimeTrajectory``).
     """
 
     def __init__(self, model, start, goal, start_orientation, goal_orientation, time_step: float,
