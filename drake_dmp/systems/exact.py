@@ -46,6 +46,7 @@ from pydrake.systems.primitives import (
 
 from ..dmp.dynamics import affine_coefficients, forcing
 from ..dmp.phase import phase
+from ..dmp.translation import forcing_at
 from .canonical import stopped_tau
 from .common import STEP_FRACTIONS
 
@@ -191,13 +192,13 @@ def _tail(duration: float, last: float) -> np.ndarray:
 def step_forcing(dmp, scaling, tau: float, dt: float, steps) -> np.ndarray:
     """``(K, 3D)``: the forcing ``(F_k, F_{k+1/2}, F_{k+1})`` at :data:`STEP_FRACTIONS` of the unstopped
     steps starting at ``k dt`` for ``k < steps`` (an int), or at the given start times (an array);
-    :func:`drake_dmp.dmp.dynamics.forcing` of the phase 2.5, one vectorised call on a monotone grid."""
+    :func:`drake_dmp.dmp.translation.forcing_at`, one vectorised call on a monotone grid."""
     if np.ndim(steps) == 0:  # consecutive steps share their ends: 2K + 1 phases
         halves = np.arange(2 * int(steps) + 1) * (dt / 2)
-        f = forcing(phase(halves, tau, dmp.gains.alpha_x), dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
+        f = forcing_at(dmp, halves, tau, scaling)
         return np.hstack([f[0:-1:2], f[1::2], f[2::2]])
     times = (np.asarray(steps, dtype=float)[:, None] + dt * np.asarray(STEP_FRACTIONS)).reshape(-1)
-    f = forcing(phase(times, tau, dmp.gains.alpha_x), dmp.weights, dmp.basis.centers, dmp.basis.widths, *scaling)
+    f = forcing_at(dmp, times, tau, scaling)
     return f.reshape(len(steps), -1)
 
 

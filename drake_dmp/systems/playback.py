@@ -32,6 +32,7 @@ from ..dmp.trajectory import PoseTrajectory
 from ..dmp.translation import Integration, forcing_drive, thesis_map, translation_rollout
 from ..errors import ParameterError, field_error
 from .collectable import Diagram, LeafSystem
+from .open_loop import TIME_TOLERANCE
 from .transformation import OptionalInput
 
 THESIS = Integration("thesis")
@@ -92,7 +93,7 @@ class DmpPlayback(LeafSystem):
 
 def step_index(t: float, per_step: float, last: int) -> int:
     """The fixed-step sample in force at time ``t``: ``floor(t / dt)``, at most ``last``."""
-    return min(int(t * per_step + 1e-6), last)  # a step's time may round just below it
+    return min(int(t * per_step + TIME_TOLERANCE), last)  # a step's time may round just below it
 
 
 class OrientationPlayback(LeafSystem):
@@ -152,7 +153,7 @@ class CoupledPositionDmp(Diagram):
         t = dt * np.arange(math.ceil(end_time / dt - 1e-9) + 2)
         b = DiagramBuilder()
         forcing = b.AddSystem(TrajectorySource(DiscreteTimeTrajectory(
-            list(t), list(forcing_drive(p, t, tau, p.scaling_terms(y0, g))[:, :, None]), 1e-6 * dt)))
+            list(t), list(forcing_drive(p, t, tau, p.scaling_terms(y0, g))[:, :, None]), TIME_TOLERANCE * dt)))
         forcing.set_name("translation.forcing")
         coupling = b.AddSystem(OptionalInput(3))
         coupling.set_name("translation.coupling")
