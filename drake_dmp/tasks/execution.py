@@ -42,7 +42,7 @@ from ..station.workspace import reach_margin
 from ..systems.builder import build_dmp_diagram
 from ..systems.playback import CoupledPositionDmp, DmpPlayback, fixed_step_rollout, playable
 from . import success
-from .control import PoseSource
+from .control import CoupledPoseSource, PoseSource
 from .demonstrator import open_gripper, task_arm, task_tool
 from .geometry import SceneGeometry
 from .moving import BodyGoal, goal_filter, move_body
@@ -183,7 +183,7 @@ def path_warnings(task: str, pert: Perturbation, segments, sequenced: bool, coup
                    "sequenced segment DMPs")
     if coupling and sequenced:
         out.append("phase stopping (--phase-stop) acts on the whole-demonstration DMP's phase; the sequenced "
-                   "segment DMPs are played open loop, without it")
+                   "segment DMPs run without it")
     return out
 
 
@@ -337,8 +337,6 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     sequenced = runs_sequenced(task, pert, opts, avoiding, bool(setup.run_scenario.obstacles))
     warnings = start_warnings(demo, probe.endpoint_pose(), side, setup.scenario)
     warnings += path_warnings(task, pert, opts.segments, sequenced, opts.coupling)
-    if avoiding and sequenced and setup.run_scenario.obstacles:
-        warnings.append("the sequenced segment DMPs (a placement) are played open loop, without obstacle coupling")
     for w in warnings:
         log.warning("%s: %s", task, w)
     coupled = opts.coupling or avoiding or _follows_cube(task, setup, opts)
@@ -351,7 +349,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     moves_cube = task == "reach" and setup.after is not None
     follow = _goal_follower(command, setup, task) if _follows_cube(task, setup, opts) and not sequenced else None
     avoid = (Avoidance(avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose())),
-                       gains) if avoiding and not sequenced else None)
+                       gains) if avoiding and (not sequenced or _couples_segments(setup)) else None)
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
                     coupling=opts.coupling, video=opts.video, goal=follow, avoid=avoid)
     events = [(setup.t_move, _cube_mover(rig, setup, task))] if moves_cube else []
@@ -375,11 +373,12 @@ def runs_sequenced(task: str, pert: Perturbation, opts: ExecutionOptions, avoidi
                    obstacles: bool) -> bool:
     """Whether ``execute`` runs the sequenced segment DMPs (else the whole-demonstration DMP).
 
-    It needs the demonstration's segments; then a moved scene re-plans them, pick-place runs them
-    (its gripper acts between segments) unless it avoids something (the whole DMP takes the
-    coupling, its gripper acting at the demonstrated segment ends), and a push task starting away
-    from the demonstrated start runs them unless ``opts.whole_dmp``, phase stopping or obstacles
-    ask for the whole DMP, the one that takes the coupling.
+    It needs the demonstration's segments; then a moved scene re-plans them (with obstacles, the
+    segments take the obstacle coupling: :class:`~.control.CoupledPoseSource`), pick-place runs
+    them (its gripper acts between segments) unless it avoids something on the demonstrated scene
+    (the whole DMP, its gripper acting at the demonstrated segment ends, as the obstacle set was
+    measured), and a push task starting away from the demonstrated start runs them unless
+    ``opts.whole_dmp``, phase stopping or obstacles ask for the whole DMP.
     """
     if not opts.segments:
         return False
@@ -508,12 +507,24 @@ def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOp
         return command, gripper, model.duration
     tool = task_tool(side, probe.endpoint_pose())
     moved = (setup.t_move, setup.after) if setup.after is not None and opts.follow_goal else None
-    t, p, R, (gt, gw) = plan_sequence(task, demo, opts.segments, setup.geometry, tool, X0,
-                                      cubes=task_cubes(task, setup.geometry0), moved=moved)
+    coupled = opts.avoid and _couples_segments(setup)
+    t, p, R, (gt, gw), *parts = plan_sequence(task, demo, opts.segments, setup.geometry, tool, X0,
+                                              cubes=task_cubes(task, setup.geometry0), moved=moved,
+                                              with_parts=coupled)
     if len(gt):
         closed = probe.station.gripper_closed(side)
         gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
+    if coupled:
+        dt = float(setup.run_scenario.control.diff_ik_period) / CONTROL_SUBSTEPS
+        return CoupledPoseSource(t, p, R, parts[0], dt), gripper, float(t[-1])
     return PoseSource(t, p, R), gripper, float(t[-1])
+
+
+def _couples_segments(setup: _Setup) -> bool:
+    """Whether the sequenced segment DMPs take the obstacle coupling: when the scene has obstacles
+    (a push task's moved start keeps them open loop: its descents clear the other cube by the
+    script's margins)."""
+    return bool(setup.run_scenario.obstacles)
 
 
 def segment_gripper(segments, closed: float):

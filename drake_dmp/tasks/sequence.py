@@ -24,6 +24,7 @@ import numpy as np
 
 from ..demonstrations.types import Demonstration
 from ..dmp.learn import fit
+from ..dmp.phase import tau_for
 from ..dmp.rollout import Movement
 from ..errors import ParameterError, field_error
 from .moving import follow_rollout
@@ -63,19 +64,21 @@ def _waypoints(task: str, geometry, tool, cubes, n: int) -> list:
 
 
 def plan_sequence(task: str, demo, segments, geometry, tool, X0, scaling: str = "rotodilation", cubes=None,
-                  moved=None):
+                  moved=None, with_parts: bool = False):
     """Commanded ``(t, p, R)`` samples and the gripper schedule for the new scene ``geometry``.
 
     ``X0`` is the robot's start (a RigidTransform); ``cubes`` the indices of the cubes to move;
     ``moved`` is ``(t_move, geometry_after)``: the scene changes to ``geometry_after`` at
     ``t_move`` seconds (see the module doc).  Raises ParameterError if the new scene needs
     a different number of waypoints than the demonstration had (e.g. a push leg vanished).
+    ``with_parts`` adds a fifth item: ``[(t_start, translation part, tau)]`` of each segment's
+    DMP (what :class:`.control.CoupledPoseSource` steps a coupling's response with).
     """
     waypoints = _waypoints(task, geometry, tool, cubes, len(segments))
     t_move, after = (np.inf, None) if moved is None else moved
     later = waypoints if after is None else _waypoints(task, after, tool, cubes, len(segments))
     p, R = X0.translation(), X0.rotation().matrix()
-    ts, ps, rs, grip_t, grip_w = [], [], [], [], []
+    ts, ps, rs, grip_t, grip_w, parts = [], [], [], [], [], []
     t_off = 0.0
     for part, wp0, wp1 in zip(split(demo, segments), waypoints, later):
         n = max(MIN_BASIS, int(np.ceil(BASIS_PER_SECOND * part.duration)))
@@ -89,6 +92,7 @@ def plan_sequence(task: str, demo, segments, geometry, tool, X0, scaling: str = 
             traj = model.rollout(start=p, goal=np.asarray(wp.p), start_orientation=R,
                                  goal_orientation=np.asarray(wp.R), duration=part.duration, samples=samples)
             t, pos, rot = traj.t, traj.positions, traj.orientations
+        parts.append((t_off, model.translation, tau_for(part.duration, model.phase_horizon)))
         skip = 1 if ts else 0  # the join sample is the previous segment's last one
         ts += list(t[skip:] + t_off)
         ps += list(pos[skip:])
@@ -99,4 +103,5 @@ def plan_sequence(task: str, demo, segments, geometry, tool, X0, scaling: str = 
             grip_t.append(t_off)
             grip_w.append(wp.gripper)
         log.debug("segment %s: %.1f s, %d basis", wp.label, part.duration, n)
-    return np.array(ts), np.array(ps), np.array(rs), (np.array(grip_t), np.array(grip_w))
+    plan = np.array(ts), np.array(ps), np.array(rs), (np.array(grip_t), np.array(grip_w))
+    return (*plan, parts) if with_parts else plan

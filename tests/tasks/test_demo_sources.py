@@ -54,5 +54,5 @@ def test_path_warnings():
     # reach moves its goal with the cube: the whole DMP honours a moved cube
     assert path_warnings("reach", Perturbation("cli", 0, cubes_xy=((0.6, -0.2),)), None, False, False) == []
     (w,) = path_warnings("push-one", moved, ["segments"], sequenced=True, coupling=True)
-    assert "--phase-stop" in w and "open loop" in w
+    assert "--phase-stop" in w and "without it" in w
     assert path_warnings("push-one", Perturbation(), None, sequenced=False, coupling=True) == []

@@ -1,8 +1,9 @@
 """The ``obstacle`` perturbation set: where its box stands, and a reach around it end to end.
 
-Budget: one reach demonstration and three 11.75 s contact simulations (about a minute on 2 cores).
+Budget: one reach demonstration and five 11.75 s contact simulations (about 1.5 minutes on 2 cores).
 """
 
+import dataclasses
 import json
 
 import numpy as np
@@ -74,6 +75,29 @@ def test_reach_around_the_box_with_coupling_and_into_it_without(reach, scenario)
     assert avoided.obstacle_contacts == [] and avoided.min_clearance > 0.002
     row = avoided.as_json()
     assert row["obstacle_contacts"] == [] and row["min_clearance"] == avoided.min_clearance
+
+
+#: A box standing on the sequenced plan's way to the corners set's second corner (the test checks it is).
+CORNER_BOX = (0.655, -0.178, 0.075, 0.074, 0.187)
+
+
+def test_a_moved_cubes_segment_dmps_go_around_a_box_with_coupling_and_into_it_without(reach, scenario):
+    rec, model = reach
+    corner = perturbations.draw("corners", "reach", 1, scene_geometry(scenario))
+    pert = dataclasses.replace(corner, obstacles=(CORNER_BOX,))
+    planned = []
+    plain = execute("reach", scenario, model, rec.demo, pert, segments=rec.segments, avoid=False,
+                    on_plan=planned.append)
+    x, y, sx, sy, sz = CORNER_BOX
+    path = np.asarray(planned[0])
+    inside = (np.abs(path[:, 0] - x) <= sx / 2) & (np.abs(path[:, 1] - y) <= sy / 2)
+    assert np.any(inside & (path[:, 2] < scene_geometry(scenario).table_top_z + sz))  # the plan crosses it
+    assert not plain.success and plain.reason.startswith("obstacle contact")
+    avoided = execute("reach", scenario, model, rec.demo, pert, segments=rec.segments, on_plan=planned.append)
+    np.testing.assert_array_equal(planned[1], planned[0])  # the same plan, now coupled in the loop
+    assert avoided.success, avoided.reason
+    assert avoided.obstacle_contacts == [] and avoided.min_clearance > 0.005
+    assert not any("open loop" in w for w in avoided.warnings)
 
 
 def test_without_obstacles_min_clearance_is_null():
