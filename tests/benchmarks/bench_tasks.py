@@ -10,7 +10,8 @@
   Each task also gets a ``station-limit`` real-time factor: the plant alone (same scenario and
   contact settings, no Python system) with the DMP run's logged arm angles replayed as the joint
   command through C++ systems (``TrajectorySource`` -> ``StateInterpolatorWithDiscreteDerivative`` ->
-  the station's desired-state selector); the other arm and the grippers hold their initial values;
+  the station's desired-state selector), the task hand's commanded jaw gap (the run's gripper
+  schedule) with it; the other arm and hand hold their initial values;
   ``rtf / limit_rtf`` is the task's fraction of the physical limit; the section also times the
   start-up of ``drake-dmp simulate reach`` (a fresh interpreter, from launch to the first
   ``Simulator.AdvanceTo``, the scripted demonstration's; best of :data:`STARTUP_REPEATS`);
@@ -97,7 +98,7 @@ def _one_task(task: str, scenario, seed: int = 0) -> dict:
            "demo_sim_seconds": demo_sim, "demo_wall_seconds": demo_wall,
            "demo_rtf": demo_sim / demo_wall if demo_wall else None}
     try:
-        row["limit_rtf"] = station_limit(scenario, out.log)
+        row["limit_rtf"] = station_limit(scenario, out.log, out.diagram.GetSubsystemByName("gripper_schedule"))
         row["of_limit"] = rtf / row["limit_rtf"] if rtf else None
     except Exception as exc:  # noqa: BLE001 - the limit is extra information
         log.warning("station-limit of %s not measured: %s", task, exc)
@@ -108,8 +109,11 @@ def _one_task(task: str, scenario, seed: int = 0) -> dict:
     return row
 
 
-def station_limit(scenario, task_log) -> float:
-    """Real-time factor of the plant alone replaying ``task_log``'s arm angles (see the module doc)."""
+def station_limit(scenario, task_log, gripper=None) -> float:
+    """Real-time factor of the plant alone replaying ``task_log``'s arm angles and the jaw gaps
+    commanded by ``gripper`` (the run's ``GripperSchedule``; None: the initial gap) to that arm's
+    hand (see the module doc).  The pushes are made with the closed hand: replaying the initial
+    open one would touch the cube with other geometry (and ran push-one's plant ~15 % faster)."""
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import (
         MatrixGain,
@@ -128,7 +132,16 @@ def station_limit(scenario, task_log) -> float:
     arms = ctl.initial_arm_positions(scenario, ctrl_baxter)
     widths = {s: ctl.initial_gripper_width(scenario, ctrl_baxter, s) for s in SIDES}
     side = min(arms, key=lambda s: float(np.abs(arms[s] - task_log.q[0]).max()))  # the logged arm
-    q = np.stack([ctl.full_positions(ctrl_baxter, {**arms, side: qk}, widths) for qk in task_log.q])
+    if gripper is None:
+        gaps = np.full(len(task_log.t), widths[side])
+    else:
+        gripper_context = gripper.CreateDefaultContext()
+        gaps = []
+        for t in task_log.t:
+            gripper_context.SetTime(float(t))
+            gaps.append(float(gripper.get_output_port().Eval(gripper_context)[0]))
+    q = np.stack([ctl.full_positions(ctrl_baxter, {**arms, side: qk}, {**widths, side: w})
+                  for qk, w in zip(task_log.q, gaps)])
     plant.SetDefaultPositions(baxter.model_instance, q[0])
     source = builder.AddSystem(TrajectorySource(PiecewisePolynomial.FirstOrderHold(task_log.t, q.T)))
     interp = builder.AddSystem(StateInterpolatorWithDiscreteDerivative(q.shape[1], scenario.control.diff_ik_period,
