@@ -42,8 +42,17 @@ class Rect:
 
 
 @dataclass(frozen=True)
+class StandingObstacle:
+    """An obstacle standing on the table: the corners of its footprint (world xy, m; a cylinder's
+    by a circumscribed polygon) and its height above the table top (m)."""
+
+    footprint: tuple[tuple[float, float], ...]
+    height: float
+
+
+@dataclass(frozen=True)
 class SceneGeometry:
-    """Table top, cubes and target area of one scene (world frame, metres)."""
+    """Table top, cubes, target area and standing obstacles of one scene (world frame, metres)."""
 
     table_top_z: float
     table: Rect
@@ -52,6 +61,7 @@ class SceneGeometry:
     cubes_yaw: tuple[float, ...] = ()              # initial yaw of each cube (rad)
     target: Rect = field(default_factory=lambda: Rect((0.7, 0.0), (0.06, 0.06)))
     cube_names: tuple[str, ...] = ()
+    obstacles: tuple[StandingObstacle, ...] = ()
 
     def __post_init__(self):
         if not all(s > 0 for s in self.cube_size):

@@ -1,6 +1,6 @@
 """The tasks' view of a station scenario: its plain numbers, and a placement as a scenario override.
 
-:func:`scene_geometry` reads the table, cubes and target area of a scenario into the plain
+:func:`scene_geometry` reads the table, cubes, target area and obstacles of a scenario into the plain
 :class:`~drake_dmp.tasks.geometry.SceneGeometry` the checks and demonstrators work on (one way:
 nothing is converted back).  A moved scene is an override of the scenario
 (:func:`~drake_dmp.station.scenario.placement_overrides`), validated once where it is made.
@@ -10,9 +10,12 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..errors import ScenarioError, field_error
+from ..station.geometry import footprint_xy, yaw_rotation
 from ..station.scenario import Scenario, apply_overrides, placement_overrides
-from .geometry import Rect, SceneGeometry
+from .geometry import Rect, SceneGeometry, StandingObstacle
 
 
 def scene_geometry(scenario: Scenario) -> SceneGeometry:
@@ -34,7 +37,24 @@ def scene_geometry(scenario: Scenario) -> SceneGeometry:
         cubes_yaw=tuple(math.radians(c.yaw_deg) for c in scenario.cubes),
         target=Rect((float(a.xy[0]), float(a.xy[1])), (0.5 * a.size[0], 0.5 * a.size[1])),
         cube_names=tuple(c.name for c in scenario.cubes),
+        obstacles=tuple(_standing(scenario, o) for o in scenario.obstacles),
     )
+
+
+#: Sides of the polygon standing for a cylinder's footprint (circumscribed: never smaller).
+CYLINDER_SIDES = 16
+
+
+def _standing(scenario: Scenario, obstacle) -> StandingObstacle:
+    """``obstacle`` (an ``ObstacleConfig``) as its footprint polygon and height."""
+    xy = np.asarray(obstacle.xy, dtype=float)
+    if obstacle.shape == "box":
+        corners = footprint_xy(xy, yaw_rotation(obstacle.yaw_deg), obstacle.size)
+    else:
+        a = 2 * np.pi * np.arange(CYLINDER_SIDES) / CYLINDER_SIDES
+        r = float(obstacle.size[0]) / np.cos(np.pi / CYLINDER_SIDES)
+        corners = xy + r * np.column_stack([np.cos(a), np.sin(a)])
+    return StandingObstacle(tuple((float(x), float(y)) for x, y in corners), scenario.obstacle_height(obstacle))
 
 
 def task_scene(task: str, scenario: Scenario) -> Scenario:

@@ -14,6 +14,7 @@ the push-one numbers.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 from pydrake.math import RollPitchYaw
@@ -88,6 +89,10 @@ class Tool:
     closed_width: float = 0.0
     preferred_yaw: float = 0.75 * np.pi  # heading of tool x at the start (right arm, ready pose)
     shoulder_xy: tuple[float, float] = SHOULDER_XY["right"]  # the pushing arm's s1 axis
+    #: the wrist link's collision cylinder (``models/baxter/baxter.urdf``): its radius, and how far
+    #: its lower end stands above the endpoint along the tool axis
+    wrist_radius: float = 0.0565
+    wrist_height: float = 0.132
 
 
 def tool_down(yaw: float) -> np.ndarray:
@@ -100,7 +105,8 @@ def _wp(p, R, **kw) -> Waypoint:
 
 
 def reach_waypoints(geometry: SceneGeometry, tool: Tool, cube: int = 0) -> list[Waypoint]:
-    """Go above the cube, then down to the grasp-ready pose (thesis 3.2.1)."""
+    """Go above the cube (10 cm, or over every obstacle: :func:`over_obstacles`), then down to the
+    grasp-ready pose (thesis 3.2.1)."""
     p_C = geometry.cube_p(cube)
     # the open jaw (57 mm) fits either side of the cube: take the heading that turns the wrist least
     yaw = geometry.cubes_yaw[cube]
@@ -108,22 +114,29 @@ def reach_waypoints(geometry: SceneGeometry, tool: Tool, cube: int = 0) -> list[
               key=lambda a: abs(wrap_angle(a - tool.preferred_yaw)))
     R = tool_down(float(yaw))
     ready = p_C + np.array([0, 0, tool.grasp_depth])
-    return [_wp(ready + [0, 0, 0.10], R, label="above"),
+    return [_wp(ready + [0, 0, max(0.10, over_obstacles(geometry, ready[2]))], R, label="above"),
             _wp(ready, R, careful=True, label="ready")]
 
 
 def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
                    clearance: float = 0.03, lift: float = 0.10, min_leg: float = 0.005,
-                   others=(), margin: float = DESCENT_MARGIN) -> list[Waypoint]:
+                   others=(), margin: float = DESCENT_MARGIN, order=None) -> list[Waypoint]:
     """Push cube ``cube`` until its centre is at ``goal_xy``, in straight legs along its face normals.
 
     A push against a face is stable, a push across a corner spins the box, so the displacement
     is split into a leg along the cube's x axis and one along its y axis.  For each leg the tool
     comes down behind the cube (on the side away from the goal) with the finger tips just above
-    the table, pushes, backs off and lifts.  It comes down ``clearance`` behind the cube, farther
+    the table, pushes, backs off and lifts (by ``lift``, or over every obstacle of ``geometry``:
+    :func:`over_obstacles`).  It comes down ``clearance`` behind the cube, farther
     back (by steps of 5 mm, up to :data:`MAX_BEHIND`) where that keeps the tool's footprint at
     least ``margin`` from each of ``others``, the ``(xy, yaw)`` of the cubes standing on the table
     meanwhile (decisions: "push-two's descent beside the other cube").
+
+    ``order`` is the legs' order, ``(0, 1)`` (x first) or ``(1, 0)``; by default the one that
+    keeps the arm nearest to its shoulder, unless an obstacle of ``geometry`` taller than the
+    wrist's lower end stands within :data:`WRIST_MARGIN` of the wrist's footprint where the tool
+    works low (comes down, pushes, backs off) and the other order leaves the wrist more room
+    (decisions: "push-one's leg order keeps the wrist clear of obstacles").
     """
     p_C = geometry.cube_p(cube)
     yaw = geometry.cubes_yaw[cube]
@@ -133,32 +146,75 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
         raise field_error(ParameterError, "goal_xy", tuple(goal_xy), "coincides with the cube")
     z_push = geometry.table_top_z + tool.floor_clearance + tool.tip_depth
     lengths = [float(delta @ axes[k]) for k in (0, 1)]
-    order = min(((0, 1), (1, 0)), key=lambda o: _farthest_behind(p_C[:2], axes, lengths, o, geometry, tool,
-                                                                clearance))
-    out: list[Waypoint] = []
-    xy = p_C[:2].copy()
-    for k in order:
-        length = lengths[k]
-        if abs(length) < min_leg:
-            continue
-        d = (1.0 if length >= 0 else -1.0) * axes[k]  # a zero-length leg (min_leg=0) keeps a direction
-        half = 0.5 * geometry.cube_size[k]
-        # the two finger tips lead along tool x (they reach past the finger bars), a two-point
-        # pusher: tool x = +-d, whichever turns the wrist less
-        R = tool_down(_nearest_yaw(float(np.arctan2(d[1], d[0])), tool.preferred_yaw))
-        behind = xy - d * (half + tool.pusher_half + _behind(xy, d, half, R, tool, geometry, others, clearance,
-                                                             margin))
-        xy = xy + d * abs(length)
-        end = xy - d * (half + tool.pusher_half)
-        back = end - d * clearance
-        out += [
-            _wp([*behind, z_push + lift], R, label=f"above {k}"),
-            _wp([*behind, z_push], R, label=f"behind {k}"),
-            _wp([*end, z_push], R, careful=True, tol=PUSH_TOL, label=f"push {k}"),
-            _wp([*back, z_push], R, careful=True, label=f"back {k}"),
-            _wp([*back, z_push + lift], R, label=f"lift {k}"),
-        ]
-    return out
+    lift = max(lift, over_obstacles(geometry, z_push))
+
+    def legs(order):
+        out: list[Waypoint] = []
+        xy = p_C[:2].copy()
+        for k in order:
+            length = lengths[k]
+            if abs(length) < min_leg:
+                continue
+            d = (1.0 if length >= 0 else -1.0) * axes[k]  # a zero-length leg (min_leg=0) keeps a direction
+            half = 0.5 * geometry.cube_size[k]
+            # the two finger tips lead along tool x (they reach past the finger bars), a two-point
+            # pusher: tool x = +-d, whichever turns the wrist less
+            R = tool_down(_nearest_yaw(float(np.arctan2(d[1], d[0])), tool.preferred_yaw))
+            behind = xy - d * (half + tool.pusher_half + _behind(xy, d, half, R, tool, geometry, others,
+                                                                 clearance, margin))
+            xy = xy + d * abs(length)
+            end = xy - d * (half + tool.pusher_half)
+            back = end - d * clearance
+            out += [
+                _wp([*behind, z_push + lift], R, label=f"above {k}"),
+                _wp([*behind, z_push], R, label=f"behind {k}"),
+                _wp([*end, z_push], R, careful=True, tol=PUSH_TOL, label=f"push {k}"),
+                _wp([*back, z_push], R, careful=True, label=f"back {k}"),
+                _wp([*back, z_push + lift], R, label=f"lift {k}"),
+            ]
+        return out
+
+    if order is not None:
+        return legs(order)
+    orders = sorted(((0, 1), (1, 0)), key=lambda o: _farthest_behind(p_C[:2], axes, lengths, o, geometry, tool,
+                                                                     clearance))
+    plans = [legs(o) for o in orders]
+    if not geometry.obstacles:
+        return plans[0]
+    rooms = [wrist_room(plan, geometry, tool) for plan in plans]
+    return plans[1] if rooms[0] < WRIST_MARGIN and rooms[1] > rooms[0] else plans[0]
+
+
+#: How far above the tallest obstacle the tool's travel passes (m): the finger tips reach 3.5 mm
+#: below the endpoint (decisions: "push-one's leg order keeps the wrist clear of obstacles").
+OVER_MARGIN = 0.03
+
+
+def over_obstacles(geometry: SceneGeometry, z: float) -> float:
+    """How far above height ``z`` the tool travels to pass :data:`OVER_MARGIN` over every obstacle
+    of ``geometry`` (0 without obstacles)."""
+    return max((geometry.table_top_z + o.height + OVER_MARGIN - z for o in geometry.obstacles), default=0.0)
+
+
+#: The room [m] a push leaves between the wrist's footprint and a tall obstacle (see :func:`wrist_room`).
+WRIST_MARGIN = 0.01
+
+
+def wrist_room(waypoints, geometry: SceneGeometry, tool: Tool) -> float:
+    """The smallest distance [m] between the wrist's footprint (a disc of ``tool.wrist_radius``
+    round the tool axis) and the footprint of any obstacle of ``geometry`` taller than the wrist's
+    lower end, while the tool works low: along each pair of consecutive ``waypoints`` at the
+    lowest height, the legs from coming down to backing off; ``inf`` when no obstacle is that tall."""
+    low = min(w.p[2] for w in waypoints)
+    wrist_bottom = low - geometry.table_top_z + tool.wrist_height
+    tall = [np.asarray(o.footprint) for o in geometry.obstacles if o.height > wrist_bottom]
+    if not tall:
+        return np.inf
+    at = [abs(w.p[2] - low) < 1e-6 for w in waypoints]
+    paths = [np.array([a.p[:2], b.p[:2]]) for (a, a_low), (b, b_low) in pairwise(zip(waypoints, at))
+             if a_low and b_low]
+    paths = paths or [np.array([w.p[:2], np.add(w.p[:2], 1e-9)]) for w, w_low in zip(waypoints, at) if w_low]
+    return min(polygon_distance(path, foot) for path in paths for foot in tall) - tool.wrist_radius
 
 
 def _behind(xy, d, half, R, tool: Tool, geometry: SceneGeometry, others, clearance: float, margin: float) -> float:
@@ -283,13 +339,14 @@ def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool, cubes: list[i
 
 def pick_place_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
                          lift: float = 0.10) -> list[Waypoint]:
-    """Open, come down over the cube, close, lift, carry over the goal, lower, open, lift."""
+    """Open, come down over the cube, close, lift (by ``lift``, or over every obstacle:
+    :func:`over_obstacles`), carry over the goal, lower, open, lift."""
     p_C = geometry.cube_p(cube)
     # the jaw closes (tool y) across the cube's narrow side, heading chosen to turn the wrist least
     R = tool_down(_nearest_yaw(geometry.cubes_yaw[cube], tool.preferred_yaw))
     grasp = p_C + np.array([0, 0, tool.grasp_depth])
     place = np.array([goal_xy[0], goal_xy[1], grasp[2] + 0.002])
-    up = np.array([0, 0, lift])
+    up = np.array([0, 0, max(lift, over_obstacles(geometry, grasp[2]))])
     return [
         _wp(grasp + up, R, gripper=tool.open_width, label="above"),
         _wp(grasp, R, careful=True, gripper=tool.closed_width, label="grasp"),

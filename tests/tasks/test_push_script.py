@@ -1,23 +1,28 @@
 """The push script's geometry: where the operator stops on a push, and where the tool comes down."""
 
+import dataclasses
+
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from drake_dmp.errors import ParameterError
 from drake_dmp.station.geometry import footprint_xy, yaw_rotation
-from drake_dmp.tasks.geometry import Rect, SceneGeometry
+from drake_dmp.tasks.geometry import Rect, SceneGeometry, StandingObstacle
 from drake_dmp.tasks.operator import OperatorConfig, Waypoint, drive
 from drake_dmp.tasks.specs import (
     DESCENT_MARGIN,
+    OVER_MARGIN,
     PUSH_TOL,
     PUSHER_HALF,
+    WRIST_MARGIN,
     Tool,
     cube_slots,
     polygon_distance,
     task_waypoints,
     tool_down,
+    wrist_room,
 )
 
 #: push-two's demonstrated scene: the second cube moved onto the target's side (``task_scene``).
@@ -86,3 +91,64 @@ def test_polygon_distance_of_rectangles(dx, dy, yaw):
         assert d > 0.0
     if abs(dx) < 0.02 and abs(dy) < 0.01:   # b's centre inside a
         assert d == 0.0
+
+
+#: push-one's default scene: one cube at (0.65, -0.1), the target area at (0.8, -0.35).
+ONE = SceneGeometry(table_top_z=0.78, table=Rect((0.7, 0.0), (0.3, 0.6)), cube_size=(0.045, 0.028, 0.045),
+                    cubes_xy=((0.65, -0.1),), target=Rect((0.8, -0.35), (0.075, 0.075)))
+
+
+def _box(xy, size):
+    """A StandingObstacle box of extents ``size`` at ``xy`` (as ``scene_geometry`` reads one)."""
+    return StandingObstacle(tuple(map(tuple, footprint_xy(xy, np.eye(3), size))), float(size[2]))
+
+
+def _legs(wps):
+    return [w.label.split()[1] for w in wps if w.label.startswith("push")]
+
+
+def test_the_scene_reads_its_obstacles_footprints_and_heights():
+    from drake_dmp.station.scenario import ObstacleConfig, apply_overrides, load_scenario, obstacle_overrides
+    from drake_dmp.tasks.scene import scene_geometry
+
+    scenario = load_scenario("default")
+    boxes = [ObstacleConfig(name="b", shape="box", size=[0.06, 0.04, 0.15], xy=[0.5, -0.3], yaw_deg=90.0),
+             ObstacleConfig(name="c", shape="cylinder", size=[0.03, 0.12], xy=[0.45, 0.2])]
+    geometry = scene_geometry(apply_overrides(scenario, obstacle_overrides(scenario, boxes)))
+    box, cylinder = geometry.obstacles
+    np.testing.assert_allclose(np.ptp(np.asarray(box.footprint), axis=0), [0.04, 0.06], atol=1e-12)  # turned
+    assert box.height == 0.15 and cylinder.height == 0.12
+    r = np.linalg.norm(np.asarray(cylinder.footprint) - [0.45, 0.2], axis=1)
+    assert r.min() >= 0.03 - 1e-12 and r.max() < 0.031  # the polygon holds the disc
+    assert scene_geometry(scenario).obstacles == ()
+
+
+@settings(max_examples=30, deadline=None)
+@given(dx=st.floats(-0.03, 0.03), dy=st.floats(-0.03, 0.03), height=st.floats(0.15, 0.20))
+def test_a_tall_box_by_the_default_descent_turns_the_legs_round(dx, dy, height):
+    """A box taller than the wrist's lower end, a few cm from where the shoulder's order comes down
+    for its second leg (where the obstacle set puts it), makes the other order the script's: its
+    low work keeps the wrist clear of the box."""
+    default = task_waypoints("push-one", ONE, RIGHT)
+    behind = [w for w in default if w.label.startswith("behind")][-1]
+    box = _box(np.add(behind.p[:2], [-0.06 + dx, dy]), (0.06, 0.06, height))
+    geometry = dataclasses.replace(ONE, obstacles=(box,))
+    assert wrist_room(default, geometry, RIGHT) < WRIST_MARGIN  # the wrist would hit it there
+    turned = task_waypoints("push-one", geometry, RIGHT)
+    assert _legs(turned) == _legs(default)[::-1]
+    assert wrist_room(turned, geometry, RIGHT) >= WRIST_MARGIN
+    # every travel waypoint passes OVER_MARGIN over the box; the pushes stay at the table
+    for w in turned:
+        kind = w.label.split()[0]
+        if kind in ("above", "lift"):
+            assert w.p[2] >= ONE.table_top_z + height + OVER_MARGIN - 1e-9
+        else:
+            assert w.p[2] == pytest.approx(min(v.p[2] for v in default))
+
+
+def test_a_low_box_or_none_keeps_the_shoulders_order_and_height():
+    default = task_waypoints("push-one", ONE, RIGHT)
+    behind = [w for w in default if w.label.startswith("behind")][-1]
+    low = dataclasses.replace(ONE, obstacles=(_box(np.add(behind.p[:2], [-0.06, 0.0]), (0.06, 0.06, 0.08)),))
+    assert task_waypoints("push-one", low, RIGHT) == default  # under the wrist and the 10 cm lift
+    assert wrist_room(default, ONE, RIGHT) == np.inf
