@@ -296,10 +296,10 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
             options: ExecutionOptions | None = None, **option_fields) -> Outcome:
     """Run ``model`` (learned on ``demo``, recorded on ``scenario``) under ``perturbation``.
 
-    With the demonstration's ``segments`` and a moved scene, a push task's perturbed start, or for
-    pick-place, whose gripper acts between segments, the motion is the sequence of re-targeted
-    segment DMPs of ``sequence.py`` (:func:`runs_sequenced`); otherwise the whole-demonstration
-    DMP's Diagram, as the thesis does.
+    With the demonstration's ``segments`` and a moved scene, a push task's perturbed start or
+    obstacles, or for pick-place, whose gripper acts between segments, the motion is the sequence
+    of re-targeted segment DMPs of ``sequence.py`` (:func:`runs_sequenced`; among obstacles
+    coupled to them); otherwise the whole-demonstration DMP's Diagram, as the thesis does.
 
     Parameters
     ----------
@@ -377,8 +377,10 @@ def runs_sequenced(task: str, pert: Perturbation, opts: ExecutionOptions, avoidi
     segments take the obstacle coupling: :class:`~.control.CoupledPoseSource`), pick-place runs
     them (its gripper acts between segments) unless it avoids something on the demonstrated scene
     (the whole DMP, its gripper acting at the demonstrated segment ends, as the obstacle set was
-    measured), and a push task starting away from the demonstrated start runs them unless
-    ``opts.whole_dmp``, phase stopping or obstacles ask for the whole DMP.
+    measured), and a push task starting away from the demonstrated start or among obstacles runs
+    them (re-planned for the scene: :func:`~.specs.push_waypoints` orders the legs so that the
+    wrist keeps clear of the obstacles) unless ``opts.whole_dmp`` or phase stopping ask for the
+    whole DMP.
     """
     if not opts.segments:
         return False
@@ -386,8 +388,8 @@ def runs_sequenced(task: str, pert: Perturbation, opts: ExecutionOptions, avoidi
         return True
     if task == "pick-place":
         return not avoiding
-    return (task in SEQUENCED_STARTS and any(pert.start_offset) and not opts.whole_dmp
-            and not opts.coupling and not obstacles)
+    return (task in SEQUENCED_STARTS and (any(pert.start_offset) or obstacles) and not opts.whole_dmp
+            and not opts.coupling)
 
 
 def _setup(task: str, scenario, demo, pert: Perturbation) -> _Setup:

@@ -1,6 +1,7 @@
 """The ``obstacle`` perturbation set: where its box stands, and a reach around it end to end.
 
-Budget: one reach demonstration and five 11.75 s contact simulations (about 1.5 minutes on 2 cores).
+Budget: one reach and one push-one demonstration, six 11.75 s and one 43 s contact simulations
+(about 2 minutes on 2 cores).
 """
 
 import dataclasses
@@ -77,27 +78,42 @@ def test_reach_around_the_box_with_coupling_and_into_it_without(reach, scenario)
     assert row["obstacle_contacts"] == [] and row["min_clearance"] == avoided.min_clearance
 
 
-#: A box standing on the sequenced plan's way to the corners set's second corner (the test checks it is).
+#: A box standing on the way of the corners set's second corner's plan made without it.
 CORNER_BOX = (0.655, -0.178, 0.075, 0.074, 0.187)
 
 
-def test_a_moved_cubes_segment_dmps_go_around_a_box_with_coupling_and_into_it_without(reach, scenario):
+def test_a_moved_cubes_segment_dmps_travel_over_a_box_and_the_coupling_keeps_them_farther(reach, scenario):
     rec, model = reach
-    corner = perturbations.draw("corners", "reach", 1, scene_geometry(scenario))
-    pert = dataclasses.replace(corner, obstacles=(CORNER_BOX,))
+    geometry = scene_geometry(scenario)
+    corner = perturbations.draw("corners", "reach", 1, geometry)
+    x, y, sx, sy, sz = CORNER_BOX
     planned = []
+    execute("reach", scenario, model, rec.demo, corner, segments=rec.segments, avoid=False, on_plan=planned.append)
+    pert = dataclasses.replace(corner, obstacles=(CORNER_BOX,))
     plain = execute("reach", scenario, model, rec.demo, pert, segments=rec.segments, avoid=False,
                     on_plan=planned.append)
-    x, y, sx, sy, sz = CORNER_BOX
-    path = np.asarray(planned[0])
-    inside = (np.abs(path[:, 0] - x) <= sx / 2) & (np.abs(path[:, 1] - y) <= sy / 2)
-    assert np.any(inside & (path[:, 2] < scene_geometry(scenario).table_top_z + sz))  # the plan crosses it
-    assert not plain.success and plain.reason.startswith("obstacle contact")
     avoided = execute("reach", scenario, model, rec.demo, pert, segments=rec.segments, on_plan=planned.append)
-    np.testing.assert_array_equal(planned[1], planned[0])  # the same plan, now coupled in the loop
-    assert avoided.success, avoided.reason
-    assert avoided.obstacle_contacts == [] and avoided.min_clearance > 0.005
+    for path, crosses in zip(planned, (True, False, False)):
+        path = np.asarray(path)
+        over = (np.abs(path[:, 0] - x) <= sx / 2) & (np.abs(path[:, 1] - y) <= sy / 2)
+        assert over.any()  # each plan passes the box's footprint ...
+        assert np.any(path[over, 2] < geometry.table_top_z + sz) == crosses  # ... through it without the box
+    assert plain.success and avoided.success, (plain.reason, avoided.reason)
     assert not any("open loop" in w for w in avoided.warnings)
+    assert avoided.obstacle_contacts == [] and avoided.min_clearance > plain.min_clearance + 0.005
+
+
+def test_push_one_replans_its_legs_round_a_box_by_its_second_descent(scenario):
+    """The set's box stands by the spot where the demonstrated order comes down for the second
+    push, closer than the wrist's radius: the re-planned segments push the other leg first and
+    travel over the box."""
+    rec = record("push-one", scenario, seed=0)
+    model = learn(rec.demo, "push-one")
+    pert = perturbations.draw("obstacle", "push-one", 2, scene_geometry(scenario), path=_path(rec))
+    out = execute("push-one", scenario, model, rec.demo, pert, segments=rec.segments)
+    assert out.success, out.reason
+    assert out.obstacle_contacts == [] and out.min_clearance > 0.02
+    assert max(c.error_xy for c in out.cubes) < 0.005
 
 
 def test_without_obstacles_min_clearance_is_null():

@@ -64,7 +64,8 @@ OFFSET = Perturbation("start", 0, start_offset=(0.01, 0.0, 0.0, 0.0, 0.0, 0.0))
     ("push-two", OFFSET, {}, False, True),
     ("push-one", OFFSET, {"whole_dmp": True}, False, False),   # the thesis's whole DMP on request
     ("push-one", OFFSET, {"coupling": True}, False, False),    # phase stopping acts on the whole DMP
-    ("push-one", OFFSET, {}, True, False),                     # obstacles: the whole DMP takes the coupling
+    ("push-one", OFFSET, {}, True, True),                      # obstacles: the re-planned, coupled segments
+    ("push-one", Perturbation(), {}, True, True),              # ... from the demonstrated start too
     ("push-one", Perturbation(), {}, False, False),            # the demonstrated start: the thesis's replay
     ("reach", OFFSET, {}, False, False),
     ("push-one", OFFSET, {"segments": None}, False, False),    # no segments to sequence
