@@ -136,7 +136,8 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
     keeps the arm nearest to its shoulder, unless an obstacle of ``geometry`` taller than the
     wrist's lower end stands within :data:`WRIST_MARGIN` of the wrist's footprint where the tool
     works low (comes down, pushes, backs off) and the other order leaves the wrist more room
-    (decisions: "push-one's leg order keeps the wrist clear of obstacles").
+    (decisions: "Among obstacles the push script orders its legs to keep the wrist clear
+    and travels over them").
     """
     p_C = geometry.cube_p(cube)
     yaw = geometry.cubes_yaw[cube]
@@ -186,7 +187,7 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
 
 
 #: How far above the tallest obstacle the tool's travel passes (m): the finger tips reach 3.5 mm
-#: below the endpoint (decisions: "push-one's leg order keeps the wrist clear of obstacles").
+#: below the endpoint (decisions: "Among obstacles the push script orders its legs ...").
 OVER_MARGIN = 0.03
 
 
