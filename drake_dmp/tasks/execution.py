@@ -298,8 +298,9 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
 
     With the demonstration's ``segments`` and a moved scene, a push task's perturbed start or
     obstacles, or for pick-place, whose gripper acts between segments, the motion is the sequence
-    of re-targeted segment DMPs of ``sequence.py`` (:func:`runs_sequenced`; among obstacles
-    coupled to them); otherwise the whole-demonstration DMP's Diagram, as the thesis does.
+    of re-targeted segment DMPs of ``sequence.py`` (:func:`runs_sequenced`; coupled to the
+    obstacles and the unmoved cubes as the whole DMP is); otherwise the whole-demonstration DMP's
+    Diagram, as the thesis does.
 
     Parameters
     ----------
@@ -341,7 +342,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
         log.warning("%s: %s", task, w)
     coupled = opts.coupling or avoiding or _follows_cube(task, setup, opts)
     mode = "sequenced" if sequenced else "closed loop" if coupled else "open loop"
-    command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, mode)
+    command, gripper, motion_time = _command(task, demo, model, setup, probe, X0, opts, mode, avoiding)
     if opts.on_plan is not None:
         opts.on_plan(command.positions if sequenced else model.rollout(
             start=X0.translation(), goal=setup.goal, start_orientation=X0.rotation().matrix(),
@@ -349,7 +350,7 @@ def execute(task: str, scenario, model, demo, perturbation: Perturbation | None 
     moves_cube = task == "reach" and setup.after is not None
     follow = _goal_follower(command, setup, task) if _follows_cube(task, setup, opts) and not sequenced else None
     avoid = (Avoidance(avoidance_schedule(task, setup.geometry0, opts.segments, task_tool(side, probe.endpoint_pose())),
-                       gains) if avoiding and (not sequenced or _couples_segments(setup)) else None)
+                       gains) if avoiding else None)
     rig = build_rig(setup.run_scenario, side, command, gripper=gripper, shove=opts.shove, meshcat=opts.meshcat,
                     coupling=opts.coupling, video=opts.video, goal=follow, avoid=avoid)
     events = [(setup.t_move, _cube_mover(rig, setup, task))] if moves_cube else []
@@ -373,8 +374,8 @@ def runs_sequenced(task: str, pert: Perturbation, opts: ExecutionOptions, avoidi
                    obstacles: bool) -> bool:
     """Whether ``execute`` runs the sequenced segment DMPs (else the whole-demonstration DMP).
 
-    It needs the demonstration's segments; then a moved scene re-plans them (with obstacles, the
-    segments take the obstacle coupling: :class:`~.control.CoupledPoseSource`), pick-place runs
+    It needs the demonstration's segments; then a moved scene re-plans them (the segments take
+    the coupling the whole DMP would: :class:`~.control.CoupledPoseSource`), pick-place runs
     them (its gripper acts between segments) unless it avoids something on the demonstrated scene
     (the whole DMP, its gripper acting at the demonstrated segment ends, as the obstacle set was
     measured), and a push task starting away from the demonstrated start or among obstacles runs
@@ -489,9 +490,11 @@ def coupled_position_dmp(model, X0: RigidTransform, goal, R_goal, scenario, end_
     return CoupledPositionDmp(model, X0.translation(), goal, X0.rotation().matrix(), R_goal, dt, end_time)
 
 
-def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, mode: str):
+def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOptions, mode: str,
+             avoiding: bool = False):
     """The pose source of the run, its gripper schedule and the motion's duration; ``mode`` is
-    ``"sequenced"`` (the segment DMPs), ``"open loop"`` or ``"closed loop"`` (the whole DMP)."""
+    ``"sequenced"`` (the segment DMPs, taking the obstacle coupling if ``avoiding``), ``"open
+    loop"`` or ``"closed loop"`` (the whole DMP)."""
     side = setup.side
     gripper = open_gripper(probe, side) if task == "reach" else None
     if mode != "sequenced":
@@ -509,24 +512,16 @@ def _command(task: str, demo, model, setup: _Setup, probe, X0, opts: ExecutionOp
         return command, gripper, model.duration
     tool = task_tool(side, probe.endpoint_pose())
     moved = (setup.t_move, setup.after) if setup.after is not None and opts.follow_goal else None
-    coupled = opts.avoid and _couples_segments(setup)
     t, p, R, (gt, gw), *parts = plan_sequence(task, demo, opts.segments, setup.geometry, tool, X0,
                                               cubes=task_cubes(task, setup.geometry0), moved=moved,
-                                              with_parts=coupled)
+                                              with_parts=avoiding)
     if len(gt):
         closed = probe.station.gripper_closed(side)
         gripper = (np.concatenate([[0.0], gt]), np.concatenate([[closed], gw]))
-    if coupled:
+    if avoiding:
         dt = float(setup.run_scenario.control.diff_ik_period) / CONTROL_SUBSTEPS
         return CoupledPoseSource(t, p, R, parts[0], dt), gripper, float(t[-1])
     return PoseSource(t, p, R), gripper, float(t[-1])
-
-
-def _couples_segments(setup: _Setup) -> bool:
-    """Whether the sequenced segment DMPs take the obstacle coupling: when the scene has obstacles
-    (a push task's moved start keeps them open loop: its descents clear the other cube by the
-    script's margins)."""
-    return bool(setup.run_scenario.obstacles)
 
 
 def segment_gripper(segments, closed: float):
