@@ -109,11 +109,12 @@ def _one_task(task: str, scenario, seed: int = 0) -> dict:
     return row
 
 
-def station_limit(scenario, task_log, gripper=None) -> float:
+def station_limit(scenario, task_log, gripper=None, extra=()) -> float:
     """Real-time factor of the plant alone replaying ``task_log``'s arm angles and the jaw gaps
     commanded by ``gripper`` (the run's ``GripperSchedule``; None: the initial gap) to that arm's
     hand (see the module doc).  The pushes are made with the closed hand: replaying the initial
-    open one would touch the cube with other geometry (and ran push-one's plant ~15 % faster)."""
+    open one would touch the cube with other geometry (and ran push-one's plant ~15 % faster).
+    ``extra`` systems join the replay's Diagram (``plant_interference.py`` adds Python work)."""
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import (
         MatrixGain,
@@ -150,6 +151,8 @@ def station_limit(scenario, task_log, gripper=None) -> float:
     builder.Connect(source.get_output_port(), interp.get_input_port())
     builder.Connect(interp.get_output_port(), selector.get_input_port())
     builder.Connect(selector.get_output_port(), plant.get_desired_state_input_port(baxter.model_instance))
+    for system in extra:
+        builder.AddSystem(system)
     diagram = builder.Build()
     simulator = make_simulator(diagram, scenario)
     interp.set_initial_position(interp.GetMyMutableContextFromRoot(simulator.get_mutable_context()), q[0])
