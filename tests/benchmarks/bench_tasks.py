@@ -192,7 +192,7 @@ def tasks(quick: bool) -> dict:
             rows.append({"task": task, "rtf": None, "note": f"not measured: {type(exc).__name__}: {exc}"})
     lines = ["Station, task simulations (real-time factor = simulated s / wall s of the contact simulation;",
              "  'per CPU s' = simulated s / CPU s of the whole execute call, Diagram build included):",
-             "  'station-limit' = the plant alone replaying the run's arm angles (no Python system), same run;",
+             "  'station-limit' = the plant alone replaying the run's arm angles and jaw gaps (no Python system), same run;",
              (f"  {'task':11} {'DMP run RTF':>11} {'per CPU s':>9} {'demo RTF':>9} {'sim s':>6} {'wall s':>7} "
               f"{'station-limit':>13} {'of limit':>8}  outcome")]
     for r in rows:
