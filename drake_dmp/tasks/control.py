@@ -86,8 +86,7 @@ class CoupledPoseSource(PoseSource):
         if not self._coupling.HasValue(context):
             return
         ad, bc = self._maps[max(bisect.bisect_right(self._starts, context.get_time()) - 1, 0)]
-        z = np.asarray(context.get_discrete_state(self._offset).get_value()).reshape(2, 3)
-        z = ad @ z + np.outer(bc, self._coupling.Eval(context))
+        z = ad @ self._offset_of(context) + np.outer(bc, self._coupling.Eval(context))
         state.get_mutable_vector(self._offset).SetFromVector(z.ravel())
 
     def _offset_of(self, context) -> np.ndarray:

@@ -4,7 +4,7 @@
 each task's demonstration (seed 0, default scene), draws the case's perturbation (a moved cube or
 target: the runs are the sequenced segment DMPs), puts a box where the obstacle set would
 (``perturbations._obstacle``) on the free travel of the plan that ``execute`` reports through
-``on_plan``, and runs the case without (``avoid=False``) and with the obstacle coupling.  Prints
+``on_plan`` (stopped there, before its simulation), and runs the case without (``avoid=False``) and with the obstacle coupling.  Prints
 one row per case: the box, each run's outcome and smallest robot-box clearance.
 """
 
@@ -42,9 +42,7 @@ def main(argv=None) -> int:
         rec, model = learned[task]
         geometry = scene_geometry(task_scene(task, scenario))
         pert = perturbations.draw(set_name, task, seed, geometry, side=-1.0)
-        planned = []
-        execute(task, scenario, model, rec.demo, pert, segments=rec.segments, avoid=False, on_plan=planned.append)
-        box = _box_on(task, rec, scenario, pert, seed, np.asarray(planned[0]))
+        box = _box_on(task, rec, scenario, pert, seed, _plan(task, rec, model, scenario, pert))
         if box is None:
             print(f"{case:26} no spot for a box on the plan's free travel")
             continue
@@ -56,6 +54,22 @@ def main(argv=None) -> int:
             cells.append(f"{verdict} {1000 * out.min_clearance:+.1f} mm")
         print(f"{case:26} {', '.join(f'{v:.3f}' for v in box):34} {cells[0]:28} {cells[1]:28}", flush=True)
     return 0
+
+
+class _Planned(Exception):
+    """Raised by the ``on_plan`` hook once ``execute`` has planned: the plan without its run."""
+
+
+def _plan(task, rec, model, scenario, pert) -> np.ndarray:
+    """The positions ``execute`` plans for ``pert`` (its sequenced segments), without simulating them."""
+    def stop(positions):
+        raise _Planned(np.asarray(positions))
+
+    try:
+        execute(task, scenario, model, rec.demo, pert, segments=rec.segments, avoid=False, on_plan=stop)
+    except _Planned as planned:
+        return planned.args[0]
+    raise RuntimeError(f"{task}: execute ran without reporting its plan")
 
 
 def _box_on(task, rec, scenario, pert, seed, plan):
