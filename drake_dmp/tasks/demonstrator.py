@@ -54,6 +54,7 @@ def task_tool(side: str, X0) -> Tool:
     R0 = X0.rotation().matrix()
     closed = JAW_GAP_CLOSED[side]
     return replace(Tool(), preferred_yaw=float(np.arctan2(R0[1, 0], R0[0, 0])), pusher_half=PUSHER_HALF[side],
+                   start=tuple(float(v) for v in X0.translation()),
                    shoulder_xy=SHOULDER_XY[side], closed_width=closed, open_width=closed + 2 * FINGER_STROKE)
 
 

@@ -539,12 +539,13 @@ def avoidance_schedule(task: str, geometry, segments, tool) -> list[tuple[float,
     everything = [(np.inf, tuple(names[k] for k in cubes))]
     if len(cubes) == 1 or not segments:
         return everything
+    lead = 0 if tool.start is None else 1  # the rise
     counts = [len(push_waypoints(geometry, tool, k, slot)) for k, slot in cube_slots(task, geometry, cubes).items()]
-    if sum(counts) != len(segments):
+    if lead + sum(counts) != len(segments):
         log.warning("%s: %d segments for %d scripted waypoints: every task cube is free of coupling",
-                    task, len(segments), sum(counts))
+                    task, len(segments), lead + sum(counts))
         return everything
-    ends = np.cumsum(counts) - 1
+    ends = lead + np.cumsum(counts) - 1
     return [(float(segments[j].t_end) if i < len(cubes) - 1 else np.inf, (names[k],))
             for i, (j, k) in enumerate(zip(ends, cubes))]
 

@@ -18,6 +18,7 @@ segment under way follows the new goal through its DMP's goal input and the goal
 
 from __future__ import annotations
 
+import dataclasses as dc
 import logging
 
 import numpy as np
@@ -74,6 +75,8 @@ def plan_sequence(task: str, demo, segments, geometry, tool, X0, scaling: str = 
     ``with_parts`` adds a fifth item: ``[(t_start, translation part, tau)]`` of each segment's
     DMP (what :class:`.control.CoupledPoseSource` steps a coupling's response with).
     """
+    if tool.start is not None:  # the rise starts where the robot does
+        tool = dc.replace(tool, start=tuple(float(v) for v in X0.translation()))
     waypoints = _waypoints(task, geometry, tool, cubes, len(segments))
     t_move, after = (np.inf, None) if moved is None else moved
     later = waypoints if after is None else _waypoints(task, after, tool, cubes, len(segments))

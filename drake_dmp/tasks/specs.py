@@ -89,10 +89,16 @@ class Tool:
     closed_width: float = 0.0
     preferred_yaw: float = 0.75 * np.pi  # heading of tool x at the start (right arm, ready pose)
     shoulder_xy: tuple[float, float] = SHOULDER_XY["right"]  # the pushing arm's s1 axis
-    #: the wrist link's collision cylinder (``models/baxter/baxter.urdf``): its radius, and how far
-    #: its lower end stands above the endpoint along the tool axis
-    wrist_radius: float = 0.0565
-    wrist_height: float = 0.132
+    #: the hand above the fingers (``models/baxter/baxter.urdf``: the gripper base's collision box,
+    #: its lower face 107 mm above the endpoint along the tool axis, and the wrist's cylinder, radius
+    #: 56.5 mm, from 132 mm): the radius of the disc round the tool axis that covers both, and the
+    #: height of that lower face
+    hand_radius: float = 0.0654
+    hand_height: float = 0.107
+    #: the endpoint's start position; with one, the script first rises straight up from it to its
+    #: first waypoint's height, pointing down at ``preferred_yaw`` (a start lower than the travel
+    #: clears what stands beside it before the tool turns and travels)
+    start: tuple[float, float, float] | None = None
 
 
 def tool_down(yaw: float) -> np.ndarray:
@@ -134,9 +140,9 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
 
     ``order`` is the legs' order, ``(0, 1)`` (x first) or ``(1, 0)``; by default the one that
     keeps the arm nearest to its shoulder, unless an obstacle of ``geometry`` taller than the
-    wrist's lower end stands within :data:`WRIST_MARGIN` of the wrist's footprint where the tool
-    works low (comes down, pushes, backs off) and the other order leaves the wrist more room
-    (decisions: "Among obstacles the push script orders its legs to keep the wrist clear
+    hand's lower end stands within :data:`HAND_MARGIN` of the hand's footprint where the tool
+    works low (comes down, pushes, backs off) and the other order leaves the hand more room
+    (decisions: "Among obstacles the push script orders its legs to keep the hand clear
     and travels over them").
     """
     p_C = geometry.cube_p(cube)
@@ -182,8 +188,8 @@ def push_waypoints(geometry: SceneGeometry, tool: Tool, cube: int, goal_xy,
     plans = [legs(o) for o in orders]
     if not geometry.obstacles:
         return plans[0]
-    rooms = [wrist_room(plan, geometry, tool) for plan in plans]
-    return plans[1] if rooms[0] < WRIST_MARGIN and rooms[1] > rooms[0] else plans[0]
+    rooms = [hand_room(plan, geometry, tool) for plan in plans]
+    return plans[1] if rooms[0] < HAND_MARGIN and rooms[1] > rooms[0] else plans[0]
 
 
 #: How far above the tallest obstacle the tool's travel passes (m): the finger tips reach 3.5 mm
@@ -197,25 +203,25 @@ def over_obstacles(geometry: SceneGeometry, z: float) -> float:
     return max((geometry.table_top_z + o.height + OVER_MARGIN - z for o in geometry.obstacles), default=0.0)
 
 
-#: The room [m] a push leaves between the wrist's footprint and a tall obstacle (see :func:`wrist_room`).
-WRIST_MARGIN = 0.01
+#: The room [m] a push leaves between the hand's footprint and a tall obstacle (see :func:`hand_room`).
+HAND_MARGIN = 0.01
 
 
-def wrist_room(waypoints, geometry: SceneGeometry, tool: Tool) -> float:
-    """The smallest distance [m] between the wrist's footprint (a disc of ``tool.wrist_radius``
-    round the tool axis) and the footprint of any obstacle of ``geometry`` taller than the wrist's
+def hand_room(waypoints, geometry: SceneGeometry, tool: Tool) -> float:
+    """The smallest distance [m] between the hand's footprint (a disc of ``tool.hand_radius``
+    round the tool axis) and the footprint of any obstacle of ``geometry`` taller than the hand's
     lower end, while the tool works low: along each pair of consecutive ``waypoints`` at the
     lowest height, the legs from coming down to backing off; ``inf`` when no obstacle is that tall."""
     low = min(w.p[2] for w in waypoints)
-    wrist_bottom = low - geometry.table_top_z + tool.wrist_height
-    tall = [np.asarray(o.footprint) for o in geometry.obstacles if o.height > wrist_bottom]
+    hand_bottom = low - geometry.table_top_z + tool.hand_height
+    tall = [np.asarray(o.footprint) for o in geometry.obstacles if o.height > hand_bottom]
     if not tall:
         return np.inf
     at = [abs(w.p[2] - low) < 1e-6 for w in waypoints]
     paths = [np.array([a.p[:2], b.p[:2]]) for (a, a_low), (b, b_low) in pairwise(zip(waypoints, at))
              if a_low and b_low]
     paths = paths or [np.array([w.p[:2], np.add(w.p[:2], 1e-9)]) for w, w_low in zip(waypoints, at) if w_low]
-    return min(polygon_distance(path, foot) for path in paths for foot in tall) - tool.wrist_radius
+    return min(polygon_distance(path, foot) for path in paths for foot in tall) - tool.hand_radius
 
 
 def _behind(xy, d, half, R, tool: Tool, geometry: SceneGeometry, others, clearance: float, margin: float) -> float:
@@ -323,6 +329,14 @@ def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool, cubes: list[i
     A push leg shorter than ``min_leg`` is left out (the operator would not make it); with
     ``min_leg=0`` every cube gets both legs, however short (see :func:`.sequence.plan_sequence`).
     """
+    out = _task_waypoints(name, geometry, tool, cubes, min_leg)
+    if tool.start is None:
+        return out
+    x, y, z = tool.start
+    return [_wp((x, y, max(z, out[0].p[2])), tool_down(tool.preferred_yaw), label="rise"), *out]
+
+
+def _task_waypoints(name, geometry, tool, cubes, min_leg) -> list[Waypoint]:
     cubes = task_cubes(name, geometry) if cubes is None else list(cubes)
     if name == "reach":
         return reach_waypoints(geometry, tool, cubes[0])

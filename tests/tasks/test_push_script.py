@@ -13,16 +13,16 @@ from drake_dmp.tasks.geometry import Rect, SceneGeometry, StandingObstacle
 from drake_dmp.tasks.operator import OperatorConfig, Waypoint, drive
 from drake_dmp.tasks.specs import (
     DESCENT_MARGIN,
+    HAND_MARGIN,
     OVER_MARGIN,
     PUSH_TOL,
     PUSHER_HALF,
-    WRIST_MARGIN,
     Tool,
     cube_slots,
+    hand_room,
     polygon_distance,
     task_waypoints,
     tool_down,
-    wrist_room,
 )
 
 #: push-two's demonstrated scene: the second cube moved onto the target's side (``task_scene``).
@@ -41,7 +41,7 @@ def _cube_footprint(xy, geometry):
 
 def test_operator_stops_within_a_waypoints_own_tolerance():
     wps = task_waypoints("push-one", GEOM, RIGHT)
-    sig = drive([0.47, -0.47, 1.0], tool_down(0.75 * np.pi), wps, seed=3)
+    sig = drive([0.52, -0.49, 0.88], tool_down(0.75 * np.pi), wps, seed=3)
     pushes = [k for k, w in enumerate(wps) if w.label.startswith("push")]
     assert pushes and all(wps[k].tol == PUSH_TOL < OperatorConfig().reach_tol for k in pushes)
     for k in pushes:
@@ -126,17 +126,17 @@ def test_the_scene_reads_its_obstacles_footprints_and_heights():
 @settings(max_examples=30, deadline=None)
 @given(dx=st.floats(-0.03, 0.03), dy=st.floats(-0.03, 0.03), height=st.floats(0.15, 0.20))
 def test_a_tall_box_by_the_default_descent_turns_the_legs_round(dx, dy, height):
-    """A box taller than the wrist's lower end, a few cm from where the shoulder's order comes down
+    """A box taller than the hand's lower end, a few cm from where the shoulder's order comes down
     for its second leg (where the obstacle set puts it), makes the other order the script's: its
-    low work keeps the wrist clear of the box."""
+    low work keeps the hand clear of the box."""
     default = task_waypoints("push-one", ONE, RIGHT)
     behind = [w for w in default if w.label.startswith("behind")][-1]
     box = _box(np.add(behind.p[:2], [-0.06 + dx, dy]), (0.06, 0.06, height))
     geometry = dataclasses.replace(ONE, obstacles=(box,))
-    assert wrist_room(default, geometry, RIGHT) < WRIST_MARGIN  # the wrist would hit it there
+    assert hand_room(default, geometry, RIGHT) < HAND_MARGIN  # the hand would hit it there
     turned = task_waypoints("push-one", geometry, RIGHT)
     assert _legs(turned) == _legs(default)[::-1]
-    assert wrist_room(turned, geometry, RIGHT) >= WRIST_MARGIN
+    assert hand_room(turned, geometry, RIGHT) >= HAND_MARGIN
     # every travel waypoint passes OVER_MARGIN over the box; the pushes stay at the table
     for w in turned:
         kind = w.label.split()[0]
@@ -150,5 +150,15 @@ def test_a_low_box_or_none_keeps_the_shoulders_order_and_height():
     default = task_waypoints("push-one", ONE, RIGHT)
     behind = [w for w in default if w.label.startswith("behind")][-1]
     low = dataclasses.replace(ONE, obstacles=(_box(np.add(behind.p[:2], [-0.06, 0.0]), (0.06, 0.06, 0.08)),))
-    assert task_waypoints("push-one", low, RIGHT) == default  # under the wrist and the 10 cm lift
-    assert wrist_room(default, ONE, RIGHT) == np.inf
+    assert task_waypoints("push-one", low, RIGHT) == default  # under the hand and the 10 cm lift
+    assert hand_room(default, ONE, RIGHT) == np.inf
+
+
+@pytest.mark.parametrize("task", ["reach", "push-one", "push-two", "pick-place"])
+@pytest.mark.parametrize("z", [0.80, 1.50])
+def test_a_script_with_a_start_rises_straight_up_from_it_first(task, z):
+    plain = task_waypoints(task, GEOM, RIGHT)
+    wps = task_waypoints(task, GEOM, dataclasses.replace(RIGHT, start=(0.52, -0.49, z)))
+    assert wps[0].label == "rise" and wps[1:] == plain
+    assert wps[0].p == (0.52, -0.49, max(z, plain[0].p[2]))
+    assert np.allclose(wps[0].R, tool_down(RIGHT.preferred_yaw))  # no turn on the way up

@@ -1,6 +1,8 @@
 """Push tasks from a perturbed start: the sequenced segment DMPs put the first push on the cube's
 face centre line whatever the start (no simulation), and ``execute`` chooses that path."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -73,3 +75,25 @@ OFFSET = Perturbation("start", 0, start_offset=(0.01, 0.0, 0.0, 0.0, 0.0, 0.0))
 def test_execute_sequences_push_tasks_from_a_perturbed_start(task, pert, options, obstacles, expected):
     opts = ExecutionOptions(**{"segments": ["a segment"], **options})
     assert runs_sequenced(task, pert, opts, avoiding=obstacles, obstacles=obstacles) is expected
+
+
+
+@pytest.fixture(scope="module")
+def rising():
+    """push-one demonstrated on GEOM from a start below the travel: its script rises first."""
+    tool = dataclasses.replace(RIGHT, start=tuple(P0 - [0.0, 0.0, 0.15]))
+    waypoints = task_waypoints("push-one", GEOM, tool)
+    signal = drive(np.asarray(tool.start), np.asarray(waypoints[0].R), waypoints, seed=0)
+    demo = Demonstration(signal.t, positions=signal.p, orientations=signal.R, name="push-one")
+    return tool, demo, segments_of(signal, waypoints), waypoints
+
+
+@settings(max_examples=6, deadline=None)
+@given(offset=OFFSETS)
+def test_the_sequenced_rise_goes_straight_up_from_the_actual_start(rising, offset):
+    tool, demo, segments, waypoints = rising
+    X0 = offset_pose(RigidTransform(RotationMatrix(np.asarray(waypoints[0].R)), np.asarray(tool.start)), offset)
+    t, p, _, _ = plan_sequence("push-one", demo, segments, GEOM, tool, X0, cubes=task_cubes("push-one", GEOM))
+    rise = p[t <= split(demo, segments)[0].duration]
+    assert np.abs(rise[:, :2] - X0.translation()[:2]).max() < 5e-3  # straight up over the start, within the tremor
+    assert rise[-1, 2] == pytest.approx(waypoints[1].p[2], abs=1e-3)
