@@ -16,12 +16,12 @@ seed gives the same case):
 ``start30``
     the same with up to 30 deg for the Euler components that barely change in the demonstration
     (ibid.).  A start is executed from the configuration the arm reaches it in from the initial
-    one by a continuous motion; one it cannot reach that way (from the shipped scenes' ``ready``
-    pose: the tool tipped forward and outward by some 30 deg, e.g. roll -20 deg and pitch -26 deg
-    for the right arm, the wrist pushed into the shoulder; ``tests/tasks/test_start_poses.py``)
-    is reported by execute as infeasible, not as a DMP failure.
+    one by a continuous motion; one it cannot reach that way is reported by execute as
+    infeasible, not as a DMP failure (from the shipped scenes' ``ready`` pose every start of the
+    set is reached; ``tests/tasks/test_start_poses.py``).
 ``placement``
-    cubes and target where the demonstration never put them (beyond the thesis), executed by
+    cubes and target where the demonstration never put them (beyond the thesis; a pushed cube's
+    straight-leg ways to the target clear of the other cubes, as in the demonstration), executed by
     sequenced DMPs with goals relative to cube and target (Nemec & Ude 2012) and roto-dilation
     scaling (Ginesi et al. 2019).
 ``moving`` (reach, push-one, pick-place)
@@ -116,10 +116,10 @@ def _start_offset(rng, geometry: SceneGeometry, euler_range_deg, wide: bool) -> 
     return tuple(float(v) for v in np.concatenate([dp, dr]))
 
 
-def _free_spot(rng, region: Rect, avoid: list[np.ndarray], clearance: float, tries: int = 200):
+def _free_spot(rng, region: Rect, avoid: list[np.ndarray], clearance: float, tries: int = 200, ok=None):
     for _ in range(tries):
         xy = np.array(region.center_xy) + rng.uniform(-1, 1, 2) * np.array(region.half_xy)
-        if all(np.linalg.norm(xy - a) >= clearance for a in avoid):
+        if all(np.linalg.norm(xy - a) >= clearance for a in avoid) and (ok is None or ok(xy)):
             return xy
     raise field_error(ParameterError, "placement", region, "no free spot found")
 
@@ -159,6 +159,14 @@ def _segment_distance(points, a, b) -> np.ndarray:
     return np.linalg.norm(points - (a + s[:, None] * ab), axis=1)
 
 
+def _ways_distance(points, c, goal) -> np.ndarray:
+    """Distances of ``points`` (n, 2) to the two straight-leg ways (along x then y, or y then x)
+    of a cube pushed from ``c`` to ``goal``."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    return np.min([np.minimum(_segment_distance(points, c, corner), _segment_distance(points, corner, goal))
+                   for corner in ((goal[0], c[1]), (c[0], goal[1]))], axis=0)
+
+
 def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...]:
     """A box ``(x, y, sx, sy, sz)`` centred under a point of ``path`` lower than its top, clear of
     the cubes, of the path's start, of the target area and, for the tasks that push cubes, of the
@@ -178,9 +186,7 @@ def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...
     if task != "reach":
         goal = np.asarray(geometry.target.center_xy)
         for k in task_cubes(task, geometry) if not spec(task).uses_gripper else ():
-            c = geometry.cube_p(k)[:2]
-            for corner in ((goal[0], c[1]), (c[0], goal[1])):  # the two straight-leg ways
-                ok &= np.minimum(_segment_distance(xy, c, corner), _segment_distance(xy, corner, goal)) >= reach
+            ok &= _ways_distance(xy, geometry.cube_p(k)[:2], goal) >= reach
         outside = np.maximum(np.abs(xy - goal) - np.asarray(geometry.target.half_xy), 0.0)
         ok &= np.linalg.norm(outside, axis=1) >= 0.5 * np.hypot(sx, sy) + WAY_MARGIN
     if not ok.any():
@@ -225,8 +231,18 @@ def draw(set_name: str, task: str, seed: int, geometry: SceneGeometry,
     n = spec(task).n_cubes
     cubes: list[np.ndarray] = []
     clearance = _target_clearance(geometry)
+    # a pushed cube's straight-leg ways to the target pass clear of the other cubes (as the
+    # demonstrated scene's do): the script pushes along them and does not go round
+    gap = float(np.hypot(*geometry.cube_size[:2])) + WAY_MARGIN
+    pushed = not spec(task).uses_gripper
+
+    def ways_clear(xy):
+        return not pushed or all(_ways_distance(xy, c, target)[0] >= gap and _ways_distance(c, xy, target)[0] >= gap
+                                 for c in cubes)
+
     for _ in range(n):
-        cubes.append(_free_spot(rng, half, [target] + cubes, clearance if not cubes else CUBE_CLEARANCE))
+        cubes.append(_free_spot(rng, half, [target] + cubes, clearance if not cubes else CUBE_CLEARANCE,
+                                ok=ways_clear))
     return Perturbation("placement", seed, cubes_xy=tuple((float(x), float(y)) for x, y in cubes),
                         target_xy=(float(target[0]), float(target[1])))
 
