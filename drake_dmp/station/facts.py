@@ -19,18 +19,19 @@ SIDES = ("left", "right")
 ARM_JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 
 #: Named joint configurations, order s0 s1 e0 e1 w0 w1 w2 (sheet §5: SDK move_to_neutral,
-#: tuck_arms.py; ``ready`` is ours, the shipped scenarios' start: the gripper pointing down 22 cm
-#: above the table's near corner on the arm's side (0.47, -0.47), outside the cubes' and target's
-#: area so that the path to them has free travel, with the start perturbations within reach; decisions:
-#: "A ready pose at the table's near corner").  The head pan is 0 in all of them.
+#: tuck_arms.py; ``ready`` is ours, the shipped scenarios' start: the gripper pointing down 10 cm
+#: above the table's near corner on the arm's side (0.52, -0.49), outside the cubes' and target's
+#: area so that the path to them has free travel, with every start perturbation of the thesis
+#: reached without folding the elbow (decisions: "A ready pose at the table's near corner").  The
+#: head pan is 0 in all of them.
 NAMED_POSES: dict[str, dict[str, tuple[float, ...]]] = {
     "zero": {"left": (0.0,) * 7, "right": (0.0,) * 7},
     "neutral": {"left": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0),
                 "right": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0)},
     "untucked": {"left": (-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50),
                  "right": (0.08, -1.0, 1.19, 1.94, -0.67, 1.03, 0.50)},
-    "ready": {"left": (0.514, -1.088, -1.075, 2.117, 0.570, 0.867, -0.901),
-              "right": (-0.514, -1.088, 1.075, 2.117, -0.570, 0.867, 0.901)},
+    "ready": {"left": (0.261, -0.789, -0.770, 1.982, 0.833, 0.729, -1.028),
+              "right": (-0.261, -0.789, 0.770, 1.982, -0.833, 0.729, 1.028)},
     "tucked": {"left": (-1.0, -2.07, 3.0, 2.55, 0.0, 0.01, 0.0),
                "right": (1.0, -2.07, -3.0, 2.55, -0.0, 0.01, 0.0)},
 }

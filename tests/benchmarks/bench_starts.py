@@ -13,7 +13,11 @@ followed: the feasibility such a check reported before).  No simulation: the Eul
 the scripted operator's commanded signal's (the recorded demonstration follows it within the
 tremor, well below the 15 deg threshold's margin).
 
-Run alone: ``python tests/benchmarks/bench_starts.py [--samples N] [--tasks ...]``.
+With ``--execute N``, N of each task's feasible starts (spread evenly over the grid, corners
+first) are also simulated (full contact, as ``validate`` runs a case of the set) and the executed
+successes counted: a feasible start the arm then cannot follow from is a failure of the check.
+
+Run alone: ``python tests/benchmarks/bench_starts.py [--samples N] [--tasks ...] [--execute N]``.
 """
 
 from __future__ import annotations
@@ -101,26 +105,54 @@ def feasibility(task: str, set_name: str, scenario, samples: int = 64, seed: int
     return {"task": task, "set": set_name, "n": len(grid), "feasible": int(ok.sum()), "other_branch": other,
             "fraction": float(ok.mean()), "corners_feasible": int(ok[:n_c].sum()), "corners": n_c,
             "half_widths": [round(float(v), 4) for v in half],
-            "seconds_per_start": seconds,
+            "seconds_per_start": seconds, "feasible_mask": ok.tolist(),
             "failing": [[round(float(v), 4) for v in off] for off in grid[~ok]]}
 
 
-def starts(tasks=TASKS, sets=SETS, samples: int = 64, seed: int = 0) -> dict:
+def executed(row: dict, scenario, count: int, workers: int = 2, seed: int = 0) -> dict:
+    """Simulate ``count`` of ``row``'s feasible starts (every k-th of the grid) as ``validate`` runs
+    a case of the set; the row gains ``executed`` (successes / runs) and the failed offsets."""
+    from drake_dmp.tasks.demonstrator import record
+    from drake_dmp.tasks.execution import learn
+    from drake_dmp.tasks.perturbations import Perturbation
+    from drake_dmp.tasks.validate import Case, run_cases, task_inputs
+
+    task = row["task"]
+    grid = offsets(np.asarray(row["half_widths"]), row["n"] - 64, seed)
+    feasible = grid[np.asarray(row["feasible_mask"], dtype=bool)]
+    chosen = feasible[:: max(1, len(feasible) // count)][:count]
+    rec = record(task, scenario, 0)
+    inputs = task_inputs(task, learn(rec.demo, task), rec.demo, rec.segments, scenario)
+    cases = [Case(task, row["set"], i, inputs, Perturbation(row["set"], i, start_offset=tuple(map(float, off))))
+             for i, off in enumerate(chosen)]
+    results = run_cases(cases, workers=workers)
+    ok = [bool(r["success"]) for r in results]
+    return {**row, "executed": int(sum(ok)), "runs": len(ok),
+            "execute_failures": [[round(float(v), 4) for v in chosen[i]] + [results[i]["reason"]]
+                                 for i in range(len(ok)) if not ok[i]]}
+
+
+def starts(tasks=TASKS, sets=SETS, samples: int = 64, seed: int = 0, execute: int = 0, workers: int = 2) -> dict:
     """The section's result: one row per task and set, and a Markdown table of them."""
     from drake_dmp.station.scenario import load_scenario
 
     scenario = load_scenario("default")
     rows = [feasibility(t, s, scenario, samples, seed) for t in tasks for s in sets]
-    return {"rows": rows, "table": table(rows), "met": all(r["feasible"] == r["n"] for r in rows)}
+    if execute:
+        rows = [executed(r, scenario, execute, workers, seed) for r in rows]
+    met = all(r["feasible"] == r["n"] and r.get("executed", 0) == r.get("runs", 0) for r in rows)
+    return {"rows": rows, "table": table(rows), "met": met}
 
 
 def table(rows) -> str:
-    head = ("| task | set | feasible | fraction | corners | only another branch reaches | ms / start |\n"
-            "|---|---|---|---|---|---|---|\n")
+    runs = any("runs" in r for r in rows)
+    head = ("| task | set | feasible | fraction | corners | only another branch reaches | ms / start |"
+            + (" executed |" if runs else "") + "\n|---|---|---|---|---|---|---|" + ("---|" if runs else "") + "\n")
     return head + "\n".join(
         f"| {r['task']} | {r['set']} | {r['feasible']}/{r['n']} | {100 * r['fraction']:.0f} % "
         f"| {r['corners_feasible']}/{r['corners']} | {r['other_branch']} "
-        f"| {1000 * r['seconds_per_start']:.0f} |" for r in rows) + "\n"
+        f"| {1000 * r['seconds_per_start']:.0f} |" + (f" {r['executed']}/{r['runs']} |" if runs else "")
+        for r in rows) + "\n"
 
 
 def main(argv=None) -> int:
@@ -129,9 +161,12 @@ def main(argv=None) -> int:
     p.add_argument("--sets", nargs="+", default=list(SETS), choices=SETS)
     p.add_argument("--samples", type=int, default=64, help="random starts per task and set, beside the 64 corners")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--execute", type=int, default=0, metavar="N",
+                   help="also simulate N feasible starts per task and set (default: none)")
+    p.add_argument("--workers", type=int, default=2, help="processes for --execute")
     p.add_argument("--json", default=None, metavar="FILE")
     args = p.parse_args(argv)
-    result = starts(args.tasks, args.sets, args.samples, args.seed)
+    result = starts(args.tasks, args.sets, args.samples, args.seed, args.execute, args.workers)
     print(result["table"])
     if args.json:
         with open(args.json, "w") as f:

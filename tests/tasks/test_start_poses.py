@@ -1,8 +1,8 @@
 """The start-pose IK on the corners of the thesis's start perturbations (3.2.3) from the shipped
 scenes' initial pose: +-50 % of the cube size on each axis, +-30 deg in roll and pitch (the angles
 the push demonstrations barely change) and +-5 deg in yaw.  A start is reached from the initial
-configuration by a continuous motion, or reported unreachable; only tilting the tool forward and
-outward by 30 deg in both (the wrist pushed into the shoulder, the elbow at its limit) loses the arm."""
+configuration by a continuous motion, or reported unreachable; from the ``ready`` pose every
+corner is reached, and a tool tipped far beyond them is reached only folded at the joint limits."""
 
 import itertools
 
@@ -11,47 +11,44 @@ import pytest
 
 from drake_dmp.errors import UnreachableGoalError
 from drake_dmp.station.facts import arm_position_limits
-from drake_dmp.station.ik import approach_arm_ik, arm_ik_guesses
+from drake_dmp.station.ik import approach_arm_ik, arm_ik_guesses, connected_arm_ik
 from drake_dmp.station.scenario import load_scenario
 from drake_dmp.tasks.execution import offset_pose, start_configuration
 from drake_dmp.tasks.rig import build_rig
 from drake_dmp.tasks.scene import scene_geometry
 
-#: A start of the ``start30`` set (seed 2 of the default scene): roll -20 deg, pitch -26 deg.
+#: A right-arm configuration with the endpoint pointing down 22 cm above the table at (0.47, -0.47),
+#: nearer the shoulder than ``ready``; from it, tipping the tool by roll -20 deg and pitch -26 deg
+#: pushes the wrist into the shoulder.
+NEAR_SHOULDER = (-0.514, -1.088, 1.075, 2.117, -0.570, 0.867, 0.901)
 FOLDED_ONLY = (-0.0067, 0.0002, 0.0017, -0.3459, -0.4540, 0.0151)
 
 
-@pytest.mark.parametrize("scenario, side, outward_roll", [("default", "right", -1.0), ("one_cube", "left", 1.0)])
-def test_every_corner_of_the_wide_start_box_is_reached_unless_tipped_forward_and_outward(scenario, side,
-                                                                                          outward_roll):
+@pytest.mark.parametrize("scenario, side", [("default", "right"), ("one_cube", "left")])
+def test_every_corner_of_the_wide_start_box_is_reached(scenario, side):
     s = load_scenario(scenario)
     probe = build_rig(s, side)
     half = np.concatenate([0.5 * np.asarray(scene_geometry(s).cube_size), np.radians([30.0, 30.0, 5.0])])
     lower, upper = arm_position_limits(side)
-    missed = 0
     for signs in itertools.product((-1.0, 1.0), repeat=6):
         offset = np.array(signs) * half
-        try:
-            q = start_configuration(probe, offset)
-        except UnreachableGoalError:
-            assert signs[3:5] == (outward_roll, -1.0), signs
-            missed += 1
-            continue
+        q = start_configuration(probe, offset)
         assert np.all(q >= lower - 1e-6) and np.all(q <= upper + 1e-6)
         X = probe.endpoint_pose(q)
         X_want = offset_pose(probe.endpoint_pose(), offset)
         assert np.linalg.norm(X.translation() - X_want.translation()) < 2e-4, signs
         assert X.rotation().inverse().multiply(X_want.rotation()).ToAngleAxis().angle() < 2e-3, signs
-    assert missed <= 16
 
 
 def test_a_start_only_a_folded_configuration_reaches_is_reported_unreachable():
     probe = build_rig(load_scenario("default"), "right")
-    X = offset_pose(probe.endpoint_pose(), FOLDED_ONLY)
-    q = probe.solve_ik(X, guesses=arm_ik_guesses(probe.station, "right"))
+    q0 = probe.arm_q(NEAR_SHOULDER)
+    X = offset_pose(probe.station.initial_endpoint_pose("right", q0), FOLDED_ONLY)
+    guesses = arm_ik_guesses(probe.station, "right")
+    q = probe.solve_ik(X, np.array(NEAR_SHOULDER), guesses=guesses)
     assert q[1] < -1.8 and q[3] > 2.5  # the shoulder raised past vertical, the elbow folded to its limit
     with pytest.raises(UnreachableGoalError, match="of the way"):
-        start_configuration(probe, FOLDED_ONLY)
+        connected_arm_ik(probe.station, "right", X, q0, guesses=guesses)
 
 
 def test_the_approach_ends_at_the_single_solves_answer_when_both_reach():
