@@ -183,23 +183,32 @@ def canonical_linear(tau: float, alpha_x: float, dt: float, across_step: bool = 
     return system
 
 
+#: The tail's knot times over the duration (:func:`_tail`), a constant: ``np.geomspace`` costs ~30 us a call.
+_TAIL_RATIOS = np.geomspace(1.0, TAIL_SPAN, TAIL_KNOTS + 1)[1:]
+_TAIL_RATIOS.setflags(write=False)
+
+
 def _tail(duration: float, last: float) -> np.ndarray:
     """The tables' knot times past the steps' (``last``): geometric out to ``TAIL_SPAN`` durations."""
-    tail = duration * np.geomspace(1.0, TAIL_SPAN, TAIL_KNOTS + 1)[1:]
+    tail = duration * _TAIL_RATIOS
     return tail[tail > last]
 
 
-def step_forcing(dmp, scaling, tau: float, dt: float, steps) -> np.ndarray:
+def step_forcing(dmp, scaling, tau: float, dt: float, steps, later=()) -> np.ndarray:
     """``(K, 3D)``: the forcing ``(F_k, F_{k+1/2}, F_{k+1})`` at :data:`STEP_FRACTIONS` of the unstopped
-    steps starting at ``k dt`` for ``k < steps`` (an int), or at the given start times (an array);
-    :func:`drake_dmp.dmp.translation.forcing_at`, one vectorised call on a monotone grid."""
+    steps starting at ``k dt`` for ``k < steps`` (an int), or at the given start times (an array),
+    then of the steps starting at the times ``later``; :func:`drake_dmp.dmp.translation.forcing_at`,
+    one vectorised call on a monotone grid (all steps at once: each call costs its own set-up)."""
+    fractions = dt * np.asarray(STEP_FRACTIONS)
+    later = (np.asarray(later, dtype=float)[:, None] + fractions).reshape(-1)
     if np.ndim(steps) == 0:  # consecutive steps share their ends: 2K + 1 phases
-        halves = np.arange(2 * int(steps) + 1) * (dt / 2)
-        f = forcing_at(dmp, halves, tau, scaling)
-        return np.hstack([f[0:-1:2], f[1::2], f[2::2]])
-    times = (np.asarray(steps, dtype=float)[:, None] + dt * np.asarray(STEP_FRACTIONS)).reshape(-1)
+        shared = 2 * int(steps) + 1
+        f = forcing_at(dmp, np.concatenate([np.arange(shared) * (dt / 2), later]), tau, scaling)
+        rows = np.hstack([f[0:shared - 1:2], f[1:shared:2], f[2:shared:2]])
+        return np.vstack([rows, f[shared:].reshape(-1, rows.shape[1])])
+    times = np.concatenate([(np.asarray(steps, dtype=float)[:, None] + fractions).reshape(-1), later])
     f = forcing_at(dmp, times, tau, scaling)
-    return f.reshape(len(steps), -1)
+    return f.reshape(-1, len(STEP_FRACTIONS) * f.shape[-1])
 
 
 def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> BarycentricMeshSystem:
@@ -209,7 +218,7 @@ def forcing_table(dmp, scaling, tau: float, duration: float, dt: float) -> Baryc
     values are :func:`drake_dmp.dmp.dynamics.forcing`."""
     count = int(np.ceil(duration / dt)) + 2
     tail = _tail(duration, count * dt)
-    rows = np.vstack([step_forcing(dmp, scaling, tau, dt, count), step_forcing(dmp, scaling, tau, dt, tail)])
+    rows = step_forcing(dmp, scaling, tau, dt, count, tail)
     # the mesh's points ascend: x = 0 (no forcing), then the steps' phases from the last to 1
     values = np.vstack([np.zeros(rows.shape[1]), rows[::-1]])
     knots = np.append(phase(np.concatenate([np.arange(count) * dt, tail]), tau, dmp.gains.alpha_x), 0.0)
@@ -255,13 +264,12 @@ def phase_table(dmp, scaling, tau: float, duration: float, dt: float, size: int 
     x = phase(times[exact_knots:], tau, alpha_x)
     values = np.vstack([rows[:exact_knots], np.column_stack(
         [np.interp(x, later, tail[:, j]) for j in range(rows.shape[1])])])
-    # the mesh point (p, q), p fastest, holds the knot j with j = p (mod c1) and j = q (mod c2)
-    j = np.arange(c1 * c2)
-    index = np.empty((c1, c2), dtype=int)
-    index[j % c1, j % c2] = j
-    p, q = np.meshgrid(np.arange(c1 + 1), np.arange(c2 + 1))
-    at = np.minimum(index[p % c1, q % c2], knots - 1).reshape(-1)
-    values = np.asfortranarray(values[at].T)
+    # the mesh point (p, q), p fastest, holds the knot j with j = p (mod c1) and j = q (mod c2):
+    # j = p + c1 ((q - p) mod c2), as c1 = 1 (mod c2) (p, q taken mod c1, c2)
+    p = np.arange(c1 + 1) % c1
+    q = np.arange(c2 + 1)[:, None] % c2
+    at = np.minimum(p + c1 * ((q - p) % c2), knots - 1).reshape(-1)
+    values = np.take(values, at, axis=0).T  # Fortran order, as the mesh's Eigen matrix (take: ~4x indexing)
     tables = []
     for read in reads:
         grid = [{0.0}] * size
