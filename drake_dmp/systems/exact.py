@@ -328,10 +328,18 @@ def affine_scaling(scaling, goal) -> tuple[np.ndarray, np.ndarray] | None:
     b[1:] -= b[0]
     check = 2.0 * goal + 1.0
     s_check, b_check = scaling(check)
-    if not (np.allclose(s[0] + np.tensordot(check, s[1:], 1), s_check, rtol=1e-12, atol=1e-12)
-            and np.allclose(b[0] + check @ b[1:], b_check, rtol=1e-12, atol=1e-12)):
+    if not (_close(s[0] + (check @ s[1:].reshape(dim, -1)).reshape(s[0].shape), s_check)
+            and _close(b[0] + check @ b[1:], b_check)):
         return None
     return s, b
+
+
+def _close(a: np.ndarray, b, tol: float = 1e-12) -> bool:
+    """``np.allclose(a, b, rtol=tol, atol=tol)`` (equal infinities close, NaN never), without its
+    ~25 us of dispatch a call."""
+    b = np.asarray(b, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return bool(np.all((a == b) | (np.isfinite(b) & (np.abs(a - b) <= tol + tol * np.abs(b)))))
 
 
 def goal_forcing(terms: tuple[np.ndarray, np.ndarray], dim: int, coupling: bool = False, held: bool = False):
