@@ -119,6 +119,7 @@ class DmpDiagram(Diagram):
         self._canonical: dict[float, dict] = {}  # alpha_x -> {"phase": port, ...} (see _phase)
         self._phase_stop = (float(o.phase_stop_gain), int(o.coupling_size))
         self._goal_input = bool(o.goal_port)
+        self._step_phases = self._goal_input and _reads_step_phases(model)
         self._goal_ports: dict[str, list] = {}
         b = self._b
         pose = self._add("pose", PoseAssembler(self.position_columns, model.orientation is not None,
@@ -213,8 +214,9 @@ class DmpDiagram(Diagram):
 
     def _phase(self, alpha_x: float, port: str = "phase"):
         """A port of the canonical system for ``alpha_x`` (one per distinct gain): ``"phase"`` the
-        phase ``x``; in the exact step ``"step"`` the phases across the step ``(x_k, x_{k+1/2},
-        x_{k+1})`` and, with phase stopping, ``"later"`` ``(x_{k+1/2}, x_{k+1})``; ``"source"``
+        phase ``x``; in the exact step with a goal input that reads them (:func:`_reads_step_phases`)
+        ``"step"`` the phases across the step ``(x_k, x_{k+1/2}, x_{k+1})`` and, with phase
+        stopping, ``"later"`` ``(x_{k+1/2}, x_{k+1})``; ``"source"``
         the canonical system's own output where it is split (``x`` its first entry; with phase
         stopping also the forcing tables' input, :func:`.exact.canonical_stopping`)."""
         key = float(alpha_x)
@@ -222,7 +224,7 @@ class DmpDiagram(Diagram):
             gain, size = self._phase_stop
             suffix = "" if not self._canonical else f"_{len(self._canonical)}"
             name = f"canonical{suffix}"
-            if self.step == "exact" and gain == 0.0 and not self._goal_input:  # the forcing tables read x
+            if self.step == "exact" and gain == 0.0 and not self._step_phases:  # the forcing tables read x
                 canonical = self._add(name, exact.canonical_linear(self.tau, key, self.time_step))
                 self._canonical[key] = {"phase": canonical.get_output_port()}
             elif self.step == "exact" and gain == 0.0:  # C++, linear: x and the phases across the step
@@ -233,14 +235,14 @@ class DmpDiagram(Diagram):
                                         "source": canonical.get_output_port()}
             elif self.step == "exact":  # C++, the symbolic stopped phase (no temporal scale)
                 rates, canonical = exact.canonical_stopping(self.tau, key, gain, size, self.time_step, self.duration,
-                                                            phases=self._goal_input)
+                                                            phases=self._step_phases)
                 self._add(name, canonical)
                 self._add(f"{name}.stopping", rates)
                 coupling = self._add(f"{name}.coupling", OptionalInput(size))
                 self._input("dmp.coupling", coupling.input_port)
                 self._b.Connect(coupling.output_port, rates.get_input_port())
                 self._b.Connect(rates.get_output_port(), canonical.get_input_port())
-                split = self._add(f"{name}.phases", Demultiplexer([1, 4] + ([2] if self._goal_input else [])))
+                split = self._add(f"{name}.phases", Demultiplexer([1, 4] + ([2] if self._step_phases else [])))
                 self._b.Connect(canonical.get_output_port(), split.get_input_port())
                 ports = dict(zip(("phase", "tables", "later"),
                                  map(split.get_output_port, range(split.num_output_ports()))))
@@ -254,6 +256,8 @@ class DmpDiagram(Diagram):
                 self._canonical[key] = {"phase": canonical.phase_port,
                                         "step": getattr(canonical, "phase_step_port", None)}
         ports = self._canonical[key]
+        if self.step == "exact" and port in ("step", "later") and not self._step_phases:  # _reads_step_phases
+            raise RuntimeError(f"the canonical system was built without the phases across the step ({port!r})")
         if port == "step" and port not in ports:  # the stopped phase's (x_k, x_{k+1/2}, x_{k+1}) for Python
             index = list(self._canonical).index(key)
             stack = self._add(f"canonical{f'_{index}' if index else ''}.step_phases", Multiplexer([1, 2]))
@@ -373,15 +377,18 @@ class DmpDiagram(Diagram):
                 lookups.append(table.get_output_port())
             if not goal_port:
                 return None, lookups + couplings
-            phases = [self._phase(gains.alpha_x, "phase"), self._phase(gains.alpha_x, "later")]
+            phases = []  # read only by an offset b(g)
+            if exact.offsets(terms):
+                phases = [self._phase(gains.alpha_x, "phase"), self._phase(gains.alpha_x, "later")]
         else:
             table = self._add(f"{prefix}.forcing", exact.forcing_table(
                 dmp, table_scaling, self.tau, self.duration, self.time_step))
             self._b.Connect(self._phase(gains.alpha_x), table.get_input_port())
             if not goal_port:
                 return None, [state, table.get_output_port()] + couplings
-            lookups, phases = [state, table.get_output_port()], [self._phase(gains.alpha_x, "step")]
-        phases = phases if exact.offsets(terms) else []
+            lookups, phases = [state, table.get_output_port()], []
+            if exact.offsets(terms):
+                phases = [self._phase(gains.alpha_x, "step")]
         goal = self._add(f"{prefix}.goal", OptionalInput(dim, g))
         self._goal_ports[prefix] = [goal.input_port]
         matrix, product = exact.goal_forcing(terms, dim, bool(couplings), held=stopping)
@@ -498,6 +505,17 @@ def log_part_state(dmp, r0, rg, start_angular_velocity) -> tuple[np.ndarray, np.
         "start_angular_velocity", np.zeros(3), start_angular_velocity)
     y0, v0 = log_state(dmp, r0, rg, omega0)
     return y0, np.zeros(3), v0
+
+
+def _reads_step_phases(model) -> bool:
+    """Whether a goal input's exact step may read the phases across the step: a linear part whose
+    scaling is not ``per_axis`` (``goal_shift`` has an offset ``b(g)``, :func:`.exact.offsets`;
+    ``rotodilation`` is not affine in the goal, its ``ForcingTerm`` reads them).  ``per_axis``'s
+    ``b`` is zero (:func:`drake_dmp.dmp.dynamics.scaling_terms`), so its Diagram builds the
+    canonical system without them: one system and two phase expressions fewer per step."""
+    orientation = model.orientation
+    parts = [model.translation] + list(getattr(orientation, "axes", None) or ())
+    return any(part is not None and getattr(part, "scaling", None) != "per_axis" for part in parts)
 
 
 def _step_mode(o: DmpDiagramOptions) -> str:
