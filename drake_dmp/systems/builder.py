@@ -42,7 +42,7 @@ import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, Multiplexer
+from pydrake.systems.primitives import Demultiplexer, Multiplexer, VectorLogSink
 
 from ..dmp import so3
 from ..dmp.dynamics import forcing
@@ -153,8 +153,12 @@ class DmpDiagram(Diagram):
             mux = self._add("log_outputs", Multiplexer(list(self.log_sizes.values())))
             for i, port in enumerate(ports):
                 b.Connect(port, mux.get_input_port(i))
-            self.log_sink = LogVectorOutput(mux.get_output_port(), b, o.log_period)
+            # LogVectorOutput's sink, named before it is added (an unnamed system is named after its
+            # demangled C++ type, ~50 us)
+            self.log_sink = VectorLogSink(mux.get_output_port().size(), o.log_period)
             self.log_sink.set_name("log[" + ", ".join(self.log_sizes) + "]")
+            b.AddSystem(self.log_sink)
+            b.Connect(mux.get_output_port(), self.log_sink.get_input_port())
         del self._exports
         b.BuildInto(self)
         self.set_name(o.name)

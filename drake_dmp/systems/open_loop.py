@@ -22,7 +22,7 @@ import time
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import AffineSystem, LogVectorOutput, TrajectorySource
+from pydrake.systems.primitives import AffineSystem, TrajectorySource, VectorLogSink
 from pydrake.trajectories import DiscreteTimeTrajectory
 
 from ..dmp.model import Trajectory
@@ -141,21 +141,29 @@ def open_loop_diagram(model, duration: float, samples: int, options: DmpDiagramO
     n = a.shape[0]
     builder = DiagramBuilder()
     values = inputs.reshape(updates + 1, -1, 1)  # update j: the inputs of steps jm ... jm + m - 1
-    table = builder.AddSystem(TrajectorySource(DiscreteTimeTrajectory(list(m * dt * np.arange(updates + 1)),
-                                                                      list(values), TIME_TOLERANCE * dt)))
-    table.set_name("forcing")
-    linear = builder.AddSystem(AffineSystem(a, b, f0, np.eye(n), np.zeros((n, b.shape[1])), np.zeros(n), m * dt))
-    linear.set_name("transformation")
+    table = _named("forcing", TrajectorySource(DiscreteTimeTrajectory(list(m * dt * np.arange(updates + 1)),
+                                                                     list(values), TIME_TOLERANCE * dt)))
+    linear = _named("transformation", AffineSystem(a, b, f0, np.eye(n), np.zeros((n, b.shape[1])), np.zeros(n),
+                                                   m * dt))
     start = np.zeros(n)
     start[n - n // m:] = np.concatenate([np.concatenate(p.state[::2]) for p in parts])
     linear.configure_default_state(start)
+    sink = _named("log[state]", VectorLogSink(n, m * dt))  # LogVectorOutput's sink
+    for system in (table, linear, sink):
+        builder.AddSystem(system)
     builder.Connect(table.get_output_port(), linear.get_input_port())
-    sink = LogVectorOutput(linear.get_output_port(), builder, m * dt)
-    sink.set_name("log[state]")
+    builder.Connect(linear.get_output_port(), sink.get_input_port())
     root = builder.Build()
     root.set_name(options.name)
     return OpenLoopRun(model, parts, [f[:samples] for f in np.hsplit(inputs[:samples], np.cumsum(sizes)[:-1])],
                        goal_rotation, tau, dt, samples, m, Simulator(root), sink)
+
+
+def _named(name: str, system):
+    """``system`` named ``name``: named before it is added, as the builder would otherwise name it
+    after its demangled C++ type (~50 us a system)."""
+    system.set_name(name)
+    return system
 
 
 def _lifted(a: np.ndarray, b: np.ndarray, f0: np.ndarray, m: int):
