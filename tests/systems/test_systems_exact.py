@@ -62,6 +62,22 @@ def test_exact_step_of_a_translation_only_model(pose_demo, scaling):
         assert np.abs(traj.positions - model.rollout(method="rk", **options).positions).max() < 1e-6
 
 
+@pytest.mark.parametrize("scaling", ["per_axis", "goal_shift", "rotodilation"])
+def test_exact_step_builds_the_step_phases_only_for_a_scaling_that_reads_them(pose_demo, scaling):
+    """With a goal input the canonical system has the phases across the step only where the goal's
+    scaling reads them (goal_shift's offset, rotodilation's Python forcing); the ports are the same."""
+    model = drake_dmp.fit(Demonstration(pose_demo.t, pose_demo.positions), n_basis=30, scaling=scaling)
+    reads = scaling != "per_axis"
+    for stopping in (0.0, 1.0):
+        diagram = build_dmp_diagram(model, goal_port=True, time_step=0.01, step="exact", phase_stop_gain=stopping)
+        canonical = diagram.systems["canonical"]
+        assert ("canonical.phases" in diagram.systems) == (reads or stopping != 0.0)
+        assert canonical.get_output_port().size() == (1 if stopping == 0.0 else 5) + (2 if stopping else 3) * reads
+        names = {diagram.get_input_port(i).get_name() for i in range(diagram.num_input_ports())}
+        assert {"dmp.goal", "dmp.coupling_acceleration"} <= names
+        assert ("dmp.coupling" in names) == (stopping != 0.0)
+
+
 def test_exact_step_goal_input_moves_the_goal(fitted):
     """A goal fed to dmp.goal while running equals a rollout to that goal (fed from the start) and
     holds it at the end."""
