@@ -167,14 +167,33 @@ def _ways_distance(points, c, goal) -> np.ndarray:
                    for corner in ((goal[0], c[1]), (c[0], goal[1]))], axis=0)
 
 
+#: Box sizes tried (each drawn from :data:`OBSTACLE_WIDTH`) before a scene counts as having no spot.
+SIZE_TRIES = 20
+
+
 def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...]:
     """A box ``(x, y, sx, sy, sz)`` centred under a point of ``path`` lower than its top, clear of
     the cubes, of the path's start, of the target area and, for the tasks that push cubes, of the
     cubes' straight-leg ways to the target (a carried cube passes over the box: that is the test);
-    its height is drawn above the chosen point's."""
-    sx, sy = rng.uniform(*OBSTACLE_WIDTH, 2)
+    its height is drawn above the chosen point's.  A drawn size that fits nowhere is drawn again
+    (up to :data:`SIZE_TRIES` times)."""
     p = np.asarray(path, dtype=float).reshape(-1, 3)
     xy, height = p[:, :2], p[:, 2] - geometry.table_top_z
+    for _ in range(SIZE_TRIES):
+        sx, sy = rng.uniform(*OBSTACLE_WIDTH, 2)
+        ok = _box_spots(task, geometry, xy, height, sx, sy)
+        if ok.any():
+            break
+    else:
+        raise field_error(ParameterError, "obstacle", task,
+                          "the demonstrated path passes nowhere low enough and clear of cubes and target")
+    i = rng.choice(np.flatnonzero(ok))
+    h = rng.uniform(max(OBSTACLE_HEIGHT[0], height[i] + OBSTACLE_DEPTH), OBSTACLE_HEIGHT[1])
+    return (float(xy[i, 0]), float(xy[i, 1]), float(sx), float(sy), float(h))
+
+
+def _box_spots(task: str, geometry: SceneGeometry, xy, height, sx: float, sy: float) -> np.ndarray:
+    """Which of the path's points ``xy`` (at ``height`` over the table) an ``sx`` x ``sy`` box may stand under."""
     ok = height < OBSTACLE_HEIGHT[1] - OBSTACLE_DEPTH
     ok &= workspace(geometry, margin=0.5 * max(sx, sy)).contains(xy)
     half = 0.5 * np.hypot(sx, sy) + 0.5 * np.hypot(*geometry.cube_size[:2])
@@ -189,12 +208,7 @@ def _obstacle(rng, task: str, geometry: SceneGeometry, path) -> tuple[float, ...
             ok &= _ways_distance(xy, geometry.cube_p(k)[:2], goal) >= reach
         outside = np.maximum(np.abs(xy - goal) - np.asarray(geometry.target.half_xy), 0.0)
         ok &= np.linalg.norm(outside, axis=1) >= 0.5 * np.hypot(sx, sy) + WAY_MARGIN
-    if not ok.any():
-        raise field_error(ParameterError, "obstacle", task,
-                          "the demonstrated path passes nowhere low enough and clear of cubes and target")
-    i = rng.choice(np.flatnonzero(ok))
-    h = rng.uniform(max(OBSTACLE_HEIGHT[0], height[i] + OBSTACLE_DEPTH), OBSTACLE_HEIGHT[1])
-    return (float(xy[i, 0]), float(xy[i, 1]), float(sx), float(sy), float(h))
+    return ok
 
 
 def draw(set_name: str, task: str, seed: int, geometry: SceneGeometry,

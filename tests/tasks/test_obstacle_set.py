@@ -16,6 +16,7 @@ from drake_dmp.station.scenario import apply_overrides, box_obstacles, obstacle_
 from drake_dmp.tasks import perturbations
 from drake_dmp.tasks.demonstrator import record
 from drake_dmp.tasks.execution import Outcome, avoidance_schedule, execute, learn
+from drake_dmp.tasks.geometry import Rect, SceneGeometry
 from drake_dmp.tasks.scene import scene_geometry, task_scene
 from drake_dmp.tasks.specs import Tool
 from drake_dmp.tasks.validate import plan
@@ -150,3 +151,17 @@ def test_a_perturbation_the_scene_cannot_draw_is_an_infeasible_case(scenario):
     pert = perturbations.Perturbation("obstacle", 0, notes={"infeasible": "obstacle='push-one': no room"})
     out = execute("push-one", scenario, None, None, pert)
     assert out.feasible is False and not out.success and "no room" in out.reason
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_a_box_size_that_fits_nowhere_is_drawn_again_from_the_range(seed):
+    """One low point of the path, 10 cm from its start: only boxes up to ~7 cm square fit there."""
+    geometry = SceneGeometry(table_top_z=0.78, table=Rect((0.7, 0.0), (0.3, 0.6)), cube_size=(0.045, 0.028, 0.045),
+                             cubes_xy=((0.65, 0.25),), target=Rect((0.8, 0.40), (0.075, 0.075)))
+    d = 0.5 * np.hypot(0.07, 0.07) + perturbations.OBSTACLE_MARGIN
+    path = [(0.55, -0.3, 0.85), (0.55 + d, -0.3, 0.85)]
+    x, y, sx, sy, sz = perturbations.draw("obstacle", "reach", seed, geometry, path=path).obstacles[0]
+    assert (x, y) == pytest.approx(path[1][:2])
+    assert 0.5 * np.hypot(sx, sy) + perturbations.OBSTACLE_MARGIN <= d
+    assert all(lo <= v <= hi for v, (lo, hi) in ((sx, perturbations.OBSTACLE_WIDTH), (sy, perturbations.OBSTACLE_WIDTH),
+                                                 (sz, perturbations.OBSTACLE_HEIGHT)))
