@@ -36,7 +36,7 @@ from drake_dmp.tasks.teleop import PATH_RGBA
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome")
 WIDTH, HEIGHT = 1280, 800
 DURATION = 1.5  # s of simulated motion
-MOVE = np.array([0.05, -0.30, -0.12])  # the left hand's commanded displacement [m]
+MOVE = np.array([0.05, -0.30, 0.0])  # the left hand's commanded displacement [m], 10 cm over the table
 CHANGED = 0.06  # a pixel "differs" when a colour channel differs by more than this (of 1)
 #: Measured (default scene, 1280 x 800): the scene differs from the empty view on 35 % of the
 #: picture (with Meshcat's default camera: 4.8 %), the two times on about 9 %.

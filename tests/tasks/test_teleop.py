@@ -48,7 +48,7 @@ def slider_pose(rec) -> RigidTransform:
 
 def test_recording_follows_the_sliders_and_is_a_demonstration(recorder, tmp_path):
     m, names = recorder.meshcat, recorder.slider_names
-    for axis, delta in {"x": 0.05, "y": -0.15, "z": -0.10, "yaw": 0.3, "pitch": -0.1}.items():
+    for axis, delta in {"x": 0.05, "y": -0.15, "z": 0.10, "yaw": 0.3, "pitch": -0.1}.items():
         m.SetSliderValue(names[axis], m.GetSliderValue(names[axis]) + delta)
     click(m, recorder.toggle_button)  # the G key: close the open gripper
     commanded = slider_pose(recorder)
