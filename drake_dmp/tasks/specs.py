@@ -328,6 +328,8 @@ def task_waypoints(name: str, geometry: SceneGeometry, tool: Tool, cubes: list[i
 
     A push leg shorter than ``min_leg`` is left out (the operator would not make it); with
     ``min_leg=0`` every cube gets both legs, however short (see :func:`.sequence.plan_sequence`).
+    With ``tool.start`` the script begins with a ``rise`` straight up from it (see :class:`Tool`;
+    decisions: "A script rises straight up from its start first").
     """
     out = _task_waypoints(name, geometry, tool, cubes, min_leg)
     if tool.start is None:
