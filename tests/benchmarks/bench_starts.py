@@ -109,21 +109,27 @@ def feasibility(task: str, set_name: str, scenario, samples: int = 64, seed: int
             "failing": [[round(float(v), 4) for v in off] for off in grid[~ok]]}
 
 
-def executed(row: dict, scenario, count: int, workers: int = 2, seed: int = 0) -> dict:
-    """Simulate ``count`` of ``row``'s feasible starts (every k-th of the grid) as ``validate`` runs
-    a case of the set; the row gains ``executed`` (successes / runs) and the failed offsets."""
+def task_inputs_of(task: str, scenario):
+    """The task's recorded demonstration and learned model, as ``validate`` gives them to a case."""
     from drake_dmp.tasks.demonstrator import record
     from drake_dmp.tasks.execution import learn
-    from drake_dmp.tasks.perturbations import Perturbation
-    from drake_dmp.tasks.validate import Case, run_cases, task_inputs
+    from drake_dmp.tasks.validate import task_inputs
 
-    task = row["task"]
-    grid = offsets(np.asarray(row["half_widths"]), row["n"] - 64, seed)
+    rec = record(task, scenario, 0)
+    return task_inputs(task, learn(rec.demo, task), rec.demo, rec.segments, scenario)
+
+
+def executed(row: dict, inputs, count: int, workers: int = 2, seed: int = 0) -> dict:
+    """Simulate ``count`` of ``row``'s feasible starts (every k-th of the grid) as ``validate`` runs
+    a case of the set with ``inputs`` (:func:`task_inputs_of`); the row gains ``executed``
+    (successes / runs) and the failed offsets."""
+    from drake_dmp.tasks.perturbations import Perturbation
+    from drake_dmp.tasks.validate import Case, run_cases
+
+    grid = offsets(np.asarray(row["half_widths"]), row["n"] - row["corners"], seed)
     feasible = grid[np.asarray(row["feasible_mask"], dtype=bool)]
     chosen = feasible[:: max(1, len(feasible) // count)][:count]
-    rec = record(task, scenario, 0)
-    inputs = task_inputs(task, learn(rec.demo, task), rec.demo, rec.segments, scenario)
-    cases = [Case(task, row["set"], i, inputs, Perturbation(row["set"], i, start_offset=tuple(map(float, off))))
+    cases = [Case(row["task"], row["set"], i, inputs, Perturbation(row["set"], i, start_offset=tuple(map(float, off))))
              for i, off in enumerate(chosen)]
     results = run_cases(cases, workers=workers)
     ok = [bool(r["success"]) for r in results]
@@ -139,7 +145,8 @@ def starts(tasks=TASKS, sets=SETS, samples: int = 64, seed: int = 0, execute: in
     scenario = load_scenario("default")
     rows = [feasibility(t, s, scenario, samples, seed) for t in tasks for s in sets]
     if execute:
-        rows = [executed(r, scenario, execute, workers, seed) for r in rows]
+        inputs = {t: task_inputs_of(t, scenario) for t in tasks}  # one demonstration per task, for both sets
+        rows = [executed(r, inputs[r["task"]], execute, workers, seed) for r in rows]
     met = all(r["feasible"] == r["n"] and r.get("executed", 0) == r.get("runs", 0) for r in rows)
     return {"rows": rows, "table": table(rows), "met": met}
 
